@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.23)
+project(lgsst VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Layer-guided SST with STL cost: kinodynamic planning for timed tasks")
+
+# Tests, examples, install and warnings-as-errors are on by default only when lgsst is the
+# top-level project (fmt's FMT_MASTER_PROJECT habit): a consumer's add_subdirectory stays quiet.
+option(LGSST_BUILD_TESTS "Build the lgsst tests" ${PROJECT_IS_TOP_LEVEL})
+option(LGSST_BUILD_EXAMPLES "Build the lgsst programs (lgsst-plan, lgsst-stl-eval, lgsst-bench)" ${PROJECT_IS_TOP_LEVEL})
+option(LGSST_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
+option(LGSST_WERROR "Treat warnings as errors for lgsst's own targets" ${PROJECT_IS_TOP_LEVEL})
+option(LGSST_SANITIZE "Build lgsst's own targets with ASan + UBSan" OFF)
+option(LGSST_BUILD_OMPL_BENCH "Build the optional OMPL side-by-side benchmark when libompl-dev is found" ON)
+option(LGSST_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nanoflann REQUIRED)
+
+add_library(lgsst INTERFACE)
+add_library(lgsst::lgsst ALIAS lgsst)
+target_compile_features(lgsst INTERFACE cxx_std_20)
+file(GLOB_RECURSE LGSST_HEADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/lgsst/*.hpp")
+target_sources(lgsst INTERFACE FILE_SET HEADERS BASE_DIRS "${PROJECT_SOURCE_DIR}/include" FILES ${LGSST_HEADERS})
+target_link_libraries(lgsst INTERFACE Eigen3::Eigen nanoflann::nanoflann)
+
+# Flags for lgsst's own targets only; never on the INTERFACE target.
+add_library(lgsst_project_options INTERFACE)
+target_compile_options(lgsst_project_options INTERFACE
+    -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+    $<$<BOOL:${LGSST_WERROR}>:-Werror>)
+if(LGSST_SANITIZE)
+  target_compile_options(lgsst_project_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(lgsst_project_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+if(LGSST_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LGSST_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+if(LGSST_INSTALL)
+  include(GNUInstallDirs)
+  include(CMakePackageConfigHelpers)
+  install(TARGETS lgsst EXPORT lgsstTargets FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT lgsstTargets NAMESPACE lgsst:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lgsst)
+  configure_package_config_file(cmake/lgsstConfig.cmake.in
+      "${PROJECT_BINARY_DIR}/lgsstConfig.cmake" INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lgsst)
+  write_basic_package_version_file("${PROJECT_BINARY_DIR}/lgsstConfigVersion.cmake"
+      COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES "${PROJECT_BINARY_DIR}/lgsstConfig.cmake" "${PROJECT_BINARY_DIR}/lgsstConfigVersion.cmake"
+      DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lgsst)
+endif()

@@ -1,0 +1,57 @@
+#pragma once
+/// \file Options of the high-level planner (Alg. 1) and of the SST planners it runs (Alg. 4).
+/// Every field has a problem-file key of the same name under "planner" (FORMATS.md section 3).
+
+#include <cstdint>
+#include <string>
+
+namespace lgsst {
+
+/// Which tree planner runs: the paper's LG-SST-STL, or its baseline SST-STL (uniform sampling, no lead path).
+enum class Algorithm { LgSstStl, SstStl };
+
+/// How node cost is built from the STL robustness.
+enum class CostMode {
+  Paper,       ///< Alg. 4 line 11: cost(child) = cost(parent) + J(child), J = -min(rho_bar, 0)
+  Robustness,  ///< cost = -rho_bar of the root-to-node trajectory: keeps improving the margin after satisfying
+};
+
+/// Numerical integration of the dynamics between control changes.
+enum class IntegrationMethod { Rk4, Euler };
+
+inline const char* to_string(Algorithm a) { return a == Algorithm::LgSstStl ? "lg-sst-stl" : "sst-stl"; }
+inline const char* to_string(CostMode c) { return c == CostMode::Paper ? "paper" : "robustness"; }
+inline const char* to_string(IntegrationMethod m) { return m == IntegrationMethod::Rk4 ? "rk4" : "euler"; }
+
+/// All planner parameters; defaults are the ones the benchmarks in docs/benchmarks.md use.
+struct PlannerOptions {
+  Algorithm algorithm = Algorithm::LgSstStl;  ///< key "algorithm": "lg-sst-stl" | "sst-stl"
+  double time_limit = 10.0;                   ///< key "time_limit": wall-clock seconds for the whole plan
+  std::uint64_t seed = 1;                     ///< key "seed"
+  double step = 0.05;                         ///< key "step": integration step (s)
+  int min_steps = 2;                          ///< key "min_steps": shortest control duration, in steps
+  int max_steps = 20;                         ///< key "max_steps": longest control duration, in steps
+  double selection_radius = 0.3;              ///< key "selection_radius": SST delta_s (best-near)
+  double pruning_radius = 0.1;                ///< key "pruning_radius": SST delta_bn (witnesses)
+  double sampler_radius = 0.5;                ///< key "sampler_radius": s_r of Alg. 5
+  double propagation_radius = 0.8;            ///< key "propagation_radius": r_prop of Alg. 4 line 8
+  double goal_bias = 0.05;                    ///< key "goal_bias": probability of sampling inside a goal
+  int threads = 1;                            ///< key "threads": candidate orders planned in parallel
+  bool stop_at_first = false;                 ///< key "stop_at_first": return the first satisfying plan
+
+  // Beyond the paper (optional keys; the defaults reproduce the paper's method).
+  CostMode cost = CostMode::Paper;                          ///< key "cost": "paper" | "robustness"
+  bool prune = true;                                        ///< key "prune": false = OMPL's SST (no deactivation)
+  double time_weight = 0.1;                                 ///< key "time_weight": metres per second in the SST metric
+  double angle_weight = 0.3;                                ///< key "angle_weight": metres per radian in the SST metric
+  bool spatial_bias = true;                                 ///< key "spatial_bias": Alg. 5 sampler (LG only)
+  bool propagation_check = true;                            ///< key "propagation_check": r_prop test (LG only)
+  bool layer_check = true;                                  ///< key "layer_check": |L(parent)-L(child)| <= 1 (LG only)
+  IntegrationMethod integration = IntegrationMethod::Rk4;  ///< key "integration": "rk4" | "euler"
+  std::uint64_t max_iterations = 0;                         ///< key "max_iterations": 0 = until time_limit
+  int lead_iterations = 3000;                               ///< key "lead_iterations": RRT* iterations per sub-path
+  double lead_margin = 0.1;                                 ///< key "lead_margin": clearance of the lead path (m)
+  double horizon = 0.0;  ///< key "horizon": longest trajectory (s); 0 = latest window end + 10 s
+};
+
+}  // namespace lgsst
