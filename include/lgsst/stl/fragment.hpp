@@ -1,0 +1,178 @@
+#pragma once
+/// \file Extraction of the paper's fragment: the top-level conjuncts `F[a,b](x,y in region)`
+/// that become the spatial goals of the lead path (paper, Sec. "Satisfy the spatial constraints").
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "lgsst/core/geometry.hpp"
+#include "lgsst/stl/ast.hpp"
+#include "lgsst/stl/robustness.hpp"
+
+namespace lgsst::stl {
+
+/// The fragment of a formula: its goal conjuncts, in source order, and every other conjunct.
+struct Fragment {
+  std::vector<TimedGoal> goals;      ///< `F[a,b] region` conjuncts (b = inf for `F region`)
+  std::vector<int> other_conjuncts;  ///< node ids of the top-level conjuncts that are not goals
+};
+
+namespace detail {
+
+/// Value of an expression subtree without signals (numbers, + - * / abs sqrt min max dist); nullopt otherwise.
+inline std::optional<double> constant_value(const Formula& f, int id) {
+  if (!is_expression(f.node(id).kind)) return std::nullopt;
+  std::vector<double> st;
+  bool ok = true;
+  for_each_postorder(
+      f, id,
+      [&](int v) {
+        if (!ok) return;
+        const Node& n = f.node(v);
+        const std::size_t c = n.child_count;
+        switch (n.kind) {
+          case Kind::Number: st.push_back(n.number); return;
+          case Kind::Signal: ok = false; return;
+          case Kind::Neg:
+          case Kind::Abs:
+          case Kind::Sqrt: st.back() = apply_unary(n.kind, st.back()); return;
+          case Kind::Dist: {
+            const std::size_t m = c / 2, base = st.size() - c;
+            double acc = 0.0;
+            for (std::size_t d = 0; d < m; ++d) acc = dist_term(acc, st[base + d], st[base + m + d]);
+            st.resize(base);
+            st.push_back(std::sqrt(acc));
+            return;
+          }
+          default: {
+            const double b = st.back();
+            st.pop_back();
+            st.back() = apply_binary(n.kind, st.back(), b);
+            return;
+          }
+        }
+      },
+      [&](int) { return ok; });
+  if (!ok || st.size() != 1 || !std::isfinite(st[0])) return std::nullopt;
+  return st[0];
+}
+
+/// Bounds of a box being assembled from linear and abs() bounds.
+struct BoxBounds {
+  double lo[2] = {-kInf, -kInf};
+  double hi[2] = {kInf, kInf};
+  void lower(int axis, double v) { lo[axis] = std::max(lo[axis], v); }
+  void upper(int axis, double v) { hi[axis] = std::min(hi[axis], v); }
+};
+
+/// Which axis (0 = x, 1 = y) node `id` is, or -1.
+inline int axis_of(const Formula& f, int id, std::size_t xi, std::size_t yi) {
+  const Node& n = f.node(id);
+  if (n.kind != Kind::Signal) return -1;
+  return n.signal == xi ? 0 : n.signal == yi ? 1 : -1;
+}
+
+/// Add one atom of a box (`x >= c`, `c >= x`, `abs(x - c) <= e`, ... ) to `box`; false if it is not one.
+inline bool add_box_atom(const Formula& f, int id, std::size_t xi, std::size_t yi, BoxBounds& box) {
+  const Node& n = f.node(id);
+  if (!is_comparison(n.kind)) return false;
+  const bool le = n.kind == Kind::Le || n.kind == Kind::Lt;
+  const int l = f.child(id, 0), r = f.child(id, 1);
+  // Linear: signal on one side, constant on the other.
+  if (const int ax = axis_of(f, l, xi, yi); ax >= 0) {
+    const auto c = constant_value(f, r);
+    if (!c) return false;
+    le ? box.upper(ax, *c) : box.lower(ax, *c);
+    return true;
+  }
+  if (const int ax = axis_of(f, r, xi, yi); ax >= 0) {
+    const auto c = constant_value(f, l);
+    if (!c) return false;
+    le ? box.lower(ax, *c) : box.upper(ax, *c);  // c <= x is a lower bound
+    return true;
+  }
+  // abs(s - c) <= e, abs(s + c) <= e, abs(s) <= e, and the mirrored e >= abs(...).
+  const int absn = le ? l : r, boundn = le ? r : l;
+  if (f.node(absn).kind != Kind::Abs) return false;
+  const auto e = constant_value(f, boundn);
+  if (!e || *e < 0) return false;
+  const int inner = f.child(absn, 0);
+  int ax = axis_of(f, inner, xi, yi);
+  double centre = 0.0;
+  if (ax < 0) {
+    const Kind k = f.node(inner).kind;
+    if (k != Kind::Sub && k != Kind::Add) return false;
+    ax = axis_of(f, f.child(inner, 0), xi, yi);
+    const auto c = constant_value(f, f.child(inner, 1));
+    if (ax < 0 || !c) return false;
+    centre = k == Kind::Sub ? *c : -*c;
+  }
+  box.lower(ax, centre - *e);
+  box.upper(ax, centre + *e);
+  return true;
+}
+
+/// The region of a goal's operand: `dist((x,y),(cx,cy)) <= r` (or `<`, `r >= dist`, `r > dist`),
+/// or a conjunction of bounds on x and y giving a bounded non-empty box.
+inline std::optional<Region> region_of(const Formula& f, int id, std::size_t xi, std::size_t yi) {
+  const Node& n = f.node(id);
+  if (is_comparison(n.kind)) {
+    const bool le = n.kind == Kind::Le || n.kind == Kind::Lt;
+    const int d = le ? f.child(id, 0) : f.child(id, 1);
+    const int rn = le ? f.child(id, 1) : f.child(id, 0);
+    if (f.node(d).kind == Kind::Dist && f.node(d).child_count == 4) {
+      const auto k = f.children(d);
+      const auto cx = constant_value(f, k[2]), cy = constant_value(f, k[3]), r = constant_value(f, rn);
+      if (axis_of(f, k[0], xi, yi) == 0 && axis_of(f, k[1], xi, yi) == 1 && cx && cy && r && *r >= 0)
+        return Region::circle(Vec2(*cx, *cy), *r);
+      return std::nullopt;
+    }
+  }
+  if (!is_comparison(n.kind) && n.kind != Kind::And) return std::nullopt;
+  BoxBounds box;
+  bool ok = true;
+  for_each_postorder(
+      f, id,
+      [&](int v) {
+        if (ok && f.node(v).kind != Kind::And) ok = add_box_atom(f, v, xi, yi, box);
+      },
+      [&](int v) { return ok && f.node(v).kind == Kind::And; });
+  if (!ok) return std::nullopt;
+  for (int ax = 0; ax < 2; ++ax)
+    if (!std::isfinite(box.lo[ax]) || !std::isfinite(box.hi[ax]) || box.lo[ax] > box.hi[ax]) return std::nullopt;
+  return Region::box(Vec2(box.lo[0], box.lo[1]), Vec2(box.hi[0], box.hi[1]));
+}
+
+}  // namespace detail
+
+/// Split the top-level conjunction of `f` into timed goals (`F[a,b] region` over signals x_index,
+/// y_index: disc by dist, or box by bounds / abs()) and other conjuncts, both in source order.
+inline Fragment extract_fragment(const Formula& f, std::size_t x_index, std::size_t y_index) {
+  Fragment out;
+  if (f.empty() || f.root() < 0) return out;
+  for_each_postorder(
+      f, f.root(),
+      [&](int v) {
+        const Node& n = f.node(v);
+        if (n.kind == Kind::And) return;
+        if (n.kind == Kind::Eventually) {
+          if (const auto region = detail::region_of(f, f.child(v, 0), x_index, y_index)) {
+            TimedGoal g;
+            g.region = *region;
+            g.a = n.interval.a;
+            g.b = n.interval.b;
+            g.formula_node = v;
+            out.goals.push_back(g);
+            return;
+          }
+        }
+        out.other_conjuncts.push_back(v);
+      },
+      [&](int v) { return f.node(v).kind == Kind::And; });
+  return out;
+}
+
+}  // namespace lgsst::stl

@@ -1,0 +1,144 @@
+// Extraction of the paper's fragment (timed goals) from parsed specifications.
+#include <lgsst/stl/fragment.hpp>
+#include <lgsst/stl/parser.hpp>
+
+#include <string>
+#include <vector>
+
+#include "catch.hpp"
+
+using lgsst::Region;
+using lgsst::stl::extract_fragment;
+using lgsst::stl::Kind;
+using lgsst::stl::parse;
+
+namespace {
+
+const std::vector<std::string> kXYT = {"x", "y", "theta"};
+
+lgsst::stl::Fragment frag(const std::string& spec, const std::vector<std::string>& names = kXYT) {
+  const auto f = parse(spec, names);
+  std::size_t xi = 0, yi = 0;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == "x") xi = i;
+    if (names[i] == "y") yi = i;
+  }
+  return extract_fragment(f, xi, yi);
+}
+
+void require_circle(const lgsst::TimedGoal& g, double cx, double cy, double r, double a, double b) {
+  REQUIRE(g.region.kind == Region::Kind::Circle);
+  REQUIRE(g.region.center.x() == cx);
+  REQUIRE(g.region.center.y() == cy);
+  REQUIRE(g.region.radius == r);
+  REQUIRE(g.a == a);
+  REQUIRE(g.b == b);
+}
+
+void require_box(const lgsst::TimedGoal& g, double x0, double y0, double x1, double y1) {
+  REQUIRE(g.region.kind == Region::Kind::Box);
+  REQUIRE(g.region.min.x() == Approx(x0));
+  REQUIRE(g.region.min.y() == Approx(y0));
+  REQUIRE(g.region.max.x() == Approx(x1));
+  REQUIRE(g.region.max.y() == Approx(y1));
+}
+
+}  // namespace
+
+TEST_CASE("fragment of the three paper specifications", "[stl]") {
+  const double inf = lgsst::kInf;
+  {
+    const auto fr = frag("F(dist((x,y),(5,4)) <= 0.3) & F(dist((x,y),(10,4)) <= 0.3)");
+    REQUIRE(fr.goals.size() == 2);
+    REQUIRE(fr.other_conjuncts.empty());
+    require_circle(fr.goals[0], 5, 4, 0.3, 0, inf);
+    require_circle(fr.goals[1], 10, 4, 0.3, 0, inf);
+    REQUIRE_FALSE(fr.goals[0].bounded());
+  }
+  {
+    const std::string exp2 =
+        "F[0,3](dist((x,y),(0.5,4)) <= 0.3) & F[6,20](dist((x,y),(5,4)) <= 0.3) & F[20,40](dist((x,y),(10,4)) <= 0.3) & "
+        "F[35,65](dist((x,y),(10,1)) <= 0.3)";
+    const auto f = parse(exp2, kXYT);
+    const auto fr = extract_fragment(f, 0, 1);
+    REQUIRE(fr.goals.size() == 4);
+    REQUIRE(fr.other_conjuncts.empty());
+    require_circle(fr.goals[0], 0.5, 4, 0.3, 0, 3);
+    require_circle(fr.goals[1], 5, 4, 0.3, 6, 20);
+    require_circle(fr.goals[2], 10, 4, 0.3, 20, 40);
+    require_circle(fr.goals[3], 10, 1, 0.3, 35, 65);
+    for (const auto& g : fr.goals) {
+      REQUIRE(f.node(g.formula_node).kind == Kind::Eventually);
+      REQUIRE(f.node(g.formula_node).interval.a == g.a);
+    }
+    REQUIRE(f.to_string(fr.goals[1].formula_node) == "F[6,20](dist((x, y), (5, 4)) <= 0.3)");
+  }
+  {
+    const std::string exp3 =
+        "F[0,2](dist((x,y),(0.5,4)) <= 0.3) & F[6,20](dist((x,y),(5,4)) <= 0.3) & F[20,30](dist((x,y),(4,1)) <= 0.3) & "
+        "F[25,90](dist((x,y),(1,1)) <= 0.3) & F[30,120](dist((x,y),(1.25,3.5)) <= 0.3) & F[35,150](dist((x,y),(4,6)) <= 0.3)";
+    const auto fr = frag(exp3);
+    REQUIRE(fr.goals.size() == 6);
+    require_circle(fr.goals[4], 1.25, 3.5, 0.3, 30, 120);
+    require_circle(fr.goals[5], 4, 6, 0.3, 35, 150);
+  }
+}
+
+TEST_CASE("disc spellings, boxes and abs() boxes are goals", "[stl]") {
+  require_circle(frag("F[1,2](dist((x,y),(1,2)) < 0.5)").goals.at(0), 1, 2, 0.5, 1, 2);
+  require_circle(frag("eventually[1:2](0.5 >= dist((x,y),(1,2)))").goals.at(0), 1, 2, 0.5, 1, 2);
+  require_circle(frag("F(0.5 > dist((x, y), (-1, 2 * 1.5)))").goals.at(0), -1, 3, 0.5, 0, lgsst::kInf);
+  require_box(frag("F[0,5](x >= 1 & x <= 2 & y >= 3 & y <= 4)").goals.at(0), 1, 3, 2, 4);
+  require_box(frag("F((y <= 4 & 1 <= x) & (3 < y & (x < 2)))").goals.at(0), 1, 3, 2, 4);
+  require_box(frag("F(2 >= x & 4 > y & x > 1 & y >= 3 & x <= 5)").goals.at(0), 1, 3, 2, 4);  // tightest bounds
+  require_box(frag("F[0,5](abs(x - 1.5) <= 0.5 & abs(y - 3.5) <= 0.5)").goals.at(0), 1, 3, 2, 4);
+  require_box(frag("F(0.5 >= abs(y - 3.5) & abs(x + 1) < 0.25)").goals.at(0), -1.25, 3, -0.75, 4);
+  require_box(frag("F(abs(x) <= 1 & y >= 0 & y <= 1)").goals.at(0), -1, 0, 1, 1);
+  // Signal order is taken from the indices, not the names' positions.
+  const auto fr = frag("F(dist((x,y),(7,8)) <= 1)", {"theta", "y", "x"});
+  require_circle(fr.goals.at(0), 7, 8, 1, 0, lgsst::kInf);
+}
+
+TEST_CASE("conjuncts outside the fragment are reported by node id", "[stl]") {
+  const std::vector<std::string> others = {
+      "G(!(x >= 2.1 & x <= 2.5 & y >= 0.5 & y <= 2.5))",
+      "F(dist((y,x),(1,2)) <= 0.3)",        // point order (y, x)
+      "F(dist((x,y),(1,2)) >= 0.3)",        // outside a disc
+      "F(dist((x,y),(1,y)) <= 0.3)",        // non-constant centre
+      "F(dist((x,y,theta),(1,2,3)) <= 0.3)",  // 3-D
+      "F(dist((x,y),(1,2)) <= -0.3)",       // negative radius
+      "F(x >= 1)",                           // half-plane
+      "F(x >= 1 & x <= 2 & y >= 3)",         // unbounded box
+      "F(x >= 2 & x <= 1 & y >= 0 & y <= 1)",  // empty box
+      "F(x >= 1 & x <= 2 & y >= 0 & y <= 1 & theta <= 1)",
+      "F(x >= 1 & x <= 2 & (y >= 0 | y <= 1))",
+      "F(abs(x - y) <= 1 & y >= 0 & y <= 1)",
+      "F(F(dist((x,y),(1,2)) <= 0.3))",
+      "G[0,5](dist((x,y),(1,2)) <= 0.3)",
+      "x >= 0",
+      "true",
+      "x >= 0 U[0,2] y >= 1",
+  };
+  for (const auto& spec : others) {
+    INFO(spec);
+    const auto f = parse(spec, kXYT);
+    const auto fr = extract_fragment(f, 0, 1);
+    REQUIRE(fr.goals.empty());
+    REQUIRE(fr.other_conjuncts == std::vector<int>{f.root()});
+  }
+  const auto f = parse(
+      "F[0,3](dist((x,y),(0.5,4)) <= 0.3) & (G(!(x >= 2 & x <= 3 & y >= 0 & y <= 1)) & F(abs(x - 1) <= 0.5 & abs(y - 1) <= 0.5)) & "
+      "x >= 0",
+      kXYT);
+  const auto fr = extract_fragment(f, 0, 1);
+  REQUIRE(fr.goals.size() == 2);
+  require_circle(fr.goals[0], 0.5, 4, 0.3, 0, 3);
+  require_box(fr.goals[1], 0.5, 0.5, 1.5, 1.5);
+  REQUIRE(fr.other_conjuncts.size() == 2);
+  REQUIRE(f.to_string(fr.other_conjuncts[0]) == "G(!(x >= 2 & x <= 3 & y >= 0 & y <= 1))");
+  REQUIRE(f.to_string(fr.other_conjuncts[1]) == "x >= 0");
+  // A disjunction at the top is one non-goal conjunct.
+  const auto g = parse("F(dist((x,y),(1,2)) <= 1) | F(dist((x,y),(3,2)) <= 1)", kXYT);
+  REQUIRE(extract_fragment(g, 0, 1).goals.empty());
+  REQUIRE(extract_fragment(lgsst::stl::Formula{}, 0, 1).goals.empty());
+}
