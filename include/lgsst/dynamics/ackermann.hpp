@@ -1,0 +1,74 @@
+#pragma once
+/// \file The paper's car (case studies): kinematic Ackermann steering, state (x, y, theta), controls
+/// (v, steer): x' = v cos theta, y' = v sin theta, theta' = v tan(steer) / L.
+
+#include <lgsst/core/geometry.hpp>
+#include <lgsst/dynamics/detail/checks.hpp>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <span>
+#include <string_view>
+
+namespace lgsst::dynamics {
+
+/// Kinematic car with wheelbase L, speed v in [vmin, vmax] and steering angle in [smin, smax].
+class Ackermann {
+ public:
+  static constexpr int kStateDim = 3;
+  static constexpr int kControlDim = 2;
+  static constexpr int kAngleCount = 1;    ///< theta
+  static constexpr int kSpeedControl = 0;  ///< control v is the forward speed (schedule pacing)
+  using State = Eigen::Matrix<double, kStateDim, 1>;
+  using Control = Eigen::Matrix<double, kControlDim, 1>;
+
+  /// Throws InvalidArgument (naming the value) unless wheelbase > 0, all bounds are finite with lo <= hi,
+  /// and |steering| < pi/2.
+  Ackermann(double wheelbase, std::array<double, 2> speed, std::array<double, 2> steering)
+      : wheelbase_(wheelbase), speed_(speed), steering_(steering) {
+    detail::check_positive("ackermann", "wheelbase", wheelbase);
+    detail::check_interval("ackermann", "speed", speed);
+    detail::check_steering("ackermann", "steering", steering);
+  }
+
+  /// "x", "y", "theta".
+  std::span<const std::string_view> state_names() const noexcept { return kStateNames; }
+  /// "v", "steer".
+  std::span<const std::string_view> control_names() const noexcept { return kControlNames; }
+  /// (vmin, smin).
+  Control control_lower() const noexcept { return Control(speed_[0], steering_[0]); }
+  /// (vmax, smax).
+  Control control_upper() const noexcept { return Control(speed_[1], steering_[1]); }
+
+  /// f(x, u) = (v cos theta, v sin theta, v tan(steer) / L).
+  State derivative(const State& x, const Control& u) const noexcept {
+    const double v = u[0];
+    return State(v * std::cos(x[2]), v * std::sin(x[2]), v * std::tan(u[1]) / wheelbase_);
+  }
+  /// (x, y).
+  Vec2 position(const State& x) const noexcept { return x.head<2>(); }
+  /// Wraps theta to [-pi, pi).
+  void normalize(State& x) const noexcept { x[2] = wrap_angle(x[2]); }
+  /// Only theta (index 2) is an angle.
+  bool is_angle(int i) const noexcept { return i == 2; }
+  /// max(|vmin|, |vmax|).
+  double max_speed() const noexcept { return std::max(std::abs(speed_[0]), std::abs(speed_[1])); }
+
+  /// Wheelbase L (m).
+  double wheelbase() const noexcept { return wheelbase_; }
+  /// Speed bounds [vmin, vmax].
+  const std::array<double, 2>& speed() const noexcept { return speed_; }
+  /// Steering angle bounds [smin, smax] (rad).
+  const std::array<double, 2>& steering() const noexcept { return steering_; }
+
+ private:
+  static constexpr std::array<std::string_view, kStateDim> kStateNames{"x", "y", "theta"};
+  static constexpr std::array<std::string_view, kControlDim> kControlNames{"v", "steer"};
+  double wheelbase_;
+  std::array<double, 2> speed_;
+  std::array<double, 2> steering_;
+};
+
+}  // namespace lgsst::dynamics

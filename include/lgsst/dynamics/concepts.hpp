@@ -1,0 +1,73 @@
+#pragma once
+/// \file The Dynamics concept: a control-affine-or-not ODE x' = f(x, u) with fixed-size Eigen state and
+/// control vectors, named coordinates (the STL signals), control bounds, and the projection of a state
+/// to the workspace plane. Satisfied by dynamics::Ackermann, dynamics::Unicycle, dynamics::SecondOrderCar.
+
+#include <lgsst/core/geometry.hpp>
+
+#include <Eigen/Core>
+#include <concepts>
+#include <span>
+#include <string_view>
+#include <type_traits>
+
+namespace lgsst {
+
+namespace detail {
+
+/// Satisfied by exactly Eigen::Matrix<double, N, 1> with N > 0 (fixed size, no allocation on the hot path).
+template <class V, int N>
+concept FixedColumnVector = N >
+0 && std::same_as<V, Eigen::Matrix<double, N, 1>>;
+
+/// Satisfied by a class whose `kStateDim` and `kControlDim` are integral constant expressions.
+template <class D>
+concept HasStaticDims = requires {
+  typename std::integral_constant<int, D::kStateDim>;
+  typename std::integral_constant<int, D::kControlDim>;
+};
+
+/// Satisfied when T converts to Target and, if T is an Eigen expression, has Target's compile-time shape
+/// (Eigen's converting constructor accepts any size and would only fail when instantiated).
+template <class T, class Target>
+concept ConvertsWithShape = std::convertible_to<T, Target> &&(!requires {
+  std::remove_cvref_t<T>::RowsAtCompileTime;
+} || (std::remove_cvref_t<T>::RowsAtCompileTime == Target::RowsAtCompileTime &&
+      std::remove_cvref_t<T>::ColsAtCompileTime == Target::ColsAtCompileTime));
+
+}  // namespace detail
+
+/// A robot model x' = f(x, u). Satisfied by a type D with
+/// - `D::State` = Eigen::Matrix<double, D::kStateDim, 1>, `D::Control` = Eigen::Matrix<double,
+/// D::kControlDim, 1>;
+/// - `state_names()` / `control_names()`: one name per coordinate (the STL signal names, "x", "y", ...);
+/// - `control_lower()` / `control_upper()`: the box of admissible controls;
+/// - `derivative(x, u)`: f(x, u) (any Eigen expression convertible to State);
+/// - `position(x)`: the workspace point used for collision and lead-path distance;
+/// - `normalize(x)`: wraps angles (and projects onto state bounds) in place;
+/// - `is_angle(i)`: whether coordinate i is a periodic angle (for metrics);
+/// - `max_speed()`: the top planar speed (deadline pruning of the task layer).
+template <class D>
+concept Dynamics = detail::HasStaticDims<D> && requires {
+  typename D::State;
+  typename D::Control;
+} && detail::FixedColumnVector<typename D::State, D::kStateDim> &&
+    detail::FixedColumnVector<typename D::Control, D::kControlDim> &&
+    requires(const D& d, typename D::State& x, const typename D::State& cx, const typename D::Control& u,
+             int i) {
+  { d.state_names() } -> std::convertible_to<std::span<const std::string_view>>;
+  { d.control_names() } -> std::convertible_to<std::span<const std::string_view>>;
+  { d.control_lower() } -> detail::ConvertsWithShape<typename D::Control>;
+  { d.control_upper() } -> detail::ConvertsWithShape<typename D::Control>;
+  { d.derivative(cx, u) } -> detail::ConvertsWithShape<typename D::State>;
+  { d.position(cx) } -> detail::ConvertsWithShape<Vec2>;
+  d.normalize(x);
+  { d.is_angle(i) } -> std::convertible_to<bool>;
+  { d.max_speed() } -> std::convertible_to<double>;
+};
+
+namespace dynamics {
+using lgsst::Dynamics;
+}  // namespace dynamics
+
+}  // namespace lgsst

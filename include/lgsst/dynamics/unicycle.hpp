@@ -1,0 +1,68 @@
+#pragma once
+/// \file Unicycle (differential drive): state (x, y, theta), controls (v, omega):
+/// x' = v cos theta, y' = v sin theta, theta' = omega.
+
+#include <lgsst/core/geometry.hpp>
+#include <lgsst/dynamics/detail/checks.hpp>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <span>
+#include <string_view>
+
+namespace lgsst::dynamics {
+
+/// Unicycle with speed v in [vmin, vmax] and turn rate omega in [wmin, wmax].
+class Unicycle {
+ public:
+  static constexpr int kStateDim = 3;
+  static constexpr int kControlDim = 2;
+  static constexpr int kAngleCount = 1;    ///< theta
+  static constexpr int kSpeedControl = 0;  ///< control v is the forward speed (schedule pacing)
+  using State = Eigen::Matrix<double, kStateDim, 1>;
+  using Control = Eigen::Matrix<double, kControlDim, 1>;
+
+  /// Throws InvalidArgument (naming the value) unless all bounds are finite with lo <= hi.
+  Unicycle(std::array<double, 2> speed, std::array<double, 2> turn_rate)
+      : speed_(speed), turn_rate_(turn_rate) {
+    detail::check_interval("unicycle", "speed", speed);
+    detail::check_interval("unicycle", "turn_rate", turn_rate);
+  }
+
+  /// "x", "y", "theta".
+  std::span<const std::string_view> state_names() const noexcept { return kStateNames; }
+  /// "v", "omega".
+  std::span<const std::string_view> control_names() const noexcept { return kControlNames; }
+  /// (vmin, wmin).
+  Control control_lower() const noexcept { return Control(speed_[0], turn_rate_[0]); }
+  /// (vmax, wmax).
+  Control control_upper() const noexcept { return Control(speed_[1], turn_rate_[1]); }
+
+  /// f(x, u) = (v cos theta, v sin theta, omega).
+  State derivative(const State& x, const Control& u) const noexcept {
+    return State(u[0] * std::cos(x[2]), u[0] * std::sin(x[2]), u[1]);
+  }
+  /// (x, y).
+  Vec2 position(const State& x) const noexcept { return x.head<2>(); }
+  /// Wraps theta to [-pi, pi).
+  void normalize(State& x) const noexcept { x[2] = wrap_angle(x[2]); }
+  /// Only theta (index 2) is an angle.
+  bool is_angle(int i) const noexcept { return i == 2; }
+  /// max(|vmin|, |vmax|).
+  double max_speed() const noexcept { return std::max(std::abs(speed_[0]), std::abs(speed_[1])); }
+
+  /// Speed bounds [vmin, vmax].
+  const std::array<double, 2>& speed() const noexcept { return speed_; }
+  /// Turn-rate bounds [wmin, wmax] (rad/s).
+  const std::array<double, 2>& turn_rate() const noexcept { return turn_rate_; }
+
+ private:
+  static constexpr std::array<std::string_view, kStateDim> kStateNames{"x", "y", "theta"};
+  static constexpr std::array<std::string_view, kControlDim> kControlNames{"v", "omega"};
+  std::array<double, 2> speed_;
+  std::array<double, 2> turn_rate_;
+};
+
+}  // namespace lgsst::dynamics

@@ -1,0 +1,282 @@
+#include <lgsst/core/error.hpp>
+#include <lgsst/core/random.hpp>
+#include <lgsst/dynamics/dynamics.hpp>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <set>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "catch.hpp"
+
+using lgsst::IntegrationMethod;
+using lgsst::Rng;
+using lgsst::dynamics::Ackermann;
+using lgsst::dynamics::SecondOrderCar;
+using lgsst::dynamics::Unicycle;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+template <class D>
+D make_model();
+template <>
+Ackermann make_model<Ackermann>() {
+  return Ackermann(0.4, {0.0, 1.5}, {-0.5, 0.5});
+}
+template <>
+Unicycle make_model<Unicycle>() {
+  return Unicycle({-0.5, 1.5}, {-1.0, 1.0});
+}
+template <>
+SecondOrderCar make_model<SecondOrderCar>() {
+  return SecondOrderCar(0.4, {-0.5, 2.0}, {-0.6, 0.6}, {-1.0, 1.0}, {-0.5, 0.5});
+}
+
+/// A random state strictly inside the model's state bounds, and a random admissible control.
+template <class D>
+typename D::State random_state(const D& d, Rng& rng) {
+  typename D::State x;
+  for (int i = 0; i < D::kStateDim; ++i) x[i] = rng.uniform(-3.0, 3.0);
+  x[2] = rng.uniform(-kPi, kPi);
+  if constexpr (std::is_same_v<D, SecondOrderCar>) {
+    x[3] = rng.uniform(d.speed()[0] + 0.6, d.speed()[1] - 0.6);
+    x[4] = rng.uniform(d.steering()[0] + 0.3, d.steering()[1] - 0.3);
+  }
+  (void)d;
+  return x;
+}
+
+template <class D>
+typename D::Control random_control(const D& d, Rng& rng, double shrink = 1.0) {
+  typename D::Control u;
+  const typename D::Control lo = d.control_lower();
+  const typename D::Control hi = d.control_upper();
+  for (int i = 0; i < D::kControlDim; ++i) {
+    const double mid = 0.5 * (lo[i] + hi[i]);
+    const double half = 0.5 * (hi[i] - lo[i]) * shrink;
+    u[i] = rng.uniform(mid - half, mid + half);
+  }
+  return u;
+}
+
+/// Max-norm difference with angle coordinates compared modulo 2 pi.
+template <class D>
+double state_error(const D& d, const typename D::State& a, const typename D::State& b) {
+  double e = 0.0;
+  for (int i = 0; i < D::kStateDim; ++i) {
+    const double diff = d.is_angle(i) ? lgsst::wrap_angle(a[i] - b[i]) : a[i] - b[i];
+    e = std::max(e, std::abs(diff));
+  }
+  return e;
+}
+
+template <class D>
+typename D::State simulate(const D& d, IntegrationMethod m, typename D::State x, const typename D::Control& u,
+                           double h, int steps) {
+  for (int i = 0; i < steps; ++i) x = lgsst::integrate_step(d, m, x, u, h);
+  return x;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("Dynamics conformance: names, bounds, derivative, position", "[dynamics]", Ackermann,
+                   Unicycle, SecondOrderCar) {
+  static_assert(lgsst::Dynamics<TestType>);
+  const auto d = make_model<TestType>();
+  const auto names = d.state_names();
+  REQUIRE(names.size() == static_cast<std::size_t>(TestType::kStateDim));
+  REQUIRE(d.control_names().size() == static_cast<std::size_t>(TestType::kControlDim));
+  REQUIRE(names[0] == "x");
+  REQUIRE(names[1] == "y");
+  REQUIRE(names[2] == "theta");
+  std::set<std::string_view> unique(names.begin(), names.end());
+  unique.insert(d.control_names().begin(), d.control_names().end());
+  REQUIRE(unique.size() == static_cast<std::size_t>(TestType::kStateDim + TestType::kControlDim));
+  const typename TestType::Control lo = d.control_lower();
+  const typename TestType::Control hi = d.control_upper();
+  for (int i = 0; i < TestType::kControlDim; ++i) REQUIRE(lo[i] <= hi[i]);
+  int angles = 0;
+  for (int i = 0; i < TestType::kStateDim; ++i) angles += d.is_angle(i);
+  REQUIRE(angles == TestType::kAngleCount);
+  REQUIRE(d.is_angle(2));
+  REQUIRE(d.max_speed() > 0.0);
+
+  Rng rng(3);
+  for (int k = 0; k < 200; ++k) {
+    const auto x = random_state(d, rng);
+    const auto u = random_control(d, rng);
+    const typename TestType::State f = d.derivative(x, u);
+    REQUIRE(f.allFinite());
+    // Planar speed never exceeds max_speed (deadline pruning relies on it).
+    REQUIRE(f.template head<2>().norm() <= d.max_speed() + 1e-12);
+    REQUIRE(d.position(x) == x.template head<2>());
+  }
+}
+
+TEMPLATE_TEST_CASE("Dynamics conformance: RK4 is 4th order, Euler 1st order", "[dynamics]", Ackermann,
+                   Unicycle, SecondOrderCar) {
+  const auto d = make_model<TestType>();
+  Rng rng(11);
+  const double T = 4.0;
+  for (int trial = 0; trial < 5; ++trial) {
+    const auto x0 = random_state(d, rng);
+    // Controls in the middle of their range so the second-order car stays clear of its saturation.
+    auto u = random_control(d, rng, std::is_same_v<TestType, SecondOrderCar> ? 0.1 : 0.5);
+    if constexpr (std::is_same_v<TestType, Ackermann>) u[0] = std::max(u[0], 0.5);  // turn noticeably
+    const auto ref = simulate(d, IntegrationMethod::Rk4, x0, u, T / 8192, 8192);
+    // RK4: halving h divides the error by ~16.
+    const double e1 = state_error(d, simulate(d, IntegrationMethod::Rk4, x0, u, T / 20, 20), ref);
+    const double e2 = state_error(d, simulate(d, IntegrationMethod::Rk4, x0, u, T / 40, 40), ref);
+    INFO("trial " << trial << " rk4 errors " << e1 << " " << e2);
+    REQUIRE(e1 > 1e-12);  // not trivially exact, and far above rounding
+    REQUIRE(e1 / e2 > 12.0);
+    REQUIRE(e1 / e2 < 20.0);
+    // Euler: halving h halves the error.
+    const double f1 = state_error(d, simulate(d, IntegrationMethod::Euler, x0, u, T / 512, 512), ref);
+    const double f2 = state_error(d, simulate(d, IntegrationMethod::Euler, x0, u, T / 1024, 1024), ref);
+    INFO("euler errors " << f1 << " " << f2);
+    REQUIRE(f1 / f2 > 1.8);
+    REQUIRE(f1 / f2 < 2.2);
+  }
+}
+
+TEMPLATE_TEST_CASE("Dynamics conformance: integrate writes every step and wraps angles", "[dynamics]",
+                   Ackermann, Unicycle, SecondOrderCar) {
+  const auto d = make_model<TestType>();
+  Rng rng(21);
+  using State = typename TestType::State;
+  for (auto method : {IntegrationMethod::Rk4, IntegrationMethod::Euler}) {
+    auto x0 = random_state(d, rng);
+    typename TestType::Control u = d.control_upper();  // fastest turn: theta wraps within the horizon
+    std::vector<State> out(400);
+    lgsst::integrate(d, method, x0, u, 0.05, 400, out.data());
+    State x = x0;
+    for (int i = 0; i < 400; ++i) {
+      x = lgsst::integrate_step(d, method, x, u, 0.05);
+      REQUIRE(out[i] == x);  // bit-identical to stepping one at a time
+      REQUIRE(out[i][2] >= -kPi);
+      REQUIRE(out[i][2] < kPi);
+    }
+    std::vector<State> out2(400);
+    lgsst::dynamics::integrate(d, method, x0, u, 0.05, std::span<State>(out2));
+    REQUIRE(out2 == out);
+    // Unnormalized start angles are wrapped by the first step.
+    x0[2] += 6 * kPi;
+    const State y = lgsst::integrate_step(d, method, x0, u, 0.05);
+    REQUIRE(y[2] == Approx(out[0][2]).margin(1e-9));
+  }
+  State x0 = State::Zero();
+  const typename TestType::Control u = d.control_lower();
+  CHECK_THROWS_AS(lgsst::integrate_step(d, IntegrationMethod::Rk4, x0, u, 0.0), lgsst::InvalidArgument);
+  CHECK_THROWS_AS(lgsst::integrate_step(d, IntegrationMethod::Rk4, x0, u, -0.1), lgsst::InvalidArgument);
+  CHECK_THROWS_AS(
+      lgsst::integrate_step(d, IntegrationMethod::Rk4, x0, u, std::numeric_limits<double>::quiet_NaN()),
+      lgsst::InvalidArgument);
+  CHECK_THROWS_AS(lgsst::integrate(d, IntegrationMethod::Rk4, x0, u, 0.1, -1, static_cast<State*>(nullptr)),
+                  lgsst::InvalidArgument);
+  CHECK_THROWS_AS(lgsst::integrate(d, IntegrationMethod::Rk4, x0, u, 0.1, 3, static_cast<State*>(nullptr)),
+                  lgsst::InvalidArgument);
+  CHECK_NOTHROW(lgsst::integrate(d, IntegrationMethod::Rk4, x0, u, 0.1, 0, static_cast<State*>(nullptr)));
+}
+
+TEST_CASE("Ackermann: straight line and constant-turn circle", "[dynamics]") {
+  const double L = 0.4;
+  const Ackermann car(L, {0.0, 1.5}, {-0.5, 0.5});
+  // Straight: steer = 0 moves along theta at speed v (RK4 exact for this).
+  const Ackermann::State x0(1.0, 2.0, 0.7);
+  const auto xs = simulate(car, IntegrationMethod::Rk4, x0, Ackermann::Control(1.2, 0.0), 0.05, 40);
+  CHECK(xs[0] == Approx(1.0 + 1.2 * 2.0 * std::cos(0.7)));
+  CHECK(xs[1] == Approx(2.0 + 1.2 * 2.0 * std::sin(0.7)));
+  CHECK(xs[2] == Approx(0.7));
+  // Turning: the car stays on the circle of radius L / tan(steer) around its instantaneous centre.
+  for (double steer : {0.3, -0.45}) {
+    const double v = 1.0;
+    const double R = L / std::tan(steer);  // signed: negative turns right
+    const lgsst::Vec2 c = x0.head<2>() + R * lgsst::Vec2(-std::sin(x0[2]), std::cos(x0[2]));
+    Ackermann::State x = x0;
+    const double h = 0.01;
+    for (int i = 1; i <= 300; ++i) {
+      x = lgsst::integrate_step(car, IntegrationMethod::Rk4, x, Ackermann::Control(v, steer), h);
+      REQUIRE((x.head<2>() - c).norm() == Approx(std::abs(R)).epsilon(1e-9));
+      REQUIRE(lgsst::wrap_angle(x[2] - (x0[2] + v * std::tan(steer) / L * h * i)) ==
+              Approx(0.0).margin(1e-9));
+    }
+  }
+}
+
+TEST_CASE("Unicycle turns on a circle of radius v / omega", "[dynamics]") {
+  const Unicycle u({0.0, 2.0}, {-1.0, 1.0});
+  const Unicycle::State x0(0.0, 0.0, 0.0);
+  Unicycle::State x = x0;
+  for (int i = 0; i < 500; ++i)
+    x = lgsst::integrate_step(u, IntegrationMethod::Rk4, x, Unicycle::Control(1.0, 0.5), 0.02);
+  // Centre (0, 2), radius 2; theta = 0.5 * 10 = 5 rad.
+  CHECK((x.head<2>() - lgsst::Vec2(0, 2)).norm() == Approx(2.0).epsilon(1e-9));
+  CHECK(x[2] == Approx(lgsst::wrap_angle(5.0)));
+}
+
+TEST_CASE("SecondOrderCar saturates speed and steering at their bounds", "[dynamics]") {
+  const SecondOrderCar car(0.5, {0.0, 1.0}, {-0.4, 0.4}, {-2.0, 2.0}, {-1.0, 1.0});
+  SecondOrderCar::State x = SecondOrderCar::State::Zero();
+  for (int i = 0; i < 200; ++i) {
+    x = lgsst::integrate_step(car, IntegrationMethod::Rk4, x, SecondOrderCar::Control(2.0, 1.0), 0.05);
+    REQUIRE(x[3] <= 1.0);
+    REQUIRE(x[4] <= 0.4);
+  }
+  CHECK(x[3] == 1.0);
+  CHECK(x[4] == 0.4);
+  // Saturated, it drives the Ackermann circle of radius L / tan(0.4) at speed 1.
+  const Ackermann ack(0.5, {0.0, 1.0}, {-0.4, 0.4});
+  const SecondOrderCar::State y0 = x;
+  Ackermann::State z(x[0], x[1], x[2]);
+  for (int i = 0; i < 100; ++i) {
+    x = lgsst::integrate_step(car, IntegrationMethod::Rk4, x, SecondOrderCar::Control(2.0, 1.0), 0.05);
+    z = lgsst::integrate_step(ack, IntegrationMethod::Rk4, z, Ackermann::Control(1.0, 0.4), 0.05);
+  }
+  CHECK((x.head<3>() - z).norm() == Approx(0.0).margin(1e-12));
+  CHECK(y0[3] == x[3]);
+  // Braking stops at vmin = 0: the car then stands still.
+  for (int i = 0; i < 100; ++i)
+    x = lgsst::integrate_step(car, IntegrationMethod::Rk4, x, SecondOrderCar::Control(-2.0, -1.0), 0.05);
+  CHECK(x[3] == 0.0);
+  CHECK(x[4] == -0.4);
+  const auto stop = x;
+  x = lgsst::integrate_step(car, IntegrationMethod::Rk4, x, SecondOrderCar::Control(-2.0, 0.0), 0.05);
+  CHECK(x.head<3>() == stop.head<3>());
+}
+
+TEST_CASE("model constructors reject bad parameters and name the value", "[dynamics]") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(Ackermann(0.0, {0, 1}, {-0.5, 0.5}),
+                    Catch::Contains("wheelbase") && Catch::Contains("0"));
+  CHECK_THROWS_WITH(Ackermann(-0.25, {0, 1}, {-0.5, 0.5}), Catch::Contains("-0.25"));
+  CHECK_THROWS_AS(Ackermann(nan, {0, 1}, {-0.5, 0.5}), lgsst::InvalidArgument);
+  CHECK_THROWS_AS(Ackermann(lgsst::kInf, {0, 1}, {-0.5, 0.5}), lgsst::InvalidArgument);
+  CHECK_THROWS_WITH(Ackermann(0.4, {2, 1}, {-0.5, 0.5}),
+                    Catch::Contains("speed") && Catch::Contains("[2, 1]"));
+  CHECK_THROWS_AS(Ackermann(0.4, {0, nan}, {-0.5, 0.5}), lgsst::InvalidArgument);
+  CHECK_THROWS_WITH(Ackermann(0.4, {0, 1}, {-0.5, 1.6}),
+                    Catch::Contains("steering") && Catch::Contains("1.6"));
+  CHECK_THROWS_AS(Ackermann(0.4, {0, 1}, {0.5, -0.5}), lgsst::InvalidArgument);
+  CHECK_THROWS_AS(Ackermann(0.4, {0, 1}, {-kPi / 2, 0.5}), lgsst::InvalidArgument);
+  CHECK_NOTHROW(Ackermann(0.4, {1, 1}, {0.0, 0.0}));  // degenerate but valid intervals
+  CHECK_THROWS_AS(Unicycle({1, 0}, {-1, 1}), lgsst::InvalidArgument);
+  CHECK_THROWS_WITH(Unicycle({0, 1}, {1, -1}), Catch::Contains("turn_rate"));
+  CHECK_THROWS_AS(Unicycle({0, 1}, {-1, lgsst::kInf}), lgsst::InvalidArgument);
+  CHECK_THROWS_AS(SecondOrderCar(0.0, {0, 1}, {-0.4, 0.4}, {-1, 1}, {-1, 1}), lgsst::InvalidArgument);
+  CHECK_THROWS_AS(SecondOrderCar(0.5, {0, 1}, {-2.0, 0.4}, {-1, 1}, {-1, 1}), lgsst::InvalidArgument);
+  CHECK_THROWS_WITH(SecondOrderCar(0.5, {0, 1}, {-0.4, 0.4}, {1, -1}, {-1, 1}),
+                    Catch::Contains("acceleration"));
+  CHECK_THROWS_WITH(SecondOrderCar(0.5, {0, 1}, {-0.4, 0.4}, {-1, 1}, {nan, 1}),
+                    Catch::Contains("steering_rate"));
+}
+
+TEST_CASE("IntegrationMethod spells like the problem file", "[dynamics]") {
+  CHECK(std::string(lgsst::to_string(IntegrationMethod::Rk4)) == "rk4");
+  CHECK(std::string(lgsst::to_string(IntegrationMethod::Euler)) == "euler");
+}

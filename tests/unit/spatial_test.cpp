@@ -1,0 +1,309 @@
+#include <lgsst/core/error.hpp>
+#include <lgsst/core/geometry.hpp>
+#include <lgsst/core/random.hpp>
+#include <lgsst/spatial/spatial.hpp>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <set>
+#include <vector>
+
+#include "catch.hpp"
+
+using lgsst::Rng;
+using lgsst::spatial::Embedding;
+using lgsst::spatial::KdTree;
+
+namespace {
+
+/// Brute-force oracle: the same id -> point map, searched linearly.
+template <int Dim>
+struct Brute {
+  using Point = std::array<double, Dim>;
+  std::map<std::size_t, Point> pts;
+
+  static double dist(const Point& a, const Point& b) {
+    double s = 0.0;
+    for (int d = 0; d < Dim; ++d) s += (a[d] - b[d]) * (a[d] - b[d]);
+    return std::sqrt(s);
+  }
+  std::vector<double> sorted_distances(const Point& q) const {
+    std::vector<double> out;
+    for (const auto& [id, p] : pts) out.push_back(dist(q, p));
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+  std::set<std::size_t> within(const Point& q, double r) const {
+    std::set<std::size_t> out;
+    for (const auto& [id, p] : pts)
+      if (dist(q, p) <= r) out.insert(id);
+    return out;
+  }
+};
+
+template <int Dim>
+typename KdTree<Dim>::Point random_point(Rng& rng, double lo = 0.0, double hi = 10.0) {
+  typename KdTree<Dim>::Point p;
+  for (auto& c : p) c = rng.uniform(lo, hi);
+  return p;
+}
+
+/// Every query of tree against the oracle at q: nearest, k-nearest for a few k, within for a few r.
+template <int Dim>
+void check_queries(const KdTree<Dim>& tree, const Brute<Dim>& brute, const typename KdTree<Dim>::Point& q,
+                   Rng& rng) {
+  using Hit = typename KdTree<Dim>::Hit;
+  REQUIRE(tree.size() == brute.pts.size());
+  const auto ref = brute.sorted_distances(q);
+  const auto nn = tree.nearest(q);
+  if (ref.empty()) {
+    REQUIRE(!nn);
+  } else {
+    REQUIRE(nn);
+    REQUIRE(nn->distance == Approx(ref[0]).epsilon(1e-12).margin(1e-12));
+    REQUIRE(brute.pts.count(nn->id) == 1);
+    REQUIRE(Brute<Dim>::dist(q, brute.pts.at(nn->id)) == Approx(nn->distance).epsilon(1e-12).margin(1e-12));
+  }
+  std::vector<Hit> out;
+  for (std::size_t k : {std::size_t{1}, std::size_t{3}, std::size_t{10}, ref.size() + 5}) {
+    tree.k_nearest(q, k, out);
+    REQUIRE(out.size() == std::min(k, ref.size()));
+    std::set<std::size_t> ids;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      REQUIRE(out[i].distance == Approx(ref[i]).epsilon(1e-12).margin(1e-12));  // distances, not ids (ties)
+      if (i > 0) REQUIRE(out[i - 1].distance <= out[i].distance);
+      REQUIRE(brute.pts.count(out[i].id) == 1);  // never a removed id
+      ids.insert(out[i].id);
+    }
+    REQUIRE(ids.size() == out.size());
+  }
+  for (int j = 0; j < 3; ++j) {
+    const double r = rng.uniform(0.0, 3.0);
+    tree.within(q, r, out);
+    const auto expect = brute.within(q, r);
+    std::set<std::size_t> got;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      REQUIRE(out[i].distance <= r);
+      if (i > 0) REQUIRE(out[i - 1].distance <= out[i].distance);
+      got.insert(out[i].id);
+    }
+    REQUIRE(got.size() == out.size());
+    REQUIRE(got == expect);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("empty kd-tree answers nothing and rejects bad ids", "[spatial]") {
+  KdTree<3> tree;
+  std::vector<KdTree<3>::Hit> out{{1, 2.0}};
+  CHECK(tree.size() == 0);
+  CHECK(tree.empty());
+  CHECK(!tree.nearest({0, 0, 0}));
+  tree.k_nearest({0, 0, 0}, 5, out);
+  CHECK(out.empty());
+  out.push_back({1, 2.0});
+  tree.within({0, 0, 0}, 100.0, out);
+  CHECK(out.empty());
+  CHECK(!tree.contains(0));
+  CHECK_THROWS_AS(tree.point(0), lgsst::InvalidArgument);
+  CHECK_THROWS_AS(tree.remove(0), lgsst::InvalidArgument);
+}
+
+TEST_CASE("kd-tree insert and remove validate ids and points", "[spatial]") {
+  KdTree<2> tree;
+  tree.insert(7, {1.0, 2.0});
+  CHECK(tree.contains(7));
+  CHECK(tree.point(7) == std::array<double, 2>{1.0, 2.0});
+  CHECK_THROWS_WITH(tree.insert(7, {3.0, 4.0}), Catch::Contains("7") && Catch::Contains("already"));
+  tree.remove(7);
+  CHECK(!tree.contains(7));
+  CHECK_THROWS_WITH(tree.insert(7, {3.0, 4.0}), Catch::Contains("reused"));
+  CHECK_THROWS_AS(tree.remove(7), lgsst::InvalidArgument);
+  CHECK_THROWS_AS(tree.insert(8, {std::numeric_limits<double>::quiet_NaN(), 0.0}), lgsst::InvalidArgument);
+  CHECK_THROWS_AS(tree.insert(9, {lgsst::kInf, 0.0}), lgsst::InvalidArgument);
+  CHECK(!tree.contains(8));
+  tree.insert(8, {0.0, 0.0});  // the failed insert did not burn the id
+  CHECK(tree.size() == 1);
+  CHECK(tree.nearest({5.0, 5.0})->id == 8);
+  // clear() forgets the history: ids may be used again.
+  tree.clear();
+  CHECK(tree.size() == 0);
+  CHECK(!tree.nearest({0.0, 0.0}));
+  tree.insert(7, {1.0, 1.0});
+  CHECK(tree.nearest({0.0, 0.0})->distance == Approx(std::sqrt(2.0)));
+}
+
+TEST_CASE("within includes points exactly at the radius; duplicates are all returned", "[spatial]") {
+  KdTree<2> tree;
+  std::size_t id = 100;
+  for (int x = -3; x <= 3; ++x)
+    for (int y = -3; y <= 3; ++y) tree.insert(id++, {static_cast<double>(x), static_cast<double>(y)});
+  tree.insert(id++, {0.0, 0.0});  // duplicate of the centre
+  std::vector<KdTree<2>::Hit> out;
+  tree.within({0.0, 0.0}, 1.0, out);
+  REQUIRE(out.size() == 6);  // 2 x centre + 4 at distance exactly 1
+  CHECK(out[0].distance == 0.0);
+  CHECK(out[1].distance == 0.0);
+  CHECK(out[0].id < out[1].id);  // ties ordered by id
+  for (std::size_t i = 2; i < 6; ++i) CHECK(out[i].distance == 1.0);
+  tree.within({0.0, 0.0}, 0.0, out);
+  CHECK(out.size() == 2);
+  tree.within({0.0, 0.0}, -1.0, out);
+  CHECK(out.empty());
+  tree.within({0.0, 0.0}, lgsst::kInf, out);
+  CHECK(out.size() == 50);
+  tree.k_nearest({0.0, 0.0}, 1000, out);
+  CHECK(out.size() == 50);
+}
+
+TEMPLATE_TEST_CASE_SIG("kd-tree matches brute force on random data", "[spatial]", ((int D), D), 1, 2, 3, 5) {
+  Rng rng(100 + D);
+  KdTree<D> tree;
+  Brute<D> brute;
+  // Sparse, large ids.
+  std::set<std::size_t> used;
+  auto fresh_id = [&] {
+    std::size_t id = 0;
+    do id = static_cast<std::size_t>(rng.next());
+    while (!used.insert(id).second);
+    return id;
+  };
+  for (int i = 0; i < 700; ++i) {
+    const std::size_t id = fresh_id();
+    const auto p = random_point<D>(rng);
+    tree.insert(id, p);
+    brute.pts[id] = p;
+  }
+  for (int k = 0; k < 40; ++k) check_queries(tree, brute, random_point<D>(rng, -2.0, 12.0), rng);
+  // Remove a random 60% (beyond the compaction threshold) and check again.
+  std::vector<std::size_t> ids;
+  for (const auto& [id, p] : brute.pts) ids.push_back(id);
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (rng.uniform01() < 0.6) {
+      tree.remove(ids[i]);
+      brute.pts.erase(ids[i]);
+    }
+  }
+  for (int k = 0; k < 40; ++k) check_queries(tree, brute, random_point<D>(rng, -2.0, 12.0), rng);
+  for (const auto& [id, p] : brute.pts) {
+    REQUIRE(tree.contains(id));
+    REQUIRE(tree.point(id) == p);
+  }
+}
+
+TEST_CASE("kd-tree interleaved insert / remove / query against brute force", "[spatial]") {
+  Rng rng(4242);
+  KdTree<4> tree;
+  Brute<4> brute;
+  std::vector<std::size_t> live;
+  std::size_t next_id = 1u << 20;
+  for (int step = 0; step < 5000; ++step) {
+    const double u = rng.uniform01();
+    if (u < 0.57 || live.empty()) {
+      const std::size_t id = next_id;
+      next_id += static_cast<std::size_t>(rng.uniform_int(1, 1000));
+      // Clustered points make many equal splits and near-ties.
+      auto p = random_point<4>(rng);
+      if (rng.bernoulli(0.3)) p = {5.0, 5.0, std::round(p[2]), 1.0};
+      tree.insert(id, p);
+      brute.pts[id] = p;
+      live.push_back(id);
+    } else if (u < 0.97) {
+      const auto j = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(live.size()) - 1));
+      tree.remove(live[j]);
+      brute.pts.erase(live[j]);
+      live[j] = live.back();
+      live.pop_back();
+    } else {
+      check_queries(tree, brute, random_point<4>(rng), rng);
+    }
+  }
+  // Removing everything leaves an empty but usable tree.
+  for (std::size_t id : live) tree.remove(id);
+  brute.pts.clear();
+  CHECK(tree.size() == 0);
+  check_queries(tree, brute, random_point<4>(rng), rng);
+  tree.insert(next_id, {1, 2, 3, 4});
+  CHECK(tree.nearest({1, 2, 3, 4})->distance == 0.0);
+}
+
+TEST_CASE("kd-tree can be moved", "[spatial]") {
+  KdTree<2> a;
+  a.insert(1, {0, 0});
+  a.insert(2, {3, 4});
+  KdTree<2> b(std::move(a));
+  CHECK(b.size() == 2);
+  CHECK(b.nearest({3, 3})->id == 2);
+  KdTree<2> c;
+  c = std::move(b);
+  CHECK(c.nearest({0.1, 0})->id == 1);
+  CHECK(c.nearest({0.1, 0})->distance == Approx(0.1));
+  b.clear();  // moved-from trees can be reset and reused
+  b.insert(5, {1, 1});
+  CHECK(b.size() == 1);
+}
+
+TEST_CASE("embedding maps angles to chords and applies weights", "[spatial]") {
+  constexpr std::array<bool, 3> angles{false, false, true};
+  static_assert(lgsst::spatial::embedded_dim(angles) == 4);
+  const Embedding<3, 4> e({1.0, 2.0, 0.5}, angles);
+  const Eigen::Vector3d x(1.0, 2.0, 0.3);
+  const auto p = e(x);
+  CHECK(p[0] == 1.0);
+  CHECK(p[1] == 4.0);
+  CHECK(p[2] == Approx(0.5 * std::cos(0.3)));
+  CHECK(p[3] == Approx(0.5 * std::sin(0.3)));
+  // Angles that differ by a full turn embed to the same point.
+  const Eigen::Vector3d y(1.0, 2.0, 0.3 + 2 * std::numbers::pi);
+  CHECK(e.distance(x, y) == Approx(0.0).margin(1e-12));
+  // Across the wrap: 3.1 and -3.1 are 2 pi - 6.2 = 0.083 apart.
+  const Eigen::Vector3d a(0.0, 0.0, 3.1), b(0.0, 0.0, -3.1);
+  const double dtheta = 2 * std::numbers::pi - 6.2;
+  CHECK(e.distance(a, b) == Approx(Embedding<3, 4>::chord(dtheta, 0.5)));
+  CHECK(e.distance(a, b) == Approx(0.5 * dtheta).epsilon(1e-3));  // chord ~ arc for small angles
+  // distance() is the Euclidean distance between embeddings (what KdTree reports).
+  Rng rng(5);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d u(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-10, 10));
+    const Eigen::Vector3d v(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-10, 10));
+    const auto pu = e(u);
+    const auto pv = e(v);
+    double s = 0.0;
+    for (int k = 0; k < 4; ++k) s += (pu[k] - pv[k]) * (pu[k] - pv[k]);
+    REQUIRE(e.distance(u, v) == Approx(std::sqrt(s)).margin(1e-12));
+  }
+  CHECK_THROWS_AS((Embedding<3, 4>({1.0, 1.0, 1.0}, {false, false, false})), lgsst::InvalidArgument);
+  CHECK_THROWS_AS((Embedding<3, 4>({1.0, -1.0, 1.0}, angles)), lgsst::InvalidArgument);
+  CHECK_THROWS_AS((Embedding<3, 4>({1.0, std::numeric_limits<double>::quiet_NaN(), 1.0}, angles)),
+                  lgsst::InvalidArgument);
+}
+
+TEST_CASE("kd-tree over embedded states finds the nearest state across the angle wrap", "[spatial]") {
+  const Embedding<3, 4> e({1.0, 1.0, 0.3}, {false, false, true});
+  KdTree<4> tree;
+  Rng rng(9);
+  std::vector<Eigen::Vector3d> states;
+  for (std::size_t i = 0; i < 2000; ++i) {
+    states.emplace_back(rng.uniform(0, 10), rng.uniform(0, 10),
+                        rng.uniform(-std::numbers::pi, std::numbers::pi));
+    tree.insert(i, e(states.back()));
+  }
+  std::vector<KdTree<4>::Hit> out;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector3d q(rng.uniform(0, 10), rng.uniform(0, 10),
+                            rng.uniform(-20, 20));  // unwrapped angles
+    double best = lgsst::kInf;
+    for (const auto& s : states) best = std::min(best, e.distance(q, s));
+    REQUIRE(tree.nearest(e(q))->distance == Approx(best).margin(1e-12));
+    tree.within(e(q), 0.8, out);
+    std::size_t count = 0;
+    for (const auto& s : states) count += e.distance(q, s) <= 0.8;
+    REQUIRE(out.size() == count);
+  }
+}
