@@ -1,0 +1,285 @@
+// lgsst-lead PROBLEM.json [--svg OUT.svg] [--seed N] [--order K] [--bench]
+//
+// The first two parts of the paper's method on a problem file, without the kinodynamic planner:
+// CandidatePlans (Alg. 2) lists the visiting orders that survive the precedence and deadline tests, and
+// GeoPlanner (Alg. 3) plans the lead path of the best one (or of --order K) with its 2n-1 layers. The SVG
+// shows the layers, the sampler band (s_r) and the propagation band (r_prop) of the problem's planner options.
+// --bench times the per-iteration queries the planner makes (distance, layer assignment, sampling).
+//
+// Exit status: 0 ok, 1 no order meets the deadlines or no lead path was found, 2 bad input.
+
+#include <lgsst/geometric/lead_path.hpp>
+#include <lgsst/io/models.hpp>
+#include <lgsst/io/problem.hpp>
+#include <lgsst/io/svg.hpp>
+#include <lgsst/stl/stl.hpp>
+#include <lgsst/task/candidate_plans.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: lgsst-lead PROBLEM.json [--svg OUT.svg] [--seed N] [--order K] [--bench]\n"
+    "  prints the candidate visiting orders (Alg. 2) and plans the lead path (Alg. 3) of the best one\n";
+
+struct Args {
+  std::string problem;
+  std::optional<std::string> svg;
+  std::optional<std::uint64_t> seed;
+  std::size_t order = 0;
+  bool bench = false;
+};
+
+struct UsageError {
+  std::string message;
+};
+
+Args parse_args(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError{arg + " needs a value"};
+      return argv[++i];
+    };
+    auto number = [&](const std::string& v) -> std::uint64_t {
+      char* end = nullptr;
+      errno = 0;
+      const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || errno != 0 || v[0] == '-') throw UsageError{arg + ": not a non-negative integer: " + v};
+      return n;
+    };
+    if (arg == "--svg") {
+      a.svg = value();
+    } else if (arg == "--seed") {
+      a.seed = number(value());
+    } else if (arg == "--order") {
+      a.order = static_cast<std::size_t>(number(value()));
+    } else if (arg == "--bench") {
+      a.bench = true;
+    } else if (arg == "-h" || arg == "--help") {
+      std::fputs(kUsage, stdout);
+      std::exit(0);
+    } else if (!arg.empty() && arg[0] == '-') {
+      throw UsageError{"unknown option " + arg};
+    } else if (a.problem.empty()) {
+      a.problem = arg;
+    } else {
+      throw UsageError{"more than one problem file"};
+    }
+  }
+  if (a.problem.empty()) throw UsageError{"no problem file"};
+  return a;
+}
+
+/// The lead-path seed lgsst::plan derives for order k (planner/high_level.hpp), so pictures match.
+std::uint64_t lead_seed(std::uint64_t seed, std::uint64_t order) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (1000 + order + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+std::string order_text(const std::vector<int>& order) {
+  std::string s;
+  for (int g : order) s += (s.empty() ? "G" : " -> G") + std::to_string(g);
+  return s;
+}
+
+std::string window(const lgsst::TimedGoal& g) {
+  char buf[64];
+  if (g.bounded())
+    std::snprintf(buf, sizeof buf, "[%g, %g]", g.a, g.b);
+  else
+    std::snprintf(buf, sizeof buf, "[%g, inf)", g.a);
+  return buf;
+}
+
+/// ns per call of f over `n` calls, the best of 25 repetitions (the machine may be shared); f returns
+/// something to keep the optimiser honest.
+template <class F>
+double time_ns(std::size_t n, F&& f) {
+  double best = 1e300;
+  double sink = 0;
+  for (int rep = 0; rep < 25; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < n; ++i) sink += f(i);
+    const auto t1 = std::chrono::steady_clock::now();
+    best = std::min(best, std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(n));
+  }
+  if (sink == 12345.678) std::puts("");  // never true in practice
+  return best;
+}
+
+void bench(const lgsst::geometric::LeadPath& lead, const lgsst::world::Workspace& ws, double s_r, double r_prop) {
+  using lgsst::Vec2;
+  constexpr std::size_t kN = 1 << 16;
+  lgsst::Rng rng(12345);
+  std::vector<Vec2> anywhere(kN), near(kN);
+  for (auto& p : anywhere) p = Vec2(rng.uniform(ws.lo().x(), ws.hi().x()), rng.uniform(ws.lo().y(), ws.hi().y()));
+  // Points the planner actually asks about: samples of the sampler, spread to r_prop.
+  for (auto& p : near) {
+    lead.sample(rng, r_prop, p);
+  }
+  const auto [gx, gy] = lead.grid_size();
+  std::printf("\nbenchmark (best of 25 runs of %zu queries each; grid %d x %d cells, %.2f primitives per cell on average):\n", kN, gx, gy,
+              lead.mean_candidates());
+  for (int pass = 0; pass < 2; ++pass) {
+    const auto& pts = pass == 0 ? near : anywhere;
+    const char* where = pass == 0 ? "within r_prop of the path" : "uniform in the workspace ";
+    const double d = time_ns(kN, [&](std::size_t i) { return lead.distance(pts[i]); });
+    const double l = time_ns(kN, [&](std::size_t i) { return static_cast<double>(lead.assign_layer(pts[i])); });
+    const double b = time_ns(kN, [&](std::size_t i) {
+      const auto r = lead.assign_layer_and_distance(pts[i]);
+      return r.second + r.first;
+    });
+    const double e = time_ns(kN, [&](std::size_t i) {
+      const auto r = lead.assign_layer_and_distance_exhaustive(pts[i]);
+      return r.second + r.first;
+    });
+    std::printf("  %s: distance %.1f ns, assign_layer %.1f ns, both %.1f ns (exhaustive loop %.1f ns)\n", where, d, l, b, e);
+  }
+  Vec2 out;
+  const double s = time_ns(kN, [&](std::size_t) { return static_cast<double>(lead.sample(rng, s_r, out)) + out.x(); });
+  std::printf("  sample (Alg. 5, s_r = %g m): %.1f ns\n", s_r, s);
+  const auto t0 = std::chrono::steady_clock::now();
+  constexpr int kBuilds = 20;
+  for (int i = 0; i < kBuilds; ++i) {
+    lgsst::geometric::LeadPath copy(lead.subpaths(), lead.goal_regions());
+    if (copy.num_layers() != lead.num_layers()) std::puts("?");
+  }
+  const double build_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / kBuilds;
+  std::printf("  construction (primitives + grid): %.2f ms\n", build_ms);
+}
+
+template <class Model>
+int run(const Model& model, const lgsst::io::Problem& problem, const Args& args) {
+  using lgsst::Vec2;
+  const auto formula = lgsst::io::parse_spec(model, problem);
+  int xi = -1, yi = -1;
+  const auto names = model.state_names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == "x") xi = static_cast<int>(i);
+    if (names[i] == "y") yi = static_cast<int>(i);
+  }
+  std::vector<lgsst::TimedGoal> goals;
+  if (xi >= 0 && yi >= 0)
+    goals = lgsst::stl::extract_fragment(formula, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi)).goals;
+  const Vec2 start(problem.start[0], problem.start[1]);
+  const double heading = problem.start.size() > 2 ? problem.start[2] : 0.0;
+  const auto& popt = problem.planner;
+  const std::uint64_t seed = args.seed ? *args.seed : popt.seed;
+
+  std::printf("%s: %zu goal%s of the fragment, max speed %g m/s\n", problem.name.c_str(), goals.size(),
+              goals.size() == 1 ? "" : "s", model.max_speed());
+  for (std::size_t i = 0; i < goals.size(); ++i) {
+    const auto& r = goals[i].region;
+    if (r.kind == lgsst::Region::Kind::Circle)
+      std::printf("  G%zu: disc centre (%g, %g) radius %g, window %s\n", i, r.center.x(), r.center.y(), r.radius,
+                  window(goals[i]).c_str());
+    else
+      std::printf("  G%zu: box [%g, %g] x [%g, %g], window %s\n", i, r.min.x(), r.max.x(), r.min.y(), r.max.y(),
+                  window(goals[i]).c_str());
+  }
+
+  lgsst::io::SvgScene scene(problem.workspace);
+  scene.add_workspace(problem.workspace);
+  scene.add_start(start, heading);
+  int status = 0;
+  if (goals.empty()) {
+    std::printf("the specification has no F[a,b](region) conjuncts: no lead path\n");
+    scene.set_title(problem.name + ": no goals of the fragment");
+  } else {
+    const auto plans = lgsst::task::candidate_plans(goals, start, model.max_speed());
+    std::printf("\ncandidate orders (Alg. 2 + straight-line deadline test):\n%s\n", plans.explanation.c_str());
+    for (std::size_t k = 0; k < plans.orders.size() && k < 20; ++k) {
+      const auto& o = plans.orders[k];
+      std::printf("  #%zu %-40s length >= %7.3f m, last goal at t >= %7.3f s\n", k, order_text(o.order).c_str(),
+                  o.lower_bound, o.earliest_finish);
+    }
+    if (plans.orders.size() > 20) std::printf("  ... %zu more\n", plans.orders.size() - 20);
+
+    if (plans.orders.empty()) {
+      scene.set_title(problem.name + ": no visiting order meets the deadlines");
+      scene.add_goals(goals);
+      status = 1;
+    } else if (args.order >= plans.orders.size()) {
+      throw lgsst::InvalidArgument("--order " + std::to_string(args.order) + ": there are only " +
+                                        std::to_string(plans.orders.size()) + " candidate orders");
+    } else {
+      const auto& chosen = plans.orders[args.order];
+      lgsst::geometric::RrtStarOptions ropt;
+      ropt.iterations = popt.lead_iterations;
+      ropt.margin = popt.lead_margin;
+      lgsst::Rng rng(lead_seed(seed, args.order));
+      try {
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto lead = lgsst::geometric::LeadPath::plan(problem.workspace, start, goals, chosen.order, ropt, rng);
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        std::printf("\nlead path for order #%zu (%s): %d layers, length %.3f m (straight-line bound %.3f m), planned in "
+                    "%.1f ms (%d RRT* iterations per sub-path)\n",
+                    args.order, order_text(chosen.order).c_str(), lead.num_layers(), lead.length(), chosen.lower_bound, ms,
+                    ropt.iterations);
+        const auto times = lead.arrival_times(model.max_speed());
+        for (std::size_t i = 0; i < lead.subpaths().size(); ++i) {
+          const int g = chosen.order[i];
+          std::printf("  layer %2zu: sub-path to G%d, %zu vertices; at top speed G%d is reached at t = %.2f s (window %s)\n",
+                      2 * i, g, lead.subpaths()[i].size(), g, times[i], window(goals[static_cast<std::size_t>(g)]).c_str());
+          if (i + 1 < lead.subpaths().size()) std::printf("  layer %2zu: region of G%d\n", 2 * i + 1, g);
+        }
+        std::string arrows = order_text(chosen.order);
+        for (std::size_t k = 0; (k = arrows.find("->", k)) != std::string::npos;) arrows.replace(k, 2, "\u2192");
+        scene.set_title(problem.name + ": lead path for order " + arrows + " (" +
+                        std::to_string(lead.num_layers()) + " layers)");
+        scene.add_lead_path(lead, popt.sampler_radius, popt.propagation_radius);
+        scene.add_goals(goals);
+        scene.add_note("candidate orders: " + std::to_string(plans.orders.size()) + " of " +
+                       std::to_string(plans.permutations) + " permutations");
+        scene.add_note("lead path length " + std::to_string(lead.length()).substr(0, 6) + " m");
+        if (args.bench) bench(lead, problem.workspace, popt.sampler_radius, popt.propagation_radius);
+      } catch (const lgsst::ProblemError&) {
+        throw;
+      } catch (const lgsst::Error& e) {
+        std::printf("\nno lead path: %s\n", e.what());
+        scene.set_title(problem.name + ": no lead path found");
+        scene.add_goals(goals);
+        status = 1;
+      }
+    }
+  }
+  if (args.svg) {
+    scene.write(*args.svg);
+    std::printf("\nwrote %s\n", args.svg->c_str());
+  }
+  return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  try {
+    args = parse_args(argc, argv);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "lgsst-lead: %s\n%s", e.message.c_str(), kUsage);
+    return 2;
+  }
+  try {
+    const lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
+    return lgsst::io::visit_model(problem.robot, [&](const auto& model) { return run(model, problem, args); });
+  } catch (const lgsst::Error& e) {
+    std::fprintf(stderr, "lgsst-lead: %s: %s\n", args.problem.c_str(), e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lgsst-lead: %s: internal error: %s\n", args.problem.c_str(), e.what());
+    return 2;
+  }
+}

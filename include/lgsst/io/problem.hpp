@@ -1,0 +1,530 @@
+#pragma once
+/// \file The problem file of FORMATS.md section 3 (nlohmann_json; the core never includes io/).
+///
+/// Strict: every key is checked (unknown and duplicate keys are errors everywhere), every number must be
+/// finite and in range, and every error is a ProblemError whose message starts with the RFC 6901 JSON
+/// pointer of the offending value, e.g. `/planner/step: must be > 0, got -0.1`. The specification text is
+/// only checked to be a non-empty string here; the programs parse it with the STL parser (errors at /spec).
+
+#include <lgsst/core/error.hpp>
+#include <lgsst/core/geometry.hpp>
+#include <lgsst/planner/options.hpp>
+#include <lgsst/world/shapes.hpp>
+#include <lgsst/world/workspace.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+#include <initializer_list>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace lgsst::io {
+
+/// The `robot` object: the model name and every model's parameters (a model reads the ones it needs).
+struct RobotSpec {
+  std::string model = "ackermann";  ///< "ackermann" | "unicycle" | "second-order-car"
+  double wheelbase = 0.4;           ///< ackermann, second-order-car (m)
+  std::array<double, 2> speed{0, 1.5};        ///< [min, max] forward speed (m/s)
+  std::array<double, 2> steering{-0.5, 0.5};  ///< [min, max] steering angle (rad); ackermann, second-order-car
+  double radius = 0;                          ///< robot disc radius: obstacles and walls are inflated by it (m)
+  /* unicycle */
+  std::array<double, 2> turn_rate{-1, 1};  ///< [min, max] yaw rate (rad/s)
+  /* second-order car */
+  std::array<double, 2> acceleration{-1, 1};   ///< [min, max] (m/s^2)
+  std::array<double, 2> steering_rate{-1, 1};  ///< [min, max] (rad/s)
+};
+
+/// A whole problem file.
+struct Problem {
+  std::string name;           ///< "name" (default: the file name without extension, or empty)
+  world::Workspace workspace;  ///< bounds, obstacles and robot radius
+  RobotSpec robot;
+  std::vector<double> start;  ///< the start state, one number per state variable of the model
+  std::string spec;           ///< STL text (not parsed here)
+  PlannerOptions planner;
+};
+
+/// Number of state variables of a robot model (the length of `start`), or 0 for an unknown model.
+inline std::size_t model_state_dim(std::string_view model) noexcept {
+  if (model == "ackermann" || model == "unicycle") return 3;  // x, y, theta
+  if (model == "second-order-car") return 5;                   // x, y, theta, v, steering
+  return 0;
+}
+
+namespace detail {
+
+using nlohmann::json;
+
+/// RFC 6901 escaping of one reference token.
+inline std::string pointer_token(std::string_view key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
+  }
+  return out;
+}
+
+inline std::string child(const std::string& path, std::string_view key) { return path + "/" + pointer_token(key); }
+inline std::string child(const std::string& path, std::size_t index) { return path + "/" + std::to_string(index); }
+
+/// Shortest text that reads back to the same double ("0.5", "1", "1e+30").
+inline std::string num(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[40];
+  for (int prec = 1; prec <= 17; ++prec) {
+    std::snprintf(buf, sizeof buf, "%.*g", prec, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+/// "string \"a\"", "number 3", "array [1,2]", ... (long values cut).
+inline std::string describe(const json& j) {
+  std::string text = j.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  const char* type = j.is_boolean() ? "boolean" : j.is_number() ? "number" : j.type_name();
+  return std::string(type) + " " + text;
+}
+
+[[noreturn]] inline void fail(const std::string& path, const std::string& message) { throw ProblemError(path, message); }
+
+inline const json& as_object(const json& j, const std::string& path) {
+  if (!j.is_object()) fail(path, "expected an object, got " + describe(j));
+  return j;
+}
+
+/// Every key of `obj` must be in `allowed`.
+inline void check_keys(const json& obj, const std::string& path, std::initializer_list<std::string_view> allowed,
+                       const std::string& context = "") {
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
+    std::string list;
+    for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+    fail(child(path, it.key()), "unknown key" + context + " (expected one of: " + list + ")");
+  }
+}
+
+inline const json* find(const json& obj, std::string_view key) {
+  const auto it = obj.find(key);
+  return it == obj.end() ? nullptr : &*it;
+}
+
+inline const json& require(const json& obj, const std::string& path, std::string_view key) {
+  const json* v = find(obj, key);
+  if (v == nullptr) fail(child(path, key), "required key is missing");
+  return *v;
+}
+
+inline double number(const json& j, const std::string& path) {
+  if (!j.is_number()) fail(path, "expected a number, got " + describe(j));
+  const double v = j.get<double>();
+  if (!std::isfinite(v)) fail(path, "must be finite, got " + num(v));
+  return v;
+}
+
+inline double positive(const json& j, const std::string& path) {
+  const double v = number(j, path);
+  if (!(v > 0.0)) fail(path, "must be > 0, got " + num(v));
+  return v;
+}
+
+inline double non_negative(const json& j, const std::string& path) {
+  const double v = number(j, path);
+  if (!(v >= 0.0)) fail(path, "must be >= 0, got " + num(v));
+  return v;
+}
+
+/// A JSON integer (or a float with an integral value) in [lo, hi].
+inline std::int64_t integer(const json& j, const std::string& path, std::int64_t lo, std::int64_t hi) {
+  if (!j.is_number()) fail(path, "expected an integer, got " + describe(j));
+  std::int64_t v = 0;
+  if (j.is_number_unsigned()) {
+    const auto u = j.get<std::uint64_t>();
+    if (u > static_cast<std::uint64_t>(hi)) fail(path, "must be <= " + std::to_string(hi) + ", got " + std::to_string(u));
+    v = static_cast<std::int64_t>(u);
+  } else if (j.is_number_integer()) {
+    v = j.get<std::int64_t>();
+  } else {
+    const double d = j.get<double>();
+    if (!std::isfinite(d) || d != std::floor(d) || std::abs(d) > 9007199254740992.0)
+      fail(path, "expected an integer, got " + describe(j));
+    v = static_cast<std::int64_t>(d);
+  }
+  if (v < lo) fail(path, "must be >= " + std::to_string(lo) + ", got " + std::to_string(v));
+  if (v > hi) fail(path, "must be <= " + std::to_string(hi) + ", got " + std::to_string(v));
+  return v;
+}
+
+inline std::uint64_t unsigned_integer(const json& j, const std::string& path) {
+  if (j.is_number_unsigned()) return j.get<std::uint64_t>();
+  return static_cast<std::uint64_t>(integer(j, path, 0, std::numeric_limits<std::int64_t>::max()));
+}
+
+inline bool boolean(const json& j, const std::string& path) {
+  if (!j.is_boolean()) fail(path, "expected true or false, got " + describe(j));
+  return j.get<bool>();
+}
+
+inline std::string string(const json& j, const std::string& path) {
+  if (!j.is_string()) fail(path, "expected a string, got " + describe(j));
+  return j.get<std::string>();
+}
+
+/// Exactly two finite numbers.
+inline std::array<double, 2> pair(const json& j, const std::string& path, const char* what = "2 numbers") {
+  if (!j.is_array()) fail(path, std::string("expected an array of ") + what + ", got " + describe(j));
+  if (j.size() != 2) fail(path, std::string("expected ") + what + ", got " + std::to_string(j.size()));
+  return {number(j[0], child(path, std::size_t{0})), number(j[1], child(path, std::size_t{1}))};
+}
+
+/// [lo, hi] with lo <= hi (strict: lo < hi).
+inline std::array<double, 2> interval(const json& j, const std::string& path, bool strict) {
+  const auto v = pair(j, path, "2 numbers [min, max]");
+  if (strict ? !(v[0] < v[1]) : !(v[0] <= v[1]))
+    fail(path, std::string("min must be ") + (strict ? "<" : "<=") + " max, got [" + num(v[0]) + ", " + num(v[1]) + "]");
+  return v;
+}
+
+inline Vec2 point(const json& j, const std::string& path) {
+  const auto v = pair(j, path, "2 numbers [x, y]");
+  return Vec2(v[0], v[1]);
+}
+
+inline RobotSpec parse_robot(const json& j, const std::string& path) {
+  as_object(j, path);
+  RobotSpec r;
+  r.model = string(require(j, path, "model"), child(path, "model"));
+  const std::string mp = child(path, "model");
+  if (r.model == "ackermann") {
+    check_keys(j, path, {"model", "wheelbase", "speed", "steering", "radius"}, " for model ackermann");
+  } else if (r.model == "unicycle") {
+    check_keys(j, path, {"model", "speed", "turn_rate", "radius"}, " for model unicycle");
+  } else if (r.model == "second-order-car") {
+    check_keys(j, path, {"model", "wheelbase", "speed", "steering", "acceleration", "steering_rate", "radius"},
+               " for model second-order-car");
+  } else {
+    fail(mp, "unknown robot model \"" + r.model + "\" (expected ackermann, unicycle or second-order-car)");
+  }
+  if (const json* v = find(j, "wheelbase")) r.wheelbase = positive(*v, child(path, "wheelbase"));
+  if (const json* v = find(j, "speed")) {
+    r.speed = interval(*v, child(path, "speed"), false);
+    if (r.speed[0] == 0.0 && r.speed[1] == 0.0) fail(child(path, "speed"), "the robot cannot move: speed is [0, 0]");
+  }
+  if (const json* v = find(j, "steering")) {
+    r.steering = interval(*v, child(path, "steering"), false);
+    for (double s : r.steering)
+      if (!(std::abs(s) < std::numbers::pi / 2))
+        fail(child(path, "steering"), "steering angles must lie in (-pi/2, pi/2), got " + num(s));
+  }
+  if (const json* v = find(j, "radius")) r.radius = non_negative(*v, child(path, "radius"));
+  if (const json* v = find(j, "turn_rate")) r.turn_rate = interval(*v, child(path, "turn_rate"), false);
+  if (const json* v = find(j, "acceleration")) r.acceleration = interval(*v, child(path, "acceleration"), false);
+  if (const json* v = find(j, "steering_rate")) r.steering_rate = interval(*v, child(path, "steering_rate"), false);
+  return r;
+}
+
+inline const char* shape_name(const world::Shape& s) {
+  return std::holds_alternative<world::Box>(s) ? "box" : std::holds_alternative<world::Circle>(s) ? "circle" : "polygon";
+}
+
+inline world::Shape parse_obstacle(const json& j, const std::string& path) {
+  as_object(j, path);
+  const std::string type = string(require(j, path, "type"), child(path, "type"));
+  if (type == "box") {
+    check_keys(j, path, {"type", "min", "max"}, " for a box");
+    const Vec2 lo = point(require(j, path, "min"), child(path, "min"));
+    const Vec2 hi = point(require(j, path, "max"), child(path, "max"));
+    if (!(lo.x() < hi.x()) || !(lo.y() < hi.y()))
+      fail(child(path, "max"), "must be > min in both axes, got min [" + num(lo.x()) + ", " + num(lo.y()) + "], max [" +
+                                   num(hi.x()) + ", " + num(hi.y()) + "]");
+    return world::Box{lo, hi};
+  }
+  if (type == "circle") {
+    check_keys(j, path, {"type", "center", "radius"}, " for a circle");
+    const Vec2 c = point(require(j, path, "center"), child(path, "center"));
+    const double r = positive(require(j, path, "radius"), child(path, "radius"));
+    return world::Circle{c, r};
+  }
+  if (type == "polygon") {
+    check_keys(j, path, {"type", "points"}, " for a polygon");
+    const std::string pp = child(path, "points");
+    const json& pts = require(j, path, "points");
+    if (!pts.is_array()) fail(pp, "expected an array of [x, y] points, got " + describe(pts));
+    if (pts.size() < 3) fail(pp, "a polygon needs at least 3 points, got " + std::to_string(pts.size()));
+    world::Polygon poly;
+    for (std::size_t i = 0; i < pts.size(); ++i) poly.points.push_back(point(pts[i], child(pp, i)));
+    return poly;
+  }
+  fail(child(path, "type"), "unknown obstacle type \"" + type + "\" (expected box, circle or polygon)");
+}
+
+inline world::Workspace parse_workspace(const json& j, const std::string& path, double robot_radius) {
+  as_object(j, path);
+  check_keys(j, path, {"x", "y", "obstacles"});
+  const auto x = interval(require(j, path, "x"), child(path, "x"), true);
+  const auto y = interval(require(j, path, "y"), child(path, "y"), true);
+  world::Workspace ws(Vec2(x[0], y[0]), Vec2(x[1], y[1]), robot_radius);
+  if (2 * robot_radius >= x[1] - x[0] || 2 * robot_radius >= y[1] - y[0])
+    fail("/robot/radius", "the robot (radius " + num(robot_radius) + ") does not fit in the workspace");
+  if (const json* obs = find(j, "obstacles")) {
+    const std::string op = child(path, "obstacles");
+    if (!obs->is_array()) fail(op, "expected an array of obstacles, got " + describe(*obs));
+    for (std::size_t i = 0; i < obs->size(); ++i) {
+      const std::string ip = child(op, i);
+      world::Shape s = parse_obstacle((*obs)[i], ip);
+      const bool polygon = std::holds_alternative<world::Polygon>(s);
+      try {
+        ws.add(std::move(s));
+      } catch (const InvalidArgument& e) {
+        // Workspace messages start with "obstacle i: "; the path already says which.
+        std::string m = e.what();
+        const std::string prefix = "obstacle " + std::to_string(i) + ": ";
+        if (m.rfind(prefix, 0) == 0) m = m.substr(prefix.size());
+        fail(polygon ? child(ip, "points") : ip, m);
+      }
+    }
+  }
+  return ws;
+}
+
+inline PlannerOptions parse_planner(const json& j, const std::string& path) {
+  as_object(j, path);
+  check_keys(j, path,
+             {"algorithm", "time_limit", "seed", "step", "min_steps", "max_steps", "selection_radius", "pruning_radius",
+              "sampler_radius", "propagation_radius", "goal_bias", "threads", "stop_at_first", "cost", "prune",
+              "time_weight", "angle_weight", "spatial_bias", "propagation_check", "layer_check", "integration",
+              "max_iterations", "lead_iterations", "lead_margin", "horizon", "timed_lead", "nominal_speed", "time_spread",
+              "speed_bias"});
+  PlannerOptions o;
+  auto at = [&](std::string_view key) { return child(path, key); };
+  if (const json* v = find(j, "algorithm")) {
+    const std::string a = string(*v, at("algorithm"));
+    if (a == "lg-sst-stl")
+      o.algorithm = Algorithm::LgSstStl;
+    else if (a == "sst-stl")
+      o.algorithm = Algorithm::SstStl;
+    else
+      fail(at("algorithm"), "unknown algorithm \"" + a + "\" (expected lg-sst-stl or sst-stl)");
+  }
+  if (const json* v = find(j, "time_limit")) o.time_limit = positive(*v, at("time_limit"));
+  if (const json* v = find(j, "seed")) o.seed = unsigned_integer(*v, at("seed"));
+  if (const json* v = find(j, "step")) o.step = positive(*v, at("step"));
+  constexpr std::int64_t kMaxSteps = 1000000;
+  if (const json* v = find(j, "min_steps")) o.min_steps = static_cast<int>(integer(*v, at("min_steps"), 1, kMaxSteps));
+  if (const json* v = find(j, "max_steps")) o.max_steps = static_cast<int>(integer(*v, at("max_steps"), 1, kMaxSteps));
+  if (o.min_steps > o.max_steps) {
+    if (find(j, "min_steps") != nullptr)
+      fail(at("min_steps"), "must be <= max_steps (" + std::to_string(o.max_steps) + "), got " + std::to_string(o.min_steps));
+    fail(at("max_steps"), "must be >= min_steps (" + std::to_string(o.min_steps) + "), got " + std::to_string(o.max_steps));
+  }
+  if (const json* v = find(j, "selection_radius")) o.selection_radius = positive(*v, at("selection_radius"));
+  if (const json* v = find(j, "pruning_radius")) o.pruning_radius = positive(*v, at("pruning_radius"));
+  if (const json* v = find(j, "sampler_radius")) o.sampler_radius = positive(*v, at("sampler_radius"));
+  if (const json* v = find(j, "propagation_radius")) o.propagation_radius = positive(*v, at("propagation_radius"));
+  if (const json* v = find(j, "goal_bias")) {
+    o.goal_bias = number(*v, at("goal_bias"));
+    if (!(o.goal_bias >= 0.0 && o.goal_bias <= 1.0)) fail(at("goal_bias"), "must be in [0, 1], got " + num(o.goal_bias));
+  }
+  if (const json* v = find(j, "threads")) o.threads = static_cast<int>(integer(*v, at("threads"), 1, 1024));
+  if (const json* v = find(j, "stop_at_first")) o.stop_at_first = boolean(*v, at("stop_at_first"));
+  if (const json* v = find(j, "cost")) {
+    const std::string c = string(*v, at("cost"));
+    if (c == "paper")
+      o.cost = CostMode::Paper;
+    else if (c == "robustness")
+      o.cost = CostMode::Robustness;
+    else
+      fail(at("cost"), "unknown cost \"" + c + "\" (expected paper or robustness)");
+  }
+  if (const json* v = find(j, "prune")) o.prune = boolean(*v, at("prune"));
+  if (const json* v = find(j, "time_weight")) o.time_weight = non_negative(*v, at("time_weight"));
+  if (const json* v = find(j, "angle_weight")) o.angle_weight = non_negative(*v, at("angle_weight"));
+  if (const json* v = find(j, "spatial_bias")) o.spatial_bias = boolean(*v, at("spatial_bias"));
+  if (const json* v = find(j, "propagation_check")) o.propagation_check = boolean(*v, at("propagation_check"));
+  if (const json* v = find(j, "layer_check")) o.layer_check = boolean(*v, at("layer_check"));
+  if (const json* v = find(j, "integration")) {
+    const std::string m = string(*v, at("integration"));
+    if (m == "rk4")
+      o.integration = IntegrationMethod::Rk4;
+    else if (m == "euler")
+      o.integration = IntegrationMethod::Euler;
+    else
+      fail(at("integration"), "unknown integration method \"" + m + "\" (expected rk4 or euler)");
+  }
+  if (const json* v = find(j, "max_iterations")) o.max_iterations = unsigned_integer(*v, at("max_iterations"));
+  if (const json* v = find(j, "lead_iterations"))
+    o.lead_iterations = static_cast<int>(integer(*v, at("lead_iterations"), 1, 100000000));
+  if (const json* v = find(j, "lead_margin")) o.lead_margin = non_negative(*v, at("lead_margin"));
+  if (const json* v = find(j, "horizon")) o.horizon = non_negative(*v, at("horizon"));
+  if (const json* v = find(j, "timed_lead")) o.timed_lead = boolean(*v, at("timed_lead"));
+  if (const json* v = find(j, "nominal_speed")) {
+    o.nominal_speed = positive(*v, at("nominal_speed"));
+    if (o.nominal_speed > 1.0)
+      fail(at("nominal_speed"), "is a fraction of the top speed: must be in (0, 1], got " + num(o.nominal_speed));
+  }
+  if (const json* v = find(j, "time_spread")) o.time_spread = non_negative(*v, at("time_spread"));
+  if (const json* v = find(j, "speed_bias")) {
+    o.speed_bias = number(*v, at("speed_bias"));
+    if (!(o.speed_bias >= 0.0 && o.speed_bias <= 1.0)) fail(at("speed_bias"), "must be in [0, 1], got " + num(o.speed_bias));
+  }
+  return o;
+}
+
+inline std::vector<double> parse_start(const json& j, const std::string& path, const RobotSpec& robot,
+                                       const world::Workspace& ws) {
+  const std::size_t dim = model_state_dim(robot.model);
+  if (!j.is_array()) fail(path, "expected an array of " + std::to_string(dim) + " numbers, got " + describe(j));
+  if (j.size() != dim)
+    fail(path, "expected " + std::to_string(dim) + " numbers for model " + robot.model + ", got " + std::to_string(j.size()));
+  std::vector<double> s;
+  for (std::size_t i = 0; i < j.size(); ++i) s.push_back(number(j[i], child(path, i)));
+  const Vec2 p(s[0], s[1]);
+  const std::string where = "start (" + num(p.x()) + ", " + num(p.y()) + ")";
+  if (!ws.in_bounds(p))
+    fail(path, where + " is out of bounds: the workspace is [" + num(ws.lo().x()) + ", " + num(ws.hi().x()) + "] x [" +
+                   num(ws.lo().y()) + ", " + num(ws.hi().y()) + "]" +
+                   (ws.robot_radius() > 0 ? " shrunk by the robot radius " + num(ws.robot_radius()) : std::string()));
+  const auto& obs = ws.obstacles();
+  for (std::size_t i = 0; i < obs.size(); ++i)
+    if (world::distance(obs[i], p) <= ws.robot_radius())
+      fail(path, where + " is in collision with obstacle " + std::to_string(i) + " (" + shape_name(obs[i]) + ")");
+  if (robot.model == "second-order-car") {
+    if (s[3] < robot.speed[0] || s[3] > robot.speed[1])
+      fail(child(path, std::size_t{3}), "initial speed " + num(s[3]) + " is outside robot speed [" + num(robot.speed[0]) +
+                                            ", " + num(robot.speed[1]) + "]");
+    if (s[4] < robot.steering[0] || s[4] > robot.steering[1])
+      fail(child(path, std::size_t{4}), "initial steering " + num(s[4]) + " is outside robot steering [" +
+                                            num(robot.steering[0]) + ", " + num(robot.steering[1]) + "]");
+  }
+  return s;
+}
+
+/// JSON parsing that also rejects duplicate keys (nlohmann would keep the last one silently).
+class DuplicateKeyCheck {
+ public:
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        element();
+        frames_.push_back({event == json::parse_event_t::array_start, 0, {}, {}});
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        auto& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second) fail(path() + "/" + pointer_token(f.key), "duplicate key");
+        break;
+      }
+      case json::parse_event_t::value:
+        element();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    std::size_t index;
+    std::set<std::string> keys;
+    std::string key;
+  };
+  void element() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  std::string path() const {
+    std::string p;
+    for (std::size_t i = 0; i + 1 < frames_.size(); ++i) {
+      const auto& f = frames_[i];
+      p.push_back('/');
+      p.append(f.array ? std::to_string(f.index - 1) : pointer_token(f.key));
+    }
+    return p;
+  }
+  std::vector<Frame> frames_;
+};
+
+}  // namespace detail
+
+/// Builds a Problem from a parsed JSON document; throws ProblemError naming the offending value.
+inline Problem parse_problem(const nlohmann::json& j) {
+  using namespace detail;
+  as_object(j, "");
+  check_keys(j, "", {"name", "workspace", "robot", "start", "spec", "planner"});
+  std::string name;
+  if (const json* v = find(j, "name")) name = string(*v, "/name");
+  RobotSpec robot = parse_robot(require(j, "", "robot"), "/robot");
+  world::Workspace ws = parse_workspace(require(j, "", "workspace"), "/workspace", robot.radius);
+  std::vector<double> start = parse_start(require(j, "", "start"), "/start", robot, ws);
+  std::string spec = string(require(j, "", "spec"), "/spec");
+  if (spec.find_first_not_of(" \t\r\n") == std::string::npos) fail("/spec", "the specification is empty");
+  PlannerOptions planner;
+  if (const json* v = find(j, "planner")) planner = parse_planner(*v, "/planner");
+  return Problem{std::move(name), std::move(ws), std::move(robot), std::move(start), std::move(spec), planner};
+}
+
+/// Parses problem text (JSON); errors as parse_problem, syntax errors at `/` with line and column.
+inline Problem parse_problem_text(std::string_view text) {
+  if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
+    throw ProblemError("", "empty file (expected a JSON object)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text.begin(), text.end(), detail::DuplicateKeyCheck{});
+  } catch (const nlohmann::json::exception& e) {
+    std::string m = e.what();
+    // Drop nlohmann's "[json.exception.parse_error.101] " tag; keep "parse error at line L, column C: ...".
+    if (!m.empty() && m[0] == '[') {
+      const auto close = m.find("] ");
+      if (close != std::string::npos) m = m.substr(close + 2);
+    }
+    throw ProblemError("", "not valid JSON: " + m);
+  }
+  return parse_problem(j);
+}
+
+/// Reads and parses a problem file; `name` defaults to the file name without its extension.
+inline Problem load_problem(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ProblemError("", "cannot read " + path + ": " + std::strerror(EISDIR));
+  errno = 0;
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw ProblemError("", "cannot read " + path + ": " + std::strerror(errno != 0 ? errno : ENOENT));
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  if (f.bad()) throw ProblemError("", "cannot read " + path + ": " + std::strerror(errno));
+  Problem p = parse_problem_text(ss.str());
+  if (p.name.empty()) {
+    std::string stem = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
+    if (const auto dot = stem.find_last_of('.'); dot != std::string::npos && dot > 0) stem.resize(dot);
+    p.name = stem;
+  }
+  return p;
+}
+
+}  // namespace lgsst::io

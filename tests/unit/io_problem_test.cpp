@@ -1,0 +1,360 @@
+#include <lgsst/io/problem.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "catch.hpp"
+
+using nlohmann::json;
+
+namespace {
+
+json base() {
+  return json::parse(R"J({
+    "name": "t",
+    "workspace": {"x": [0, 12], "y": [0, 8],
+                  "obstacles": [{"type": "box", "min": [2.1, 0.5], "max": [2.5, 2.5]},
+                                {"type": "circle", "center": [6, 2], "radius": 0.5},
+                                {"type": "polygon", "points": [[1, 5], [2, 5], [1.5, 6]]}]},
+    "robot": {"model": "ackermann", "wheelbase": 0.4, "speed": [0, 1.5], "steering": [-0.5, 0.5]},
+    "start": [0.5, 1.0, 1.5707963267948966],
+    "spec": "F[0,3](dist((x,y),(0.5,4)) <= 0.3)",
+    "planner": {"time_limit": 10.0, "seed": 1}
+  })J");
+}
+
+std::string problem_path(const std::string& name) {
+  return std::string(LGSST_SOURCE_DIR) + "/examples/problems/" + name + ".json";
+}
+
+struct BadCase {
+  const char* what;
+  std::function<void(json&)> mutate;
+  const char* prefix;     // expected start of the message (the JSON path and colon)
+  const char* contains;   // and a piece of the explanation
+};
+
+}  // namespace
+
+TEST_CASE("io: bad problem documents name the offending value", "[io]") {
+  const std::vector<BadCase> cases{
+      {"top level not an object", [](json& j) { j = json::array(); }, "/: ", "expected an object"},
+      {"unknown top-level key", [](json& j) { j["colour"] = 1; }, "/colour: ", "unknown key"},
+      {"name not a string", [](json& j) { j["name"] = 3; }, "/name: ", "expected a string, got number 3"},
+      {"missing workspace", [](json& j) { j.erase("workspace"); }, "/workspace: ", "required key is missing"},
+      {"missing robot", [](json& j) { j.erase("robot"); }, "/robot: ", "required key is missing"},
+      {"missing start", [](json& j) { j.erase("start"); }, "/start: ", "required key is missing"},
+      {"missing spec", [](json& j) { j.erase("spec"); }, "/spec: ", "required key is missing"},
+      {"spec not a string", [](json& j) { j["spec"] = json::array(); }, "/spec: ", "expected a string"},
+      {"empty spec", [](json& j) { j["spec"] = "  "; }, "/spec: ", "empty"},
+      {"workspace not an object", [](json& j) { j["workspace"] = 5; }, "/workspace: ", "expected an object"},
+      {"workspace unknown key", [](json& j) { j["workspace"]["z"] = json::array({0, 1}); }, "/workspace/z: ", "unknown key"},
+      {"workspace x three numbers", [](json& j) { j["workspace"]["x"] = json::array({0, 1, 2}); }, "/workspace/x: ", "got 3"},
+      {"workspace x reversed", [](json& j) { j["workspace"]["x"] = json::array({5, 1}); }, "/workspace/x: ", "min must be < max"},
+      {"workspace y empty", [](json& j) { j["workspace"]["y"] = json::array({1, 1}); }, "/workspace/y: ", "min must be < max"},
+      {"workspace y string element", [](json& j) { j["workspace"]["y"][1] = "8"; }, "/workspace/y/1: ", "expected a number, got string \"8\""},
+      {"obstacles not an array", [](json& j) { j["workspace"]["obstacles"] = json::object(); }, "/workspace/obstacles: ", "expected an array"},
+      {"obstacle missing type", [](json& j) { j["workspace"]["obstacles"][0].erase("type"); }, "/workspace/obstacles/0/type: ", "missing"},
+      {"obstacle unknown type", [](json& j) { j["workspace"]["obstacles"][1]["type"] = "triangle"; }, "/workspace/obstacles/1/type: ", "unknown obstacle type \"triangle\""},
+      {"obstacle unknown key", [](json& j) { j["workspace"]["obstacles"][1]["color"] = "red"; }, "/workspace/obstacles/1/color: ", "unknown key for a circle"},
+      {"circle radius string", [](json& j) { j["workspace"]["obstacles"][1]["radius"] = "a"; }, "/workspace/obstacles/1/radius: ", "expected a number, got string \"a\""},
+      {"circle radius zero", [](json& j) { j["workspace"]["obstacles"][1]["radius"] = 0; }, "/workspace/obstacles/1/radius: ", "must be > 0"},
+      {"circle radius negative", [](json& j) { j["workspace"]["obstacles"][1]["radius"] = -1; }, "/workspace/obstacles/1/radius: ", "must be > 0, got -1"},
+      {"box max below min", [](json& j) { j["workspace"]["obstacles"][0]["max"] = json::array({2.0, 2.5}); }, "/workspace/obstacles/0/max: ", "must be > min"},
+      {"box min missing", [](json& j) { j["workspace"]["obstacles"][0].erase("min"); }, "/workspace/obstacles/0/min: ", "missing"},
+      {"polygon two points", [](json& j) { j["workspace"]["obstacles"][2]["points"] = json::parse("[[0,0],[1,1]]"); }, "/workspace/obstacles/2/points: ", "at least 3 points"},
+      {"polygon bad point", [](json& j) { j["workspace"]["obstacles"][2]["points"][1] = json::array({1}); }, "/workspace/obstacles/2/points/1: ", "got 1"},
+      {"polygon self-intersecting", [](json& j) { j["workspace"]["obstacles"][2]["points"] = json::parse("[[0,5],[1,6],[1,5],[0,6]]"); }, "/workspace/obstacles/2/points: ", "not simple"},
+      {"robot not an object", [](json& j) { j["robot"] = "car"; }, "/robot: ", "expected an object"},
+      {"robot missing model", [](json& j) { j["robot"].erase("model"); }, "/robot/model: ", "missing"},
+      {"unknown robot model", [](json& j) { j["robot"]["model"] = "tank"; }, "/robot/model: ", "unknown robot model \"tank\""},
+      {"robot unknown key", [](json& j) { j["robot"]["mass"] = 3; }, "/robot/mass: ", "unknown key for model ackermann"},
+      {"turn_rate is not an ackermann key", [](json& j) { j["robot"]["turn_rate"] = json::array({-1, 1}); }, "/robot/turn_rate: ", "unknown key"},
+      {"wheelbase zero", [](json& j) { j["robot"]["wheelbase"] = 0; }, "/robot/wheelbase: ", "must be > 0, got 0"},
+      {"wheelbase negative", [](json& j) { j["robot"]["wheelbase"] = -0.4; }, "/robot/wheelbase: ", "must be > 0, got -0.4"},
+      {"wheelbase null", [](json& j) { j["robot"]["wheelbase"] = nullptr; }, "/robot/wheelbase: ", "expected a number, got null"},
+      {"speed reversed", [](json& j) { j["robot"]["speed"] = json::array({1.5, 0}); }, "/robot/speed: ", "min must be <= max"},
+      {"speed zero", [](json& j) { j["robot"]["speed"] = json::array({0, 0}); }, "/robot/speed: ", "cannot move"},
+      {"steering reversed", [](json& j) { j["robot"]["steering"] = json::array({0.5, -0.5}); }, "/robot/steering: ", "min must be <= max"},
+      {"steering beyond 90 degrees", [](json& j) { j["robot"]["steering"] = json::array({-2, 2}); }, "/robot/steering: ", "(-pi/2, pi/2)"},
+      {"radius negative", [](json& j) { j["robot"]["radius"] = -0.1; }, "/robot/radius: ", "must be >= 0"},
+      {"radius too big", [](json& j) { j["robot"]["radius"] = 5; }, "/robot/radius: ", "does not fit"},
+      {"start too short", [](json& j) { j["start"] = json::array({0.5, 1}); }, "/start: ", "expected 3 numbers for model ackermann, got 2"},
+      {"start not an array", [](json& j) { j["start"] = 1; }, "/start: ", "expected an array"},
+      {"start element string", [](json& j) { j["start"][2] = "north"; }, "/start/2: ", "expected a number"},
+      {"start in a box", [](json& j) { j["start"] = json::array({2.3, 1.0, 0}); }, "/start: ", "start (2.3, 1) is in collision with obstacle 0 (box)"},
+      {"start in a circle", [](json& j) { j["start"] = json::array({6, 2.2, 0}); }, "/start: ", "in collision with obstacle 1 (circle)"},
+      {"start in a polygon", [](json& j) { j["start"] = json::array({1.5, 5.2, 0}); }, "/start: ", "in collision with obstacle 2 (polygon)"},
+      {"start near a box with a robot radius",
+       [](json& j) {
+         j["robot"]["radius"] = 0.3;
+         j["start"] = json::array({1.9, 1.0, 0});
+       },
+       "/start: ", "in collision with obstacle 0 (box)"},
+      {"start out of bounds", [](json& j) { j["start"] = json::array({13, 1.0, 0}); }, "/start: ", "out of bounds"},
+      {"start on the wall with a radius",
+       [](json& j) {
+         j["robot"]["radius"] = 0.2;
+         j["start"] = json::array({0.1, 4.0, 0});
+       },
+       "/start: ", "out of bounds"},
+      {"planner not an object", [](json& j) { j["planner"] = json::array(); }, "/planner: ", "expected an object"},
+      {"planner unknown key", [](json& j) { j["planner"]["foo"] = 1; }, "/planner/foo: ", "unknown key"},
+      {"step negative", [](json& j) { j["planner"]["step"] = -0.1; }, "/planner/step: ", "must be > 0, got -0.1"},
+      {"step zero", [](json& j) { j["planner"]["step"] = 0; }, "/planner/step: ", "must be > 0"},
+      {"time_limit zero", [](json& j) { j["planner"]["time_limit"] = 0; }, "/planner/time_limit: ", "must be > 0"},
+      {"time_limit string", [](json& j) { j["planner"]["time_limit"] = "10"; }, "/planner/time_limit: ", "expected a number"},
+      {"unknown algorithm", [](json& j) { j["planner"]["algorithm"] = "rrt"; }, "/planner/algorithm: ", "unknown algorithm \"rrt\""},
+      {"unknown cost", [](json& j) { j["planner"]["cost"] = "time"; }, "/planner/cost: ", "unknown cost"},
+      {"unknown integration", [](json& j) { j["planner"]["integration"] = "rk45"; }, "/planner/integration: ", "unknown integration"},
+      {"seed negative", [](json& j) { j["planner"]["seed"] = -1; }, "/planner/seed: ", "must be >= 0"},
+      {"seed fractional", [](json& j) { j["planner"]["seed"] = 1.5; }, "/planner/seed: ", "expected an integer"},
+      {"min_steps zero", [](json& j) { j["planner"]["min_steps"] = 0; }, "/planner/min_steps: ", "must be >= 1"},
+      {"min_steps above max_steps",
+       [](json& j) {
+         j["planner"]["min_steps"] = 30;
+         j["planner"]["max_steps"] = 20;
+       },
+       "/planner/min_steps: ", "must be <= max_steps (20), got 30"},
+      {"max_steps below default min_steps", [](json& j) { j["planner"]["max_steps"] = 1; }, "/planner/max_steps: ", "must be >= min_steps (2)"},
+      {"selection_radius zero", [](json& j) { j["planner"]["selection_radius"] = 0; }, "/planner/selection_radius: ", "must be > 0"},
+      {"pruning_radius negative", [](json& j) { j["planner"]["pruning_radius"] = -1; }, "/planner/pruning_radius: ", "must be > 0"},
+      {"sampler_radius zero", [](json& j) { j["planner"]["sampler_radius"] = 0; }, "/planner/sampler_radius: ", "must be > 0"},
+      {"propagation_radius negative", [](json& j) { j["planner"]["propagation_radius"] = -0.8; }, "/planner/propagation_radius: ", "must be > 0"},
+      {"goal_bias above one", [](json& j) { j["planner"]["goal_bias"] = 1.5; }, "/planner/goal_bias: ", "must be in [0, 1]"},
+      {"threads zero", [](json& j) { j["planner"]["threads"] = 0; }, "/planner/threads: ", "must be >= 1"},
+      {"stop_at_first not a bool", [](json& j) { j["planner"]["stop_at_first"] = 1; }, "/planner/stop_at_first: ", "expected true or false"},
+      {"prune not a bool", [](json& j) { j["planner"]["prune"] = "yes"; }, "/planner/prune: ", "expected true or false"},
+      {"time_weight negative", [](json& j) { j["planner"]["time_weight"] = -1; }, "/planner/time_weight: ", "must be >= 0"},
+      {"lead_iterations zero", [](json& j) { j["planner"]["lead_iterations"] = 0; }, "/planner/lead_iterations: ", "must be >= 1"},
+      {"lead_margin negative", [](json& j) { j["planner"]["lead_margin"] = -0.1; }, "/planner/lead_margin: ", "must be >= 0"},
+      {"horizon negative", [](json& j) { j["planner"]["horizon"] = -5; }, "/planner/horizon: ", "must be >= 0"},
+      {"timed_lead not a bool", [](json& j) { j["planner"]["timed_lead"] = 0; }, "/planner/timed_lead: ", "expected true or false"},
+      {"nominal_speed above one", [](json& j) { j["planner"]["nominal_speed"] = 1.2; }, "/planner/nominal_speed: ", "(0, 1]"},
+      {"nominal_speed zero", [](json& j) { j["planner"]["nominal_speed"] = 0; }, "/planner/nominal_speed: ", "must be > 0"},
+      {"time_spread negative", [](json& j) { j["planner"]["time_spread"] = -1; }, "/planner/time_spread: ", "must be >= 0"},
+      {"speed_bias above one", [](json& j) { j["planner"]["speed_bias"] = 2; }, "/planner/speed_bias: ", "must be in [0, 1]"},
+      {"max_iterations negative", [](json& j) { j["planner"]["max_iterations"] = -5; }, "/planner/max_iterations: ", "must be >= 0"},
+  };
+  REQUIRE(cases.size() >= 30);
+  for (const auto& c : cases) {
+    json j = base();
+    c.mutate(j);
+    INFO(c.what);
+    try {
+      (void)lgsst::io::parse_problem(j);
+      FAIL("no error for: " << c.what);
+    } catch (const lgsst::ProblemError& e) {
+      const std::string m = e.what();
+      INFO("message: " << m);
+      REQUIRE(m.rfind(c.prefix, 0) == 0);
+      REQUIRE(m.find(c.contains) != std::string::npos);
+      // path() is the pointer without the trailing ": ".
+      const std::string prefix = c.prefix;
+      const std::string expected_path = prefix == "/: " ? "" : prefix.substr(0, prefix.size() - 2);
+      REQUIRE(e.path() == expected_path);
+    }
+  }
+}
+
+TEST_CASE("io: bad problem text", "[io]") {
+  struct TextCase {
+    const char* what;
+    std::string text;
+    const char* prefix;
+    const char* contains;
+  };
+  const std::string good = base().dump();
+  std::string dup = good;
+  dup.insert(dup.find("\"wheelbase\""), "\"wheelbase\":0.5,");
+  std::string dup_nested = good;
+  dup_nested.insert(dup_nested.find("\"radius\":0.5") , "\"radius\":1,");
+  std::string huge = good;
+  huge.replace(huge.find("\"wheelbase\":0.4"), 15, "\"wheelbase\":1e400");
+  const std::vector<TextCase> cases{
+      {"empty", "", "/: ", "empty file"},
+      {"whitespace only", " \n\t ", "/: ", "empty file"},
+      {"syntax error", "{\n  \"name\": \"x\",\n  \"spec\": ]\n}", "/: ", "not valid JSON: parse error at line 3, column"},
+      {"truncated", good.substr(0, good.size() / 2), "/: ", "not valid JSON"},
+      {"trailing garbage", good + " {}", "/: ", "not valid JSON"},
+      {"duplicate key", dup, "/robot/wheelbase: ", "duplicate key"},
+      {"duplicate key in an array element", dup_nested, "/workspace/obstacles/1/radius: ", "duplicate key"},
+      {"number overflow", huge, "/: ", "not valid JSON"},
+      {"a bare number", "42", "/: ", "expected an object, got number 42"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.what);
+    try {
+      (void)lgsst::io::parse_problem_text(c.text);
+      FAIL("no error for: " << c.what);
+    } catch (const lgsst::ProblemError& e) {
+      const std::string m = e.what();
+      INFO("message: " << m);
+      REQUIRE(m.rfind(c.prefix, 0) == 0);
+      REQUIRE(m.find(c.contains) != std::string::npos);
+    }
+  }
+  // The good document parses.
+  const auto p = lgsst::io::parse_problem_text(good);
+  REQUIRE(p.workspace.obstacles().size() == 3);
+}
+
+TEST_CASE("io: unreadable files", "[io]") {
+  REQUIRE_THROWS_WITH(lgsst::io::load_problem("/nonexistent/dir/p.json"),
+                      Catch::StartsWith("/: cannot read /nonexistent/dir/p.json: No such file or directory"));
+  REQUIRE_THROWS_WITH(lgsst::io::load_problem("/tmp"), Catch::Contains("cannot read /tmp: Is a directory"));
+  const std::string empty = std::string(LGSST_BINARY_DIR) + "/io_problem_test_empty.json";
+  { std::ofstream(empty).flush(); }
+  REQUIRE_THROWS_WITH(lgsst::io::load_problem(empty), Catch::Contains("empty file"));
+  std::remove(empty.c_str());
+}
+
+TEST_CASE("io: the paper's problems load", "[io]") {
+  const auto p1 = lgsst::io::load_problem(problem_path("paper-exp1"));
+  REQUIRE(p1.name == "paper-exp1");
+  REQUIRE(p1.workspace.lo() == lgsst::Vec2(0, 0));
+  REQUIRE(p1.workspace.hi() == lgsst::Vec2(12, 8));
+  REQUIRE(p1.workspace.obstacles().empty());
+  REQUIRE(p1.start == std::vector<double>{0.5, 4.0, 0.0});
+  REQUIRE(p1.spec == "F(dist((x,y),(5,4)) <= 0.3) & F(dist((x,y),(10,4)) <= 0.3)");
+  REQUIRE(p1.planner.time_limit == 10.0);
+  REQUIRE(p1.planner.seed == 1);
+
+  const auto p2 = lgsst::io::load_problem(problem_path("paper-exp2"));
+  REQUIRE(p2.robot.model == "ackermann");
+  REQUIRE(p2.robot.wheelbase == 0.4);
+  REQUIRE(p2.robot.speed == std::array<double, 2>{0.0, 1.5});
+  REQUIRE(p2.robot.steering == std::array<double, 2>{-0.5, 0.5});
+  REQUIRE(p2.robot.radius == 0.0);
+  REQUIRE(p2.workspace.obstacles().size() == 1);
+  const auto& box = std::get<lgsst::world::Box>(p2.workspace.obstacles()[0]);
+  REQUIRE(box.min == lgsst::Vec2(2.1, 0.5));
+  REQUIRE(box.max == lgsst::Vec2(2.5, 2.5));
+  REQUIRE(p2.start[2] == 1.5707963267948966);
+  REQUIRE(p2.spec.find("F[35,65](dist((x,y),(10,1)) <= 0.3)") != std::string::npos);
+  // Defaults of the keys the file leaves out.
+  const lgsst::PlannerOptions defaults;
+  REQUIRE(p2.planner.step == defaults.step);
+  REQUIRE(p2.planner.algorithm == lgsst::Algorithm::LgSstStl);
+
+  const auto p3 = lgsst::io::load_problem(problem_path("paper-exp3"));
+  REQUIRE(p3.workspace.hi() == lgsst::Vec2(6, 7));
+  REQUIRE(p3.start == std::vector<double>{0.1, 4.0, 0.0});
+  REQUIRE(p3.spec.find("F[35,150](dist((x,y),(4,6)) <= 0.3)") != std::string::npos);
+}
+
+TEST_CASE("io: every planner key and the other models", "[io]") {
+  json j = base();
+  j["planner"] = json::parse(R"({"algorithm": "sst-stl", "time_limit": 2.5, "seed": 18446744073709551615, "step": 0.1,
+    "min_steps": 3, "max_steps": 7, "selection_radius": 0.2, "pruning_radius": 0.05, "sampler_radius": 0.6,
+    "propagation_radius": 0.9, "goal_bias": 0.1, "threads": 4, "stop_at_first": true, "cost": "robustness",
+    "prune": false, "time_weight": 0.2, "angle_weight": 0.4, "spatial_bias": false, "propagation_check": false,
+    "layer_check": false, "integration": "euler", "max_iterations": 5000, "lead_iterations": 100,
+    "lead_margin": 0.05, "horizon": 80, "timed_lead": false, "nominal_speed": 0.8, "time_spread": 1.5,
+    "speed_bias": 0.25})");
+  const auto p = lgsst::io::parse_problem(j);
+  const auto& o = p.planner;
+  REQUIRE(o.algorithm == lgsst::Algorithm::SstStl);
+  REQUIRE(o.time_limit == 2.5);
+  REQUIRE(o.seed == 18446744073709551615ULL);
+  REQUIRE(o.step == 0.1);
+  REQUIRE(o.min_steps == 3);
+  REQUIRE(o.max_steps == 7);
+  REQUIRE(o.selection_radius == 0.2);
+  REQUIRE(o.pruning_radius == 0.05);
+  REQUIRE(o.sampler_radius == 0.6);
+  REQUIRE(o.propagation_radius == 0.9);
+  REQUIRE(o.goal_bias == 0.1);
+  REQUIRE(o.threads == 4);
+  REQUIRE(o.stop_at_first);
+  REQUIRE(o.cost == lgsst::CostMode::Robustness);
+  REQUIRE_FALSE(o.prune);
+  REQUIRE(o.time_weight == 0.2);
+  REQUIRE(o.angle_weight == 0.4);
+  REQUIRE_FALSE(o.spatial_bias);
+  REQUIRE_FALSE(o.propagation_check);
+  REQUIRE_FALSE(o.layer_check);
+  REQUIRE(o.integration == lgsst::IntegrationMethod::Euler);
+  REQUIRE(o.max_iterations == 5000);
+  REQUIRE(o.lead_iterations == 100);
+  REQUIRE(o.lead_margin == 0.05);
+  REQUIRE(o.horizon == 80);
+  REQUIRE_FALSE(o.timed_lead);
+  REQUIRE(o.nominal_speed == 0.8);
+  REQUIRE(o.time_spread == 1.5);
+  REQUIRE(o.speed_bias == 0.25);
+
+  json u = base();
+  u["robot"] = json::parse(R"({"model": "unicycle", "speed": [-0.5, 1], "turn_rate": [-2, 2], "radius": 0.1})");
+  const auto pu = lgsst::io::parse_problem(u);
+  REQUIRE(pu.robot.model == "unicycle");
+  REQUIRE(pu.robot.turn_rate == std::array<double, 2>{-2, 2});
+  REQUIRE(pu.workspace.robot_radius() == 0.1);
+  u["robot"]["wheelbase"] = 0.3;
+  REQUIRE_THROWS_WITH(lgsst::io::parse_problem(u), Catch::StartsWith("/robot/wheelbase: unknown key for model unicycle"));
+
+  json s = base();
+  s["robot"] = json::parse(R"({"model": "second-order-car", "wheelbase": 0.5, "speed": [0, 2], "steering": [-0.4, 0.4],
+                               "acceleration": [-2, 1], "steering_rate": [-0.5, 0.5]})");
+  REQUIRE_THROWS_WITH(lgsst::io::parse_problem(s), Catch::StartsWith("/start: expected 5 numbers for model second-order-car, got 3"));
+  s["start"] = json::array({0.5, 1.0, 0.0, 0.0, 0.0});
+  const auto ps = lgsst::io::parse_problem(s);
+  REQUIRE(ps.robot.acceleration == std::array<double, 2>{-2, 1});
+  REQUIRE(ps.start.size() == 5);
+  s["start"][3] = 3.0;
+  REQUIRE_THROWS_WITH(lgsst::io::parse_problem(s), Catch::StartsWith("/start/3: initial speed 3"));
+  // Integral floats are accepted for integer keys; keys with '/' are escaped in paths.
+  json f = base();
+  f["planner"]["seed"] = 7.0;
+  REQUIRE(lgsst::io::parse_problem(f).planner.seed == 7);
+  f["planner"]["a/b~c"] = 1;
+  REQUIRE_THROWS_WITH(lgsst::io::parse_problem(f), Catch::StartsWith("/planner/a~1b~0c: unknown key"));
+}
+
+TEST_CASE("io: the loader knows every key documented in planner/options.hpp", "[io]") {
+  // Each PlannerOptions field names its key (and its allowed strings) in a comment: a key added there
+  // and forgotten here fails this test.
+  std::ifstream in(std::string(LGSST_SOURCE_DIR) + "/include/lgsst/planner/options.hpp");
+  REQUIRE(in.good());
+  std::string line;
+  int keys = 0, strings = 0;
+  while (std::getline(in, line)) {
+    const auto k = line.find("key \"");
+    if (k == std::string::npos) continue;
+    const auto end = line.find('"', k + 5);
+    const std::string key = line.substr(k + 5, end - k - 5);
+    ++keys;
+    INFO("key " << key);
+    // A value of the wrong type must give a type error at /planner/<key>, never "unknown key".
+    json j = base();
+    j["planner"][key] = json::object({{"x", 1}});
+    try {
+      (void)lgsst::io::parse_problem(j);
+      FAIL("an object was accepted for " << key);
+    } catch (const lgsst::ProblemError& e) {
+      INFO(e.what());
+      REQUIRE(e.path() == "/planner/" + key);
+      REQUIRE(std::string(e.what()).find("unknown key") == std::string::npos);
+    }
+    // Allowed strings listed after the colon ("a" | "b") are all accepted.
+    const auto colon = line.find(':', end);
+    if (colon == std::string::npos) continue;
+    std::string rest = line.substr(colon + 1);
+    if (rest.find('|') == std::string::npos) continue;
+    for (std::size_t q = rest.find('"'); q != std::string::npos; q = rest.find('"', q)) {
+      const auto q2 = rest.find('"', q + 1);
+      const std::string value = rest.substr(q + 1, q2 - q - 1);
+      json ok = base();
+      ok["planner"][key] = value;
+      INFO("value " << value);
+      REQUIRE_NOTHROW(lgsst::io::parse_problem(ok));
+      ++strings;
+      q = q2 + 1;
+    }
+  }
+  REQUIRE(keys >= 29);
+  REQUIRE(strings >= 6);
+}

@@ -1,0 +1,93 @@
+#include <lgsst/io/svg.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "catch.hpp"
+
+using lgsst::Vec2;
+
+namespace {
+
+std::size_t count(const std::string& s, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t k = 0; (k = s.find(what, k)) != std::string::npos; k += what.size()) ++n;
+  return n;
+}
+
+bool exists(const std::string& path) { return std::ifstream(path).good(); }
+
+}  // namespace
+
+TEST_CASE("io: SVG scene transform, escaping, content", "[io]") {
+  lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8), 0.2);
+  ws.add(lgsst::world::Box{Vec2(2.1, 0.5), Vec2(2.5, 2.5)});
+  ws.add(lgsst::world::Circle{Vec2(6, 2), 0.5});
+  ws.add(lgsst::world::Polygon{{Vec2(1, 5), Vec2(2, 5), Vec2(1.5, 6)}});
+  lgsst::io::SvgScene scene(ws);
+  // y up: the top of the world is above (smaller pixel y than) its bottom; x grows to the right; 1 m = scale px.
+  REQUIRE(scene.py(8) < scene.py(0));
+  REQUIRE(scene.px(12) > scene.px(0));
+  REQUIRE(scene.px(1) - scene.px(0) == Approx(scene.scale()));
+  REQUIRE(scene.py(0) - scene.py(1) == Approx(scene.scale()));
+
+  scene.set_title("a <title> & \"quotes\" 'too'");
+  scene.add_workspace(ws);
+  std::vector<lgsst::TimedGoal> goals(2);
+  goals[0].region = lgsst::Region::circle(Vec2(0.5, 4), 0.3);
+  goals[0].a = 6;
+  goals[0].b = 20;
+  goals[1].region = lgsst::Region::box(Vec2(9, 3), Vec2(10, 4));
+  const lgsst::geometric::LeadPath lead({{Vec2(0.5, 1), Vec2(0.5, 4)}, {Vec2(0.5, 4), Vec2(9.5, 3.5)}},
+                                        {goals[0].region, goals[1].region});
+  scene.add_lead_path(lead, 0.5, 0.8);
+  scene.add_goals(goals);
+  const std::vector<std::pair<Vec2, Vec2>> tree{{Vec2(1, 1), Vec2(2, 2)}, {Vec2(2, 2), Vec2(3, 2)}};
+  scene.add_tree(tree);
+  const std::vector<Vec2> traj{Vec2(0.5, 1), Vec2(0.5, 2), Vec2(0.6, 3), Vec2(0.5, 4)};
+  const std::vector<double> times{0, 1, 2, 3};
+  scene.add_trajectory(traj, times);
+  scene.add_start(Vec2(0.5, 1), 1.5707963267948966);
+  const std::string svg = scene.str();
+
+  REQUIRE(svg.rfind("<?xml", 0) == 0);
+  REQUIRE(svg.find("</svg>\n") == svg.size() - 7);
+  REQUIRE(svg.find("a &lt;title&gt; &amp; &quot;quotes&quot; &apos;too&apos;") != std::string::npos);
+  REQUIRE(svg.find("<title>") == std::string::npos);
+  REQUIRE(svg.find("G0 [6,20]") != std::string::npos);
+  REQUIRE(svg.find("G1 [0,\xE2\x88\x9E)") != std::string::npos);  // unbounded window
+  for (const char* label : {">L0<", ">L1<", ">L2<"}) REQUIRE(svg.find(label) != std::string::npos);
+  REQUIRE(svg.find(">1 m<") != std::string::npos);
+  REQUIRE(svg.find("sampler band s_r = 0.5 m") != std::string::npos);
+  REQUIRE(svg.find("propagation band r_prop = 0.8 m") != std::string::npos);
+  REQUIRE(svg.find("inflated by robot radius 0.2 m") != std::string::npos);
+  REQUIRE(svg.find("time along the trajectory (s)") != std::string::npos);
+  REQUIRE(count(svg, "<svg") == 1);
+  REQUIRE(count(svg, "<g") == count(svg, "</g>"));
+  REQUIRE(count(svg, "<text") == count(svg, "</text>"));
+  // The box obstacle [2.1, 2.5] x [0.5, 2.5] is drawn at its pixel rectangle.
+  std::ostringstream rect;
+  rect << "<rect x=\"" << lgsst::io::svg_detail::f(scene.px(2.1)) << "\" y=\"" << lgsst::io::svg_detail::f(scene.py(2.5)) << "\"";
+  REQUIRE(svg.find(rect.str()) != std::string::npos);
+}
+
+TEST_CASE("io: SVG write is atomic", "[io]") {
+  lgsst::io::SvgScene scene(Vec2(0, 0), Vec2(1, 1));
+  const std::string good = std::string(LGSST_BINARY_DIR) + "/io_svg_test.svg";
+  scene.write(good);
+  REQUIRE(exists(good));
+  REQUIRE_FALSE(exists(good + ".tmp"));
+  std::ifstream in(good);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  REQUIRE(ss.str() == scene.str());
+  std::remove(good.c_str());
+  const std::string bad = "/nonexistent-dir/x.svg";
+  REQUIRE_THROWS_AS(scene.write(bad), lgsst::Error);
+  REQUIRE_THROWS_WITH(scene.write(bad), Catch::Contains("cannot write /nonexistent-dir/x.svg"));
+  REQUIRE_FALSE(exists(bad));
+  REQUIRE_THROWS_AS(lgsst::io::SvgScene(Vec2(0, 0), Vec2(0, 1)), lgsst::InvalidArgument);
+}
