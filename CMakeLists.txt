@@ -26,7 +26,9 @@ target_link_libraries(lgsst INTERFACE Eigen3::Eigen nanoflann::nanoflann)
 add_library(lgsst_project_options INTERFACE)
 target_compile_options(lgsst_project_options INTERFACE
     -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
-    $<$<BOOL:${LGSST_WERROR}>:-Werror>)
+    $<$<BOOL:${LGSST_WERROR}>:-Werror>
+    # GCC 12 reports -Wrestrict inside libstdc++'s std::string operator+ at -O2 (GCC bug 105651).
+    $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 if(LGSST_SANITIZE)
   target_compile_options(lgsst_project_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(lgsst_project_options INTERFACE -fsanitize=address,undefined)

@@ -22,3 +22,19 @@ endforeach()
 if(LGSST_BUILD_OMPL_BENCH AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/ompl/CMakeLists.txt")
   add_subdirectory(ompl)
 endif()
+
+# The README's demo: `cmake --workflow --preset demo` builds lgsst-plan and runs this test, which
+# plans the paper's experiment 2 and writes build/default/demo/paper-exp2.json and .svg.
+if(TARGET lgsst-plan AND LGSST_BUILD_TESTS)
+  set(LGSST_DEMO_DIR "${PROJECT_BINARY_DIR}/demo")
+  file(MAKE_DIRECTORY "${LGSST_DEMO_DIR}")
+  add_test(NAME demo
+           COMMAND lgsst-plan "${PROJECT_SOURCE_DIR}/examples/problems/paper-exp2.json"
+                   --out "${LGSST_DEMO_DIR}/paper-exp2.json" --svg "${LGSST_DEMO_DIR}/paper-exp2.svg"
+           WORKING_DIRECTORY "${LGSST_DEMO_DIR}")
+  set_tests_properties(demo PROPERTIES TIMEOUT 120
+      PASS_REGULAR_EXPRESSION "satisfied"
+      FAIL_REGULAR_EXPRESSION "NOT satisfied")
+  add_test(NAME demo-files COMMAND ${CMAKE_COMMAND} -E cat "${LGSST_DEMO_DIR}/paper-exp2.svg")
+  set_tests_properties(demo-files PROPERTIES DEPENDS demo PASS_REGULAR_EXPRESSION "</svg>")
+endif()

@@ -5,23 +5,15 @@
 #include <cstdint>
 #include <string>
 
+#include "lgsst/dynamics/integration_method.hpp"  // IntegrationMethod, to_string(IntegrationMethod)
+#include "lgsst/kinodynamic/stl_cost.hpp"
+
 namespace lgsst {
 
 /// Which tree planner runs: the paper's LG-SST-STL, or its baseline SST-STL (uniform sampling, no lead path).
 enum class Algorithm { LgSstStl, SstStl };
 
-/// How node cost is built from the STL robustness.
-enum class CostMode {
-  Paper,       ///< Alg. 4 line 11: cost(child) = cost(parent) + J(child), J = -min(rho_bar, 0)
-  Robustness,  ///< cost = -rho_bar of the root-to-node trajectory: keeps improving the margin after satisfying
-};
-
-/// Numerical integration of the dynamics between control changes.
-enum class IntegrationMethod { Rk4, Euler };
-
 inline const char* to_string(Algorithm a) { return a == Algorithm::LgSstStl ? "lg-sst-stl" : "sst-stl"; }
-inline const char* to_string(CostMode c) { return c == CostMode::Paper ? "paper" : "robustness"; }
-inline const char* to_string(IntegrationMethod m) { return m == IntegrationMethod::Rk4 ? "rk4" : "euler"; }
 
 /// All planner parameters; defaults are the ones the benchmarks in docs/benchmarks.md use.
 struct PlannerOptions {
@@ -30,9 +22,9 @@ struct PlannerOptions {
   std::uint64_t seed = 1;                     ///< key "seed"
   double step = 0.05;                         ///< key "step": integration step (s)
   int min_steps = 2;                          ///< key "min_steps": shortest control duration, in steps
-  int max_steps = 20;                         ///< key "max_steps": longest control duration, in steps
-  double selection_radius = 0.3;              ///< key "selection_radius": SST delta_s (best-near)
-  double pruning_radius = 0.1;                ///< key "pruning_radius": SST delta_bn (witnesses)
+  int max_steps = 60;                         ///< key "max_steps": longest control duration, in steps
+  double selection_radius = 0.5;              ///< key "selection_radius": SST delta_s (best-near)
+  double pruning_radius = 0.3;                ///< key "pruning_radius": SST delta_bn (witnesses)
   double sampler_radius = 0.5;                ///< key "sampler_radius": s_r of Alg. 5
   double propagation_radius = 0.8;            ///< key "propagation_radius": r_prop of Alg. 4 line 8
   double goal_bias = 0.05;                    ///< key "goal_bias": probability of sampling inside a goal
@@ -51,7 +43,12 @@ struct PlannerOptions {
   std::uint64_t max_iterations = 0;                         ///< key "max_iterations": 0 = until time_limit
   int lead_iterations = 3000;                               ///< key "lead_iterations": RRT* iterations per sub-path
   double lead_margin = 0.1;                                 ///< key "lead_margin": clearance of the lead path (m)
-  double horizon = 0.0;  ///< key "horizon": longest trajectory (s); 0 = latest window end + 10 s
+  double horizon = 0.0;  ///< key "horizon": longest trajectory (s); 0 = from the windows and the lead path
+  // Time parametrisation of the lead path (beyond the paper, LG only; see geometric/timed_lead.hpp).
+  bool timed_lead = true;       ///< key "timed_lead": sample times from the schedule, pace the speed
+  double nominal_speed = 0.6;   ///< key "nominal_speed": schedule speed as a fraction of the top speed
+  double time_spread = 2.0;     ///< key "time_spread": noise (s) around the scheduled time of a sample
+  double speed_bias = 0.5;      ///< key "speed_bias": probability of pacing the speed control
 };
 
 }  // namespace lgsst

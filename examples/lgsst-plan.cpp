@@ -1,0 +1,190 @@
+// lgsst-plan: plans a problem file (FORMATS.md sections 3-5).
+//   lgsst-plan PROBLEM.json [--out RESULT.json] [--svg PICTURE.svg] [--seed N] [--time-limit S]
+//              [--algorithm A] [--threads N] [--quiet]
+// Exit status: 0 satisfied, 1 not satisfied within the limit (result still written), 2 bad input.
+
+#include <unistd.h>
+
+#include <charconv>
+#include <cstdio>
+#include <iostream>
+#include <lgsst/io/models.hpp>
+#include <lgsst/io/problem.hpp>
+#include <lgsst/io/result.hpp>
+#include <lgsst/io/svg.hpp>
+#include <lgsst/planner.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: lgsst-plan PROBLEM.json [--out RESULT.json] [--svg PICTURE.svg] [--seed N] [--time-limit S]\n"
+    "                  [--algorithm lg-sst-stl|sst-stl] [--threads N] [--quiet]\n";
+
+struct Args {
+  std::string problem;
+  std::optional<std::string> out, svg;
+  std::optional<std::uint64_t> seed;
+  std::optional<double> time_limit;
+  std::optional<std::string> algorithm;
+  std::optional<int> threads;
+  bool quiet = false;
+};
+
+struct UsageError {
+  std::string message;
+};
+
+template <class T>
+T parse_number(const std::string& flag, const std::string& text) {
+  T value{};
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end) throw UsageError{flag + ": not a valid number: \"" + text + "\""};
+  return value;
+}
+
+Args parse_args(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError{arg + " needs a value"};
+      return argv[++i];
+    };
+    if (arg == "--out") {
+      a.out = value();
+    } else if (arg == "--svg") {
+      a.svg = value();
+    } else if (arg == "--seed") {
+      a.seed = parse_number<std::uint64_t>(arg, value());
+    } else if (arg == "--time-limit") {
+      const double t = parse_number<double>(arg, value());
+      if (!(t > 0) || !std::isfinite(t)) throw UsageError{"--time-limit must be a number > 0, got " + std::to_string(t)};
+      a.time_limit = t;
+    } else if (arg == "--algorithm") {
+      a.algorithm = value();
+      if (*a.algorithm != "lg-sst-stl" && *a.algorithm != "sst-stl")
+        throw UsageError{"--algorithm must be lg-sst-stl or sst-stl, got \"" + *a.algorithm + "\""};
+    } else if (arg == "--threads") {
+      a.threads = parse_number<int>(arg, value());
+      if (*a.threads < 1) throw UsageError{"--threads must be >= 1"};
+    } else if (arg == "--quiet") {
+      a.quiet = true;
+    } else if (arg == "--help" || arg == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    } else if (!arg.empty() && arg[0] == '-') {
+      throw UsageError{"unknown option " + arg};
+    } else if (a.problem.empty()) {
+      a.problem = arg;
+    } else {
+      throw UsageError{"more than one problem file: " + a.problem + " and " + arg};
+    }
+  }
+  if (a.problem.empty()) throw UsageError{"missing PROBLEM.json"};
+  return a;
+}
+
+std::string format_order(const std::vector<int>& order) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < order.size(); ++i) s += (i ? " " : "") + std::to_string(order[i]);
+  return s + "]";
+}
+
+std::string fmt(double v, int digits = 4) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+template <lgsst::Dynamics D>
+int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) {
+  const auto start = lgsst::io::start_state(dynamics, problem);
+  const auto formula = lgsst::io::parse_spec(dynamics, problem);
+  const lgsst::PlannerOptions& options = problem.planner;
+
+  lgsst::PlanHooks hooks;
+  hooks.collect_tree = args.svg.has_value();
+  const bool progress = !args.quiet && isatty(STDERR_FILENO) != 0;
+  double next_line = 0.0;
+  if (progress) {
+    hooks.on_progress = [&](const lgsst::ProgressSample& s) {
+      if (s.time < next_line) return;
+      next_line = s.time + 0.25;
+      std::fprintf(stderr, "\r%6.2f s  %10llu iterations  %8zu states  best robustness %-10s %s", s.time,
+                   static_cast<unsigned long long>(s.iterations), s.tree_states, fmt(s.best_robustness).c_str(),
+                   s.solved ? "satisfied" : "");
+      std::fflush(stderr);
+    };
+  }
+  lgsst::PlanResult<D> result;
+  try {
+    result = lgsst::plan(dynamics, problem.workspace, start, formula, options, hooks);
+  } catch (const lgsst::InvalidArgument& e) {
+    throw lgsst::ProblemError("/planner", e.what());
+  }
+  if (progress) std::fputc('\n', stderr);
+
+  if (args.out) {
+    const auto doc = lgsst::io::result_json(dynamics, result, problem.name, options.seed);
+    lgsst::io::write_file_atomic(*args.out, doc.dump(1) + "\n");
+  }
+  if (args.svg) {
+    lgsst::io::SvgScene scene(problem.workspace.lo(), problem.workspace.hi());
+    scene.set_title(problem.name + " - " + lgsst::to_string(result.algorithm) + ", seed " + std::to_string(options.seed) +
+                    (result.satisfied ? ", satisfied" : ", NOT satisfied") + ", robustness " + fmt(result.robustness));
+    scene.add_workspace(problem.workspace);
+    if (result.lead) scene.add_lead_path(*result.lead, options.sampler_radius, options.propagation_radius);
+    scene.add_tree(result.tree_edges);
+    scene.add_goals(result.goals);
+    std::vector<lgsst::Vec2> points;
+    for (const auto& s : result.states) points.push_back(dynamics.position(s));
+    scene.add_trajectory(points, result.times);
+    scene.add_start(dynamics.position(start), start.size() > 2 ? start[2] : 0.0);
+    scene.write(*args.svg);
+  }
+  std::printf("%s %s seed %llu: %s, robustness %s, cost %s, first solution %s s, %.3f s, %llu iterations, "
+              "%zu states, order %s of %zu candidates (%zu tried)\n",
+              problem.name.c_str(), lgsst::to_string(result.algorithm), static_cast<unsigned long long>(options.seed),
+              result.satisfied ? "satisfied" : "NOT satisfied", fmt(result.robustness, 6).c_str(),
+              fmt(result.cost, 6).c_str(), result.time_to_first_solution >= 0 ? fmt(result.time_to_first_solution, 3).c_str() : "-",
+              result.planning_time, static_cast<unsigned long long>(result.iterations), result.tree_states,
+              format_order(result.chosen).c_str(), result.candidates, result.tried);
+  if (!result.notes.empty() && !args.quiet) std::fprintf(stderr, "note: %s\n", result.notes.c_str());
+  if (!args.quiet) {
+    if (args.out) std::fprintf(stderr, "wrote result %s\n", args.out->c_str());
+    if (args.svg) std::fprintf(stderr, "wrote picture %s\n", args.svg->c_str());
+  }
+  return result.satisfied ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  try {
+    args = parse_args(argc, argv);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "lgsst-plan: %s\n%s", e.message.c_str(), kUsage);
+    return 2;
+  }
+  try {
+    lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
+    if (args.seed) problem.planner.seed = *args.seed;
+    if (args.time_limit) problem.planner.time_limit = *args.time_limit;
+    if (args.algorithm)
+      problem.planner.algorithm = *args.algorithm == "sst-stl" ? lgsst::Algorithm::SstStl : lgsst::Algorithm::LgSstStl;
+    if (args.threads) problem.planner.threads = *args.threads;
+    return lgsst::io::visit_model(problem.robot, [&](const auto& model) { return run(model, problem, args); });
+  } catch (const lgsst::Error& e) {
+    std::fprintf(stderr, "lgsst-plan: %s: %s\n", args.problem.c_str(), e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lgsst-plan: %s: internal error: %s\n", args.problem.c_str(), e.what());
+    return 2;
+  }
+}

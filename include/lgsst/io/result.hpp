@@ -1,0 +1,99 @@
+#pragma once
+/// \file The result file of FORMATS.md section 4 (nlohmann_json; the core never includes io/).
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <system_error>
+
+#include "lgsst/core/error.hpp"
+#include "lgsst/planner.hpp"
+
+namespace lgsst::io {
+
+/// A number as FORMATS.md writes it: finite numbers as JSON numbers (nlohmann writes the shortest
+/// text that reads back to the same double), infinities as the strings "inf" / "-inf", NaN as null.
+inline nlohmann::json number(double v) {
+  if (std::isnan(v)) return nullptr;
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return v;
+}
+
+/// Reads a number written by number(): a JSON number or "inf"/"-inf".
+inline double read_number(const nlohmann::json& j) {
+  if (j.is_number()) return j.get<double>();
+  if (j.is_string()) {
+    const auto& s = j.get_ref<const std::string&>();
+    if (s == "inf") return std::numeric_limits<double>::infinity();
+    if (s == "-inf") return -std::numeric_limits<double>::infinity();
+  }
+  if (j.is_null()) return std::numeric_limits<double>::quiet_NaN();
+  throw Error("expected a number or \"inf\"/\"-inf\", got " + j.dump());
+}
+
+/// The result document of a plan (FORMATS.md section 4, plus optional extra keys).
+template <Dynamics D>
+nlohmann::json result_json(const D& dynamics, const PlanResult<D>& r, const std::string& problem_name,
+                           std::uint64_t seed) {
+  using nlohmann::json;
+  json out;
+  out["problem"] = problem_name;
+  out["algorithm"] = to_string(r.algorithm);
+  out["seed"] = seed;
+  out["satisfied"] = r.satisfied;
+  out["robustness"] = number(r.robustness);
+  out["cost"] = number(r.cost);
+  out["time_to_first_solution"] = r.time_to_first_solution >= 0 ? json(r.time_to_first_solution) : json(nullptr);
+  out["planning_time"] = r.planning_time;
+  out["iterations"] = r.iterations;
+  out["tree_states"] = r.tree_states;
+  out["orders"] = {{"candidates", r.candidates}, {"tried", r.tried}, {"chosen", r.chosen}};
+  out["integration"] = {{"method", to_string(r.integration)}, {"step", r.step}};
+  json controls = json::array();
+  for (std::size_t i = 0; i < r.controls.size(); ++i) {
+    json u = json::array();
+    for (int k = 0; k < D::kControlDim; ++k) u.push_back(r.controls[i][k]);
+    controls.push_back({{"u", u}, {"duration", static_cast<double>(r.durations[i]) * r.step}, {"steps", r.durations[i]}});
+  }
+  out["controls"] = std::move(controls);
+  json names = json::array({"t"});
+  for (const auto& n : dynamics.state_names()) names.push_back(std::string(n));
+  json samples = json::array();
+  for (std::size_t k = 0; k < r.states.size(); ++k) {
+    json row = json::array({r.times[k]});
+    for (int i = 0; i < D::kStateDim; ++i) row.push_back(r.states[k][i]);
+    samples.push_back(std::move(row));
+  }
+  out["trajectory"] = {{"names", names}, {"samples", std::move(samples)}};
+  json names_u = json::array();
+  for (const auto& n : dynamics.control_names()) names_u.push_back(std::string(n));
+  out["control_names"] = names_u;
+  out["monitor_robustness"] = number(r.monitor_robustness);
+  if (!r.notes.empty()) out["notes"] = r.notes;
+  return out;
+}
+
+/// Writes `text` to `path` through a temporary file and a rename, so that a failure never leaves a
+/// partial file behind. Throws lgsst::Error naming the path.
+inline void write_file_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw Error("cannot write " + path + ": " + std::generic_category().message(errno));
+    f << text;
+    f.flush();
+    if (!f) {
+      std::remove(tmp.c_str());
+      throw Error("cannot write " + path + ": write failed");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    throw Error("cannot write " + path + ": " + std::generic_category().message(err));
+  }
+}
+
+}  // namespace lgsst::io

@@ -1,0 +1,435 @@
+#pragma once
+/// \file Algorithm 1 of the paper: the high-level planner. CandidatePlans (Alg. 2) gives the visiting
+/// orders, GeoPlanner (Alg. 3) a lead path for each, LG-SST-STL (Alg. 4) a trajectory; the first
+/// satisfying order wins. Beyond the paper: orders are ranked and interleaved in deterministic
+/// iteration slices (so an unlucky order cannot eat the whole budget), can run in parallel threads,
+/// and the search keeps improving after the first satisfying trajectory (anytime) unless
+/// `stop_at_first`.
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "lgsst/core/error.hpp"
+#include "lgsst/core/geometry.hpp"
+#include "lgsst/core/random.hpp"
+#include "lgsst/dynamics/concepts.hpp"
+#include "lgsst/geometric/lead_path.hpp"
+#include "lgsst/geometric/timed_lead.hpp"
+#include "lgsst/kinodynamic/layered_sst.hpp"
+#include "lgsst/planner/options.hpp"
+#include "lgsst/stl/stl.hpp"
+#include "lgsst/task/candidate_plans.hpp"
+#include "lgsst/world/workspace.hpp"
+
+namespace lgsst {
+
+/// One point of the planner's progress over time (benchmark logs sample it every 0.05 s).
+struct ProgressSample {
+  double time = 0;  ///< seconds since the start of plan()
+  double best_cost = kInf;
+  double best_robustness = -kInf;
+  std::size_t tree_states = 0;
+  std::uint64_t iterations = 0;
+  bool solved = false;
+};
+
+/// What plan() returns: the trajectory (always, satisfying or the best found) and how it was found.
+template <Dynamics D>
+struct PlanResult {
+  using State = typename D::State;
+  using Control = typename D::Control;
+
+  bool satisfied = false;               ///< robustness >= 0
+  double robustness = -kInf;            ///< offline robustness (FORMATS.md section 2) of `states`
+  double monitor_robustness = -kInf;    ///< what the planner's incremental monitor said (equal when exact)
+  double cost = kInf;                   ///< the planner's cost of the returned trajectory
+  double time_to_first_solution = -1;   ///< seconds, -1 if none
+  double planning_time = 0;             ///< seconds
+  std::uint64_t iterations = 0;         ///< over every order tried
+  std::size_t tree_states = 0;          ///< nodes in the trees at the end, over every order tried
+  std::size_t candidates = 0;           ///< candidate orders (after pruning)
+  std::size_t tried = 0;                ///< orders whose tree was grown
+  std::vector<int> chosen;              ///< goal indices of the winning order (empty for sst-stl)
+  Algorithm algorithm = Algorithm::LgSstStl;
+  IntegrationMethod integration = IntegrationMethod::Rk4;
+  double step = 0.05;
+  std::vector<Control> controls;
+  std::vector<int> durations;  ///< steps of each control
+  std::vector<double> times;   ///< t of every sample (t_k = k step)
+  std::vector<State> states;   ///< state after every integration step, starting with the start
+  std::vector<TimedGoal> goals;              ///< the fragment's goals (for pictures)
+  std::optional<geometric::LeadPath> lead;   ///< the chosen order's lead path
+  std::vector<std::pair<Vec2, Vec2>> tree_edges;  ///< filled when PlanHooks::collect_tree
+  std::vector<ProgressSample> progress;           ///< every PlanHooks::progress_period seconds
+  std::string notes;                               ///< why orders were pruned, fallbacks taken
+  task::CandidatePlans plans;                      ///< the task layer's answer
+  std::size_t bytes_per_node = 0;
+};
+
+/// Optional observers of plan().
+struct PlanHooks {
+  std::function<void(const ProgressSample&)> on_progress;  ///< called about every progress_period
+  double progress_period = 0.05;
+  bool collect_tree = false;  ///< fill PlanResult::tree_edges (for pictures)
+};
+
+namespace detail {
+
+inline std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t salt) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (salt + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+inline kino::SstOptions sst_options(const PlannerOptions& o, double horizon) {
+  kino::SstOptions s;
+  s.step = o.step;
+  s.min_steps = o.min_steps;
+  s.max_steps = o.max_steps;
+  s.selection_radius = o.selection_radius;
+  s.pruning_radius = o.pruning_radius;
+  s.goal_bias = o.goal_bias;
+  s.horizon = horizon;
+  s.cost = o.cost;
+  s.prune = o.prune;
+  s.time_weight = o.time_weight;
+  s.angle_weight = o.angle_weight;
+  s.integration = o.integration;
+  s.stop_at_first = o.stop_at_first;
+  s.max_iterations = 0;  // the high-level planner enforces the total
+  s.spatial_bias = o.spatial_bias;
+  s.propagation_check = o.propagation_check;
+  s.layer_check = o.layer_check;
+  s.sampler_radius = o.sampler_radius;
+  s.propagation_radius = o.propagation_radius;
+  s.time_spread = o.time_spread;
+  s.speed_bias = o.speed_bias;
+  return s;
+}
+
+inline void validate(const PlannerOptions& o) {
+  auto bad = [](const std::string& what) { throw InvalidArgument(what); };
+  if (!(o.time_limit > 0) || !std::isfinite(o.time_limit))
+    bad("time_limit must be a finite number > 0, got " + std::to_string(o.time_limit));
+  if (!(o.step > 0) || !std::isfinite(o.step)) bad("step must be > 0, got " + std::to_string(o.step));
+  if (o.min_steps < 1 || o.max_steps < o.min_steps)
+    bad("need 1 <= min_steps <= max_steps, got " + std::to_string(o.min_steps) + ", " + std::to_string(o.max_steps));
+  if (o.threads < 1) bad("threads must be >= 1, got " + std::to_string(o.threads));
+  if (!(o.horizon >= 0) || !std::isfinite(o.horizon)) bad("horizon must be >= 0, got " + std::to_string(o.horizon));
+}
+
+/// Index of a state signal by name, -1 if the model has none.
+template <Dynamics D>
+int signal_index(const D& d, std::string_view name) {
+  const auto names = d.state_names();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace detail
+
+/// Algorithm 1. Plans a trajectory of `dynamics` from `start` in `workspace` satisfying `spec`.
+/// Throws lgsst::Error on bad input (invalid start, bad options); a specification that cannot be
+/// satisfied is not an error: the result says `satisfied = false` and holds the best trajectory.
+template <Dynamics D>
+PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const typename D::State& start,
+                   const stl::Formula& spec, const PlannerOptions& options, const PlanHooks& hooks = {}) {
+  using Clock = std::chrono::steady_clock;
+  using Planner = kino::LayeredSst<D>;
+  const auto t0 = Clock::now();
+  detail::validate(options);
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit));
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+
+  typename D::State x0 = start;
+  dynamics.normalize(x0);
+  const Vec2 p0 = dynamics.position(x0);
+  if (!workspace.in_bounds(p0))
+    throw InvalidArgument("start (" + std::to_string(p0.x()) + ", " + std::to_string(p0.y()) + ") is out of bounds");
+  if (!workspace.valid(p0))
+    throw InvalidArgument("start (" + std::to_string(p0.x()) + ", " + std::to_string(p0.y()) + ") is in collision");
+
+  PlanResult<D> result;
+  result.algorithm = options.algorithm;
+  result.integration = options.integration;
+  result.step = options.step;
+
+  const stl::Monitor monitor(spec);
+  const int xi = detail::signal_index(dynamics, "x");
+  const int yi = detail::signal_index(dynamics, "y");
+  if (xi >= 0 && yi >= 0) {
+    result.goals = stl::extract_fragment(spec, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi)).goals;
+  }
+  const std::vector<TimedGoal>& goals = result.goals;
+
+  // Task layer (Alg. 2) - also used to size the horizon of the baseline.
+  std::vector<task::CandidateOrder> orders;
+  if (!goals.empty()) {
+    result.plans = task::candidate_plans(goals, p0, dynamics.max_speed());
+    orders = result.plans.orders;
+    if (orders.empty()) {
+      // No order can meet the deadlines even in straight lines at top speed: still plan (the user
+      // gets the best trajectory and satisfied = false), with the precedence-respecting orders.
+      result.notes += "no order meets the deadlines (" + result.plans.explanation +
+                      "); planning the precedence-respecting orders anyway. ";
+      task::CandidateOptions relaxed;
+      relaxed.prune_deadlines = false;
+      orders = task::candidate_plans(goals, p0, dynamics.max_speed(), relaxed).orders;
+    }
+  }
+  double horizon = options.horizon;
+  if (horizon <= 0) {
+    double latest = 0;
+    for (const auto& g : goals)
+      if (g.bounded()) latest = std::max(latest, g.b);
+    const double travel = orders.empty() ? 0.0 : orders.front().lower_bound / std::max(dynamics.max_speed(), 1e-9);
+    horizon = std::max(latest, 3.0 * travel + 10.0);
+    if (goals.empty()) horizon = 30.0;
+  }
+  const kino::SstOptions sopt = detail::sst_options(options, horizon);
+
+  std::mutex mutex;  // guards published counters, progress samples and hooks when threads > 1
+
+  // One job per order (or a single job for SST-STL). Planners are created lazily and kept, so that
+  // later rounds resume their trees.
+  struct Job {
+    int order = -1;  // index into `orders`, -1 = SST-STL
+    std::unique_ptr<geometric::LeadPath> lead;
+    std::unique_ptr<geometric::TimedLead> schedule;
+    std::unique_ptr<Planner> planner;
+    bool failed = false;  // lead path could not be planned
+    std::string failure;
+  };
+  const bool guided = options.algorithm == Algorithm::LgSstStl && !orders.empty();
+  if (options.algorithm == Algorithm::LgSstStl && goals.empty())
+    result.notes += "the specification has no goals of the paper's fragment: planning without a lead path. ";
+  std::vector<Job> jobs(guided ? orders.size() : 1);
+  for (std::size_t i = 0; i < jobs.size(); ++i) jobs[i].order = guided ? static_cast<int>(i) : -1;
+  result.candidates = guided ? orders.size() : (orders.empty() ? 0 : orders.size());
+
+  // Aggregate statistics over all jobs, for progress. A running planner publishes its counters
+  // through its progress callback (under `mutex`), so other threads never read a live tree.
+  std::vector<kino::SstStats> published(jobs.size());
+  const int nthreads = std::max(1, std::min<int>(options.threads, static_cast<int>(jobs.size())));
+  auto aggregate = [&](const std::vector<kino::SstStats>& all) {
+    ProgressSample s;
+    s.time = elapsed();
+    for (const auto& st : all) {
+      s.iterations += st.iterations;
+      s.tree_states += st.tree_states;
+      s.best_robustness = std::max(s.best_robustness, st.best_robustness);
+      if (st.solved) {
+        s.solved = true;
+        s.best_cost = std::min(s.best_cost, st.best_cost);
+      }
+    }
+    return s;
+  };
+  // Exact counters: only when no planner runs concurrently (one thread, or after the join).
+  auto exact_stats = [&]() {
+    std::vector<kino::SstStats> all(jobs.size());
+    for (std::size_t i = 0; i < jobs.size(); ++i)
+      if (jobs[i].planner) all[i] = jobs[i].planner->stats();
+    return all;
+  };
+
+  std::atomic<bool> solved_flag{false};
+  std::atomic<int> winner{-1};
+  std::atomic<double> first_time{-1.0};
+  std::deque<std::pair<std::size_t, int>> queue;  // (job, round)
+  for (std::size_t i = 0; i < jobs.size(); ++i) queue.emplace_back(i, 0);
+  std::mutex queue_mutex;
+  // Deterministic interleaving: a job runs for a number of iterations, not seconds, doubling each round.
+  constexpr std::uint64_t kSlice = 20000;
+  const double progress_period = hooks.progress_period > 0 ? hooks.progress_period : 0.05;
+  double next_progress = 0.0;  // guarded by `mutex`
+  auto make_progress = [&](std::size_t ji) {
+    return [&, ji](const kino::SstStats& st) {
+      std::lock_guard<std::mutex> lock(mutex);
+      published[ji] = st;
+      const double now = elapsed();
+      if (now + 1e-12 < next_progress) return;
+      next_progress = now + progress_period;
+      ProgressSample s = aggregate(published);
+      result.progress.push_back(s);
+      if (hooks.on_progress) hooks.on_progress(s);
+    };
+  };
+  // Iterations still allowed by options.max_iterations (only meaningful with one thread).
+  auto iterations_left = [&]() -> std::uint64_t {
+    if (options.max_iterations == 0) return 0;  // 0 = unlimited
+    std::uint64_t done = 0;
+    if (nthreads == 1) {
+      for (const auto& st : exact_stats()) done += st.iterations;
+    } else {
+      std::lock_guard<std::mutex> lock(mutex);
+      for (const auto& st : published) done += st.iterations;
+    }
+    return done >= options.max_iterations ? std::uint64_t{1} << 63 : options.max_iterations - done;
+  };
+  constexpr std::uint64_t kExhausted = std::uint64_t{1} << 63;
+
+  auto ensure_planner = [&](Job& job) -> bool {
+    if (job.planner) return true;
+    if (job.failed) return false;
+    const geometric::LeadPath* lead = nullptr;
+    if (job.order >= 0) {
+      Rng lead_rng(detail::mix_seed(options.seed, 1000 + static_cast<std::uint64_t>(job.order)));
+      geometric::RrtStarOptions ropt;
+      ropt.iterations = options.lead_iterations;
+      ropt.margin = options.lead_margin;
+      try {
+        job.lead = std::make_unique<geometric::LeadPath>(geometric::LeadPath::plan(
+            workspace, p0, goals, orders[static_cast<std::size_t>(job.order)].order, ropt, lead_rng));
+      } catch (const Error& e) {
+        job.failed = true;
+        job.failure = e.what();
+        return false;
+      }
+      lead = job.lead.get();
+      if (options.timed_lead) {
+        std::vector<TimedGoal> in_order;
+        for (int g : orders[static_cast<std::size_t>(job.order)].order) in_order.push_back(goals[static_cast<std::size_t>(g)]);
+        job.schedule = std::make_unique<geometric::TimedLead>(*lead, in_order, options.nominal_speed * dynamics.max_speed());
+      }
+    }
+    job.planner = std::make_unique<Planner>(dynamics, workspace, x0, monitor, goals, lead, sopt,
+                                            detail::mix_seed(options.seed, static_cast<std::uint64_t>(job.order + 1)),
+                                            job.schedule.get());
+    return true;
+  };
+
+  auto worker = [&]() {
+    for (;;) {
+      std::size_t ji;
+      int round;
+      {
+        std::lock_guard<std::mutex> lock(queue_mutex);
+        if (queue.empty() || solved_flag.load()) return;
+        ji = queue.front().first;
+        round = queue.front().second;
+        queue.pop_front();
+      }
+      if (Clock::now() >= deadline) return;
+      Job& job = jobs[ji];
+      if (!ensure_planner(job)) continue;  // a job is owned by one worker at a time
+      std::uint64_t budget = jobs.size() == 1 ? 0 : (kSlice << std::min(round, 20));
+      if (const std::uint64_t left = iterations_left(); left != 0) {
+        if (left == kExhausted) return;
+        budget = budget == 0 ? left : std::min(budget, left);
+      }
+      // A planner returns at its first solution (the others stop at once through solved_flag),
+      // or at the end of its slice. The solved job then runs alone until the deadline (anytime).
+      const auto progress = make_progress(ji);
+      job.planner->run(deadline, &solved_flag, progress, progress_period, budget);
+      if (job.planner->solved()) {
+        int expected = -1;
+        if (winner.compare_exchange_strong(expected, static_cast<int>(ji))) {
+          first_time.store(elapsed());
+          solved_flag.store(true);
+          if (!options.stop_at_first) {
+            const std::uint64_t rest = iterations_left();
+            if (rest == kExhausted) return;
+            job.planner->run(deadline, nullptr, progress, progress_period, rest);
+          }
+        }
+        return;
+      }
+      if (Clock::now() >= deadline) return;
+      std::lock_guard<std::mutex> lock(queue_mutex);
+      queue.emplace_back(ji, round + 1);
+    }
+  };
+
+  if (nthreads == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int i = 0; i < nthreads; ++i) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
+
+  // Choose the trajectory: the winner's, else the best partial one over all jobs.
+  int chosen = winner.load();
+  if (chosen < 0) {
+    int best_met = -1;
+    double best_rho = -kInf;
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      if (!jobs[i].planner) continue;
+      const auto b = jobs[i].planner->best();
+      if (chosen < 0 || b.goals_met > best_met || (b.goals_met == best_met && b.robustness > best_rho)) {
+        chosen = static_cast<int>(i);
+        best_met = b.goals_met;
+        best_rho = b.robustness;
+      }
+    }
+  }
+  for (const auto& j : jobs) {
+    if (j.failed) result.notes += "order " + std::to_string(j.order) + ": " + j.failure + ". ";
+    if (!j.planner) continue;
+    ++result.tried;
+    const auto st = j.planner->stats();
+    result.iterations += st.iterations;
+    result.tree_states += st.tree_states;
+  }
+  if (chosen < 0) {
+    // No planner could even start (every lead path failed): return the start alone.
+    result.times = {0.0};
+    result.states = {x0};
+    result.robustness = stl::robustness(spec, stl::SignalView{result.times, std::span<const double>(x0.data(), D::kStateDim), D::kStateDim});
+    result.satisfied = result.robustness >= 0;
+    result.planning_time = elapsed();
+    return result;
+  }
+  Job& best_job = jobs[static_cast<std::size_t>(chosen)];
+  const auto seq = best_job.planner->best();
+  result.controls = seq.controls;
+  result.durations = seq.durations;
+  result.cost = seq.cost;
+  result.monitor_robustness = seq.robustness;
+  if (best_job.order >= 0) result.chosen = orders[static_cast<std::size_t>(best_job.order)].order;
+  if (best_job.lead) result.lead = *best_job.lead;
+  result.bytes_per_node = best_job.planner->bytes_per_node();
+  if (hooks.collect_tree) best_job.planner->edges(result.tree_edges);
+
+  // The reported trajectory is re-integrated from the controls and its robustness recomputed offline:
+  // the result never relies on the tree's bookkeeping.
+  kino::simulate(dynamics, options.integration, options.step, x0, std::span<const typename D::Control>(result.controls),
+                 std::span<const int>(result.durations), result.times, result.states);
+  std::vector<double> flat;
+  flat.reserve(result.states.size() * D::kStateDim);
+  for (const auto& s : result.states) flat.insert(flat.end(), s.data(), s.data() + D::kStateDim);
+  result.robustness = stl::robustness(spec, stl::SignalView{result.times, flat, D::kStateDim});
+  result.satisfied = result.robustness >= 0;
+  result.time_to_first_solution = first_time.load();
+  result.planning_time = elapsed();
+  ProgressSample final_sample = aggregate(exact_stats());
+  result.progress.push_back(final_sample);
+  if (hooks.on_progress) hooks.on_progress(final_sample);
+  return result;
+}
+
+/// Convenience: parses `spec_text` against the model's state names, then plans.
+template <Dynamics D>
+PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const typename D::State& start,
+                   std::string_view spec_text, const PlannerOptions& options, const PlanHooks& hooks = {}) {
+  std::vector<std::string> names;
+  for (const auto& n : dynamics.state_names()) names.emplace_back(n);
+  const stl::Formula f = stl::parse(spec_text, names);
+  return plan(dynamics, workspace, start, f, options, hooks);
+}
+
+}  // namespace lgsst

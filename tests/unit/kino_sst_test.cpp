@@ -1,0 +1,179 @@
+// Structural invariants of the SST tree (Li et al. 2016) and of the paper's modifications (Alg. 4),
+// checked on real runs, plus the monitor record of every node against the offline evaluator.
+
+#include <bit>
+#include <cmath>
+#include <lgsst/dynamics/ackermann.hpp>
+#include <lgsst/geometric/lead_path.hpp>
+#include <lgsst/kinodynamic/layered_sst.hpp>
+#include <lgsst/stl/stl.hpp>
+#include <lgsst/task/candidate_plans.hpp>
+#include <lgsst/world/workspace.hpp>
+#include <map>
+#include <vector>
+
+#include "catch.hpp"
+
+namespace {
+
+using lgsst::Vec2;
+using Car = lgsst::dynamics::Ackermann;
+using Sst = lgsst::kino::LayeredSst<Car>;
+
+const char* kSpec =
+    "F[0,3](dist((x,y),(0.5,4)) <= 0.3) & F[6,20](dist((x,y),(5,4)) <= 0.3) & "
+    "F[20,40](dist((x,y),(10,4)) <= 0.3) & F[35,65](dist((x,y),(10,1)) <= 0.3)";
+
+struct World {
+  lgsst::world::Workspace ws{Vec2(0, 0), Vec2(12, 8)};
+  Car car{0.4, {0.0, 1.5}, {-0.5, 0.5}};
+  lgsst::stl::Formula formula;
+  std::vector<lgsst::TimedGoal> goals;
+  World() {
+    ws.add(lgsst::world::Box{Vec2(2.1, 0.5), Vec2(2.5, 2.5)});
+    formula = lgsst::stl::parse(kSpec, {"x", "y", "theta"});
+    goals = lgsst::stl::extract_fragment(formula, 0, 1).goals;
+  }
+};
+
+std::vector<double> flatten(const std::vector<Car::State>& xs) {
+  std::vector<double> f;
+  for (const auto& x : xs) f.insert(f.end(), x.data(), x.data() + 3);
+  return f;
+}
+
+void check_tree(const Sst& sst, const World& w, const lgsst::kino::SstOptions& o, const lgsst::geometric::LeadPath* lead,
+                bool expect_pruning) {
+  struct N {
+    int parent;
+    double time, cost;
+    int layer;
+    std::uint32_t progress;
+    bool active, alive;
+    Vec2 p;
+  };
+  std::vector<N> nodes;
+  sst.for_each_node([&](const Sst::NodeView& n) {
+    nodes.push_back({n.parent, n.time, n.cost, n.layer, n.progress, n.active, n.alive, w.car.position(n.state)});
+  });
+  const auto st = sst.stats();
+  std::size_t alive = 0, active = 0, dead = 0;
+  std::vector<int> children(nodes.size(), 0);
+  for (const auto& n : nodes)
+    if (n.alive && n.parent >= 0) ++children[static_cast<std::size_t>(n.parent)];
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const auto& n = nodes[i];
+    alive += n.alive;
+    active += n.active;
+    dead += !n.alive;
+    if (n.active) REQUIRE(n.alive);
+    if (i == 0) continue;
+    const auto& par = nodes[static_cast<std::size_t>(n.parent)];
+    if (n.alive) REQUIRE(par.alive);  // deletion only ever removes leaves
+    REQUIRE(n.time > par.time);
+    REQUIRE(n.time <= o.horizon + 1e-9);
+    REQUIRE(n.cost >= par.cost);  // the paper's cost only grows along a path
+    REQUIRE((n.progress & par.progress) == par.progress);  // goals once met stay met
+    REQUIRE(w.ws.valid(n.p));
+    if (lead != nullptr) {
+      REQUIRE(std::abs(n.layer - par.layer) <= 1);  // Alg. 4 line 10
+      REQUIRE(lead->distance(n.p) <= o.propagation_radius + 1e-9);  // Alg. 4 line 8
+      REQUIRE(n.layer == lead->assign_layer(n.p));  // Alg. 6
+    }
+    if (expect_pruning && n.alive && !n.active) REQUIRE(children[i] > 0);  // inactive leaves are deleted
+  }
+  REQUIRE(alive == st.tree_states);
+  REQUIRE(active == st.active);
+  if (expect_pruning) {
+    REQUIRE(dead > 0);
+    REQUIRE(active < alive);
+  } else {
+    REQUIRE(dead == 0);
+    REQUIRE(active == nodes.size());
+  }
+  // Monitor record and task progress of sampled nodes against brute force on the re-integrated path.
+  lgsst::Rng pick(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int id = static_cast<int>(pick.uniform_int(0, static_cast<std::int64_t>(nodes.size()) - 1));
+    const auto seq = sst.path_to(id);
+    std::vector<double> t;
+    std::vector<Car::State> xs;
+    lgsst::kino::simulate(w.car, o.integration, o.step, Car::State(0.5, 1.0, M_PI / 2), std::span<const Car::Control>(seq.controls),
+                          std::span<const int>(seq.durations), t, xs);
+    REQUIRE(t.back() == Approx(nodes[static_cast<std::size_t>(id)].time).margin(1e-9));
+    REQUIRE((w.car.position(xs.back()) - nodes[static_cast<std::size_t>(id)].p).norm() < 1e-12);
+    const auto f = flatten(xs);
+    const double offline = lgsst::stl::robustness(w.formula, lgsst::stl::SignalView{t, f, 3});
+    const auto v = sst.verdict(id);
+    REQUIRE(v.exact);
+    REQUIRE(v.value == offline);
+    std::uint32_t met = 0;
+    for (std::size_t g = 0; g < w.goals.size(); ++g)
+      for (std::size_t k = 0; k < t.size(); ++k)
+        if (t[k] >= w.goals[g].a && t[k] <= w.goals[g].b && w.goals[g].region.contains(w.car.position(xs[k])))
+          met |= 1u << g;
+    REQUIRE(met == nodes[static_cast<std::size_t>(id)].progress);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("SST tree invariants with pruning, guided (LG-SST-STL)", "[kino]") {
+  World w;
+  lgsst::kino::SstOptions o;
+  o.horizon = 70;
+  o.max_iterations = 20000;
+  const auto plans = lgsst::task::candidate_plans(w.goals, Vec2(0.5, 1.0), w.car.max_speed());
+  REQUIRE(!plans.orders.empty());
+  lgsst::Rng rng(3);
+  const auto lead = lgsst::geometric::LeadPath::plan(w.ws, Vec2(0.5, 1.0), w.goals, plans.orders[0].order, {}, rng);
+  std::vector<lgsst::TimedGoal> ordered;
+  for (int g : plans.orders[0].order) ordered.push_back(w.goals[static_cast<std::size_t>(g)]);
+  const lgsst::geometric::TimedLead schedule(lead, ordered, 0.9);
+  const lgsst::stl::Monitor mon(w.formula);
+  Sst sst(w.car, w.ws, Car::State(0.5, 1.0, M_PI / 2), mon, w.goals, &lead, o, 11, &schedule);
+  sst.run(std::chrono::steady_clock::now() + std::chrono::hours(1));
+  REQUIRE(sst.stats().iterations == 20000);
+  check_tree(sst, w, o, &lead, true);
+}
+
+TEST_CASE("SST tree invariants without pruning (OMPL's behaviour), unguided (SST-STL)", "[kino]") {
+  World w;
+  lgsst::kino::SstOptions o;
+  o.horizon = 70;
+  o.max_iterations = 8000;
+  o.prune = false;
+  const lgsst::stl::Monitor mon(w.formula);
+  Sst sst(w.car, w.ws, Car::State(0.5, 1.0, M_PI / 2), mon, w.goals, nullptr, o, 5);
+  sst.run(std::chrono::steady_clock::now() + std::chrono::hours(1));
+  check_tree(sst, w, o, nullptr, false);
+}
+
+TEST_CASE("time limit is respected", "[kino]") {
+  World w;
+  lgsst::kino::SstOptions o;
+  o.horizon = 70;
+  const lgsst::stl::Monitor mon(w.formula);
+  Sst sst(w.car, w.ws, Car::State(0.5, 1.0, M_PI / 2), mon, w.goals, nullptr, o, 5);
+  const auto t0 = std::chrono::steady_clock::now();
+  sst.run(t0 + std::chrono::milliseconds(300));
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  REQUIRE(el >= 0.3);
+  REQUIRE(el < 0.3 * 1.05 + 0.05);
+}
+
+TEST_CASE("bad SST options are rejected with the value named", "[kino]") {
+  World w;
+  const lgsst::stl::Monitor mon(w.formula);
+  lgsst::kino::SstOptions o;
+  o.step = -0.1;
+  REQUIRE_THROWS_WITH(Sst(w.car, w.ws, Car::State(0.5, 1, 0), mon, w.goals, nullptr, o, 1),
+                      Catch::Matchers::Contains("step must be > 0"));
+  o = {};
+  o.min_steps = 5;
+  o.max_steps = 2;
+  REQUIRE_THROWS_WITH(Sst(w.car, w.ws, Car::State(0.5, 1, 0), mon, w.goals, nullptr, o, 1),
+                      Catch::Matchers::Contains("min_steps"));
+  o = {};
+  REQUIRE_THROWS_AS(Sst(w.car, w.ws, Car::State(2.3, 1.5, 0), mon, w.goals, nullptr, o, 1), lgsst::InvalidArgument);
+}

@@ -1,0 +1,196 @@
+// End-to-end checks of the planner: every returned trajectory is re-integrated here with an
+// independent RK4, checked sample by sample for bounds and collisions, and its robustness is
+// recomputed both by the offline evaluator and by a hand-written evaluator of the paper's fragment.
+
+#include <cmath>
+#include <lgsst/io/models.hpp>
+#include <lgsst/io/problem.hpp>
+#include <lgsst/io/result.hpp>
+#include <lgsst/planner.hpp>
+#include <string>
+#include <vector>
+
+#include "catch.hpp"
+
+namespace {
+
+using lgsst::Vec2;
+
+std::string problem_path(const std::string& name) {
+  return std::string(LGSST_SOURCE_DIR) + "/examples/problems/" + name + ".json";
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kSlowdown = 6.0;  // ASan + UBSan builds run several times slower
+#else
+constexpr double kSlowdown = 1.0;
+#endif
+
+// Independent Ackermann RK4 (not the library's integrator).
+Eigen::Vector3d car_derivative(const Eigen::Vector3d& x, const Eigen::Vector2d& u, double wheelbase) {
+  return Eigen::Vector3d(u[0] * std::cos(x[2]), u[0] * std::sin(x[2]), u[0] * std::tan(u[1]) / wheelbase);
+}
+
+std::vector<Eigen::Vector3d> reintegrate(const Eigen::Vector3d& start, const std::vector<Eigen::Vector2d>& controls,
+                                         const std::vector<int>& steps, double h, double wheelbase) {
+  std::vector<Eigen::Vector3d> out{start};
+  Eigen::Vector3d x = start;
+  for (std::size_t i = 0; i < controls.size(); ++i) {
+    for (int s = 0; s < steps[i]; ++s) {
+      const auto& u = controls[i];
+      const Eigen::Vector3d k1 = car_derivative(x, u, wheelbase);
+      const Eigen::Vector3d k2 = car_derivative(x + 0.5 * h * k1, u, wheelbase);
+      const Eigen::Vector3d k3 = car_derivative(x + 0.5 * h * k2, u, wheelbase);
+      const Eigen::Vector3d k4 = car_derivative(x + h * k3, u, wheelbase);
+      x += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+      x[2] = std::remainder(x[2], 2 * M_PI);
+      out.push_back(x);
+    }
+  }
+  return out;
+}
+
+// The paper's fragment evaluated by hand: min over goals of max over in-window samples of r - |p - c|.
+struct DiscGoal {
+  double cx, cy, r, a, b;
+};
+double fragment_robustness(const std::vector<DiscGoal>& goals, const std::vector<double>& t,
+                           const std::vector<Eigen::Vector3d>& x) {
+  double rho = lgsst::kInf;
+  for (const auto& g : goals) {
+    double best = -lgsst::kInf;
+    for (std::size_t k = 0; k < t.size(); ++k)
+      if (t[k] >= g.a && t[k] <= g.b) best = std::max(best, g.r - std::hypot(x[k][0] - g.cx, x[k][1] - g.cy));
+    rho = std::min(rho, best);
+  }
+  return rho;
+}
+
+std::vector<DiscGoal> paper_goals(const std::string& name) {
+  const double inf = lgsst::kInf;
+  if (name == "paper-exp1") return {{5, 4, 0.3, 0, inf}, {10, 4, 0.3, 0, inf}};
+  if (name == "paper-exp2")
+    return {{0.5, 4, 0.3, 0, 3}, {5, 4, 0.3, 6, 20}, {10, 4, 0.3, 20, 40}, {10, 1, 0.3, 35, 65}};
+  return {{0.5, 4, 0.3, 0, 2},    {5, 4, 0.3, 6, 20},      {4, 1, 0.3, 20, 30},
+          {1, 1, 0.3, 25, 90},    {1.25, 3.5, 0.3, 30, 120}, {4, 6, 0.3, 35, 150}};
+}
+
+struct Checked {
+  bool satisfied;
+  double robustness;
+};
+
+// Plans `name` and checks everything the result claims; returns the verdict.
+Checked plan_and_check(const std::string& name, std::uint64_t seed, lgsst::Algorithm algorithm, double time_limit) {
+  auto problem = lgsst::io::load_problem(problem_path(name));
+  problem.planner.seed = seed;
+  problem.planner.algorithm = algorithm;
+  problem.planner.time_limit = time_limit * kSlowdown;
+  problem.planner.stop_at_first = true;
+  const lgsst::dynamics::Ackermann car(problem.robot.wheelbase, problem.robot.speed, problem.robot.steering);
+  const auto start = lgsst::io::start_state(car, problem);
+  const auto formula = lgsst::io::parse_spec(car, problem);
+  const auto r = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
+
+  INFO(name << " seed " << seed << " " << lgsst::to_string(algorithm) << " robustness " << r.robustness);
+  REQUIRE(r.controls.size() == r.durations.size());
+  REQUIRE(r.states.size() == r.times.size());
+  std::vector<Eigen::Vector2d> controls;
+  for (const auto& u : r.controls) {
+    REQUIRE(u[0] >= problem.robot.speed[0]);
+    REQUIRE(u[0] <= problem.robot.speed[1]);
+    REQUIRE(u[1] >= problem.robot.steering[0]);
+    REQUIRE(u[1] <= problem.robot.steering[1]);
+    controls.emplace_back(u[0], u[1]);
+  }
+  for (int d : r.durations) {
+    REQUIRE(d >= problem.planner.min_steps);
+    REQUIRE(d <= problem.planner.max_steps);
+  }
+  const auto xs = reintegrate(start, controls, r.durations, problem.planner.step, problem.robot.wheelbase);
+  REQUIRE(xs.size() == r.states.size());
+  std::vector<double> t(xs.size());
+  for (std::size_t k = 0; k < xs.size(); ++k) {
+    t[k] = static_cast<double>(k) * problem.planner.step;
+    REQUIRE(r.times[k] == Approx(t[k]).margin(1e-12));
+    REQUIRE((xs[k].head<2>() - r.states[k].head<2>()).norm() < 1e-9);
+    REQUIRE(std::abs(std::remainder(xs[k][2] - r.states[k][2], 2 * M_PI)) < 1e-9);
+    const Vec2 p(xs[k][0], xs[k][1]);
+    REQUIRE(problem.workspace.in_bounds(p));
+    REQUIRE(problem.workspace.valid(p));
+  }
+  // Robustness: the offline evaluator on our samples, a hand-written evaluator, and the monitor.
+  std::vector<double> flat;
+  for (const auto& x : xs) flat.insert(flat.end(), x.data(), x.data() + 3);
+  const double offline = lgsst::stl::robustness(formula, lgsst::stl::SignalView{t, flat, 3});
+  const double by_hand = fragment_robustness(paper_goals(name), t, xs);
+  REQUIRE(offline == Approx(by_hand).margin(1e-9));
+  REQUIRE(r.robustness == Approx(offline).margin(1e-9));
+  REQUIRE(r.monitor_robustness == Approx(offline).margin(1e-9));
+  REQUIRE(r.satisfied == (r.robustness >= 0));
+  return {r.satisfied, r.robustness};
+}
+
+}  // namespace
+
+TEST_CASE("LG-SST-STL solves the paper's experiments; every trajectory re-checked", "[e2e][planner]") {
+  for (const std::string name : {"paper-exp1", "paper-exp2", "paper-exp3"}) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const auto c = plan_and_check(name, seed, lgsst::Algorithm::LgSstStl, 10.0);
+      CHECK(c.satisfied);
+    }
+  }
+}
+
+TEST_CASE("SST-STL baseline returns valid trajectories with honest robustness", "[e2e][planner]") {
+  for (const std::string name : {"paper-exp1", "paper-exp2"}) {
+    plan_and_check(name, 1, lgsst::Algorithm::SstStl, 1.0);
+  }
+}
+
+TEST_CASE("same seed, same trajectory (one thread, iteration budget)", "[e2e][planner]") {
+  auto problem = lgsst::io::load_problem(problem_path("paper-exp2"));
+  problem.planner.max_iterations = 30000;
+  problem.planner.time_limit = 100;
+  const lgsst::dynamics::Ackermann car(problem.robot.wheelbase, problem.robot.speed, problem.robot.steering);
+  const auto start = lgsst::io::start_state(car, problem);
+  const auto formula = lgsst::io::parse_spec(car, problem);
+  const auto a = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
+  const auto b = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
+  REQUIRE(a.iterations == b.iterations);
+  REQUIRE(a.iterations == 30000);
+  REQUIRE(a.tree_states == b.tree_states);
+  REQUIRE(a.durations == b.durations);
+  REQUIRE(a.controls.size() == b.controls.size());
+  for (std::size_t i = 0; i < a.controls.size(); ++i) REQUIRE(a.controls[i] == b.controls[i]);
+  REQUIRE(a.robustness == b.robustness);
+  problem.planner.seed = 2;
+  const auto c = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
+  REQUIRE((c.durations != a.durations || c.tree_states != a.tree_states));
+}
+
+TEST_CASE("an impossible deadline ends at the time limit with the best trajectory", "[e2e][planner]") {
+  lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8));
+  const lgsst::dynamics::Ackermann car(0.4, {0.0, 1.5}, {-0.5, 0.5});
+  lgsst::PlannerOptions o;
+  o.time_limit = 0.5 * kSlowdown;
+  const auto r = lgsst::plan(car, ws, Eigen::Vector3d(0.5, 4, 0), "F[0,2](dist((x,y),(10,4)) <= 0.3)", o);
+  REQUIRE_FALSE(r.satisfied);
+  REQUIRE(r.robustness < 0);
+  REQUIRE(r.planning_time < o.time_limit * 1.5 + 0.5);
+  REQUIRE(!r.states.empty());
+  REQUIRE(r.notes.find("deadline") != std::string::npos);
+}
+
+TEST_CASE("safety conjuncts outside the fragment are honoured", "[e2e][planner]") {
+  // Goal behind a forbidden disc: the returned trajectory must satisfy G(!disc) too.
+  lgsst::world::Workspace ws(Vec2(0, 0), Vec2(8, 6));
+  const lgsst::dynamics::Ackermann car(0.4, {0.0, 1.5}, {-0.5, 0.5});
+  lgsst::PlannerOptions o;
+  o.time_limit = 10 * kSlowdown;
+  o.stop_at_first = true;
+  const std::string spec = "F[0,30](dist((x,y),(6,3)) <= 0.3) & G(!(dist((x,y),(3.5,3)) <= 0.6))";
+  const auto r = lgsst::plan(car, ws, Eigen::Vector3d(1, 3, 0), spec, o);
+  REQUIRE(r.satisfied);
+  for (const auto& s : r.states) REQUIRE(std::hypot(s[0] - 3.5, s[1] - 3) > 0.6);
+}
