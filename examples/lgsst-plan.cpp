@@ -125,7 +125,7 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
   try {
     result = lgsst::plan(dynamics, problem.workspace, start, formula, options, hooks);
   } catch (const lgsst::InvalidArgument& e) {
-    throw lgsst::ProblemError("/planner", e.what());
+    throw lgsst::ProblemError("/" + (e.field().empty() ? std::string("planner") : e.field()), e.what());
   }
   if (progress) std::fputc('\n', stderr);
 
@@ -139,6 +139,7 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
                     (result.satisfied ? ", satisfied" : ", NOT satisfied") + ", robustness " + fmt(result.robustness));
     scene.add_workspace(problem.workspace);
     if (result.lead) scene.add_lead_path(*result.lead, options.sampler_radius, options.propagation_radius);
+    scene.set_tree_label("tree (" + std::to_string(result.tree_states) + " states)");
     scene.add_tree(result.tree_edges);
     scene.add_goals(result.goals);
     std::vector<lgsst::Vec2> points;

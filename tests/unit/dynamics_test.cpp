@@ -280,3 +280,21 @@ TEST_CASE("IntegrationMethod spells like the problem file", "[dynamics]") {
   CHECK(std::string(lgsst::to_string(IntegrationMethod::Rk4)) == "rk4");
   CHECK(std::string(lgsst::to_string(IntegrationMethod::Euler)) == "euler");
 }
+
+TEST_CASE("Ackermann's own RK4 step equals the generic RK4 step", "[dynamics]") {
+  const lgsst::dynamics::Ackermann car(0.4, {-1.0, 1.5}, {-0.5, 0.5});
+  lgsst::Rng rng(17);
+  for (int i = 0; i < 2000; ++i) {
+    const lgsst::dynamics::Ackermann::State x(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-3.1, 3.1));
+    const lgsst::dynamics::Ackermann::Control u(rng.uniform(-1, 1.5), rng.uniform(-0.5, 0.5));
+    const double h = rng.uniform(0.001, 0.2);
+    const auto fast = lgsst::integrate_step(car, lgsst::IntegrationMethod::Rk4, x, u, h);
+    const auto k1 = car.derivative(x, u);
+    const auto k2 = car.derivative(lgsst::dynamics::Ackermann::State(x + (0.5 * h) * k1), u);
+    const auto k3 = car.derivative(lgsst::dynamics::Ackermann::State(x + (0.5 * h) * k2), u);
+    const auto k4 = car.derivative(lgsst::dynamics::Ackermann::State(x + h * k3), u);
+    lgsst::dynamics::Ackermann::State ref = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    car.normalize(ref);
+    REQUIRE((fast - ref).cwiseAbs().maxCoeff() <= 1e-12);
+  }
+}

@@ -81,12 +81,15 @@ struct Checked {
 };
 
 // Plans `name` and checks everything the result claims; returns the verdict.
-Checked plan_and_check(const std::string& name, std::uint64_t seed, lgsst::Algorithm algorithm, double time_limit) {
+Checked plan_and_check(const std::string& name, std::uint64_t seed, lgsst::Algorithm algorithm, double time_limit,
+                       int threads = 1, lgsst::CostMode cost = lgsst::CostMode::Paper) {
   auto problem = lgsst::io::load_problem(problem_path(name));
   problem.planner.seed = seed;
   problem.planner.algorithm = algorithm;
   problem.planner.time_limit = time_limit * kSlowdown;
   problem.planner.stop_at_first = true;
+  problem.planner.threads = threads;
+  problem.planner.cost = cost;
   const lgsst::dynamics::Ackermann car(problem.robot.wheelbase, problem.robot.speed, problem.robot.steering);
   const auto start = lgsst::io::start_state(car, problem);
   const auto formula = lgsst::io::parse_spec(car, problem);
@@ -193,4 +196,30 @@ TEST_CASE("safety conjuncts outside the fragment are honoured", "[e2e][planner]"
   const auto r = lgsst::plan(car, ws, Eigen::Vector3d(1, 3, 0), spec, o);
   REQUIRE(r.satisfied);
   for (const auto& s : r.states) REQUIRE(std::hypot(s[0] - 3.5, s[1] - 3) > 0.6);
+}
+
+TEST_CASE("parallel orders and the robustness cost also give checked, satisfying trajectories", "[e2e][planner]") {
+  CHECK(plan_and_check("paper-exp3", 4, lgsst::Algorithm::LgSstStl, 10.0, 2).satisfied);
+  CHECK(plan_and_check("paper-exp2", 4, lgsst::Algorithm::LgSstStl, 10.0, 1, lgsst::CostMode::Robustness).satisfied);
+}
+
+TEST_CASE("anytime: after the first solution the robustness cost keeps improving the margin", "[e2e][planner]") {
+  auto problem = lgsst::io::load_problem(problem_path("paper-exp2"));
+  problem.planner.cost = lgsst::CostMode::Robustness;
+  problem.planner.max_iterations = 150000;
+  problem.planner.time_limit = 60 * kSlowdown;
+  const lgsst::dynamics::Ackermann car(problem.robot.wheelbase, problem.robot.speed, problem.robot.steering);
+  const auto start = lgsst::io::start_state(car, problem);
+  const auto formula = lgsst::io::parse_spec(car, problem);
+  const auto r = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
+  REQUIRE(r.satisfied);
+  double first = -lgsst::kInf;
+  for (const auto& p : r.progress)
+    if (p.solved) {
+      first = p.best_robustness;
+      break;
+    }
+  INFO("first " << first << " final " << r.robustness);
+  REQUIRE(r.robustness >= first);
+  REQUIRE(r.robustness > 0.05);
 }

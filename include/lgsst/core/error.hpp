@@ -40,10 +40,17 @@ class ProblemError : public Error {
   std::string path_;
 };
 
-/// A bad argument to a library function (non-positive step, reversed bounds, ...).
+/// A bad argument to a library function (non-positive step, reversed bounds, ...). `field()` names
+/// the input it concerns when known ("start", "spec", "planner", ...), so a program can report it
+/// at the matching place of its own input (e.g. a JSON path).
 class InvalidArgument : public Error {
  public:
-  using Error::Error;
+  explicit InvalidArgument(const std::string& message, std::string field = {})
+      : Error(message), field_(std::move(field)) {}
+  const std::string& field() const noexcept { return field_; }
+
+ private:
+  std::string field_;
 };
 
 }  // namespace lgsst

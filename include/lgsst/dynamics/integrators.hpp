@@ -7,6 +7,7 @@
 #include <lgsst/dynamics/integration_method.hpp>
 
 #include <cmath>
+#include <concepts>
 #include <span>
 #include <string>
 
@@ -30,6 +31,8 @@ typename D::State integrate_step(const D& d, IntegrationMethod method, const typ
   if (method == IntegrationMethod::Euler) {
     const State k1 = d.derivative(x, u);
     next = x + h * k1;
+  } else if constexpr (requires { { d.rk4_step(x, u, h) } -> std::convertible_to<State>; }) {
+    next = d.rk4_step(x, u, h);  // a model's own RK4 (same method, less redundant work)
   } else {
     const State k1 = d.derivative(x, u);
     const State k2 = d.derivative(State(x + (0.5 * h) * k1), u);

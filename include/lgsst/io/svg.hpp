@@ -119,6 +119,8 @@ class SvgScene {
 
   /// The title line at the top.
   void set_title(std::string title) { title_ = std::move(title); }
+  /// Legend text of the tree drawn by add_tree (e.g. "tree (2618 states)").
+  void set_tree_label(std::string label) { tree_label_ = std::move(label); }
 
   /// Bounds, obstacles filled grey, and the obstacles inflated by the robot radius as dashed outlines.
   void add_workspace(const world::Workspace& ws) {
@@ -231,11 +233,18 @@ class SvgScene {
     using svg_detail::f;
     if (segments.empty()) return;
     std::string d;
-    for (const auto& [a, b] : segments)
-      svg_detail::append(d, "M", f(px(a.x())), " ", f(py(a.y())), "L", f(px(b.x())), " ", f(py(b.y())));
+    d.reserve(segments.size() * 16);
+    const Vec2* last = nullptr;
+    for (const auto& [a, b] : segments) {
+      // Chain segments that continue the previous one into one polyline (a tree edge is many
+      // integration steps): half the bytes of a move per segment.
+      if (last == nullptr || *last != a) svg_detail::append(d, "M", f(px(a.x())), " ", f(py(a.y())));
+      svg_detail::append(d, "L", f(px(b.x())), " ", f(py(b.y())));
+      last = &b;
+    }
     layer(Z::Tree) += "<path d=\"" + d + "\" fill=\"none\" stroke=\"#78909c\" stroke-opacity=\"0.5\" stroke-width=\"0.6\"/>\n";
     legend(Z::Tree, "<path d=\"M0 0 h22\" stroke=\"#78909c\" stroke-width=\"1\"/>",
-           "tree (" + std::to_string(segments.size()) + " edges)");
+           tree_label_.empty() ? "search tree" : tree_label_);
   }
 
   /// A trajectory coloured by time, with a colour bar; `times` has one entry per point (or is empty).
@@ -558,6 +567,7 @@ class SvgScene {
   Vec2 lo_, hi_;
   double scale_ = 1.0;
   std::string title_;
+  std::string tree_label_;
   std::array<std::string, static_cast<std::size_t>(Z::Count)> layers_{};
   std::string labels_;
   std::vector<Box> placed_;

@@ -73,6 +73,8 @@ struct SstOptions {
   /// Probability of drawing the speed control (models with D::kSpeedControl) around the speed that
   /// keeps the parent on schedule, instead of uniformly.
   double speed_bias = 0.5;
+  /// Edges tried per iteration, the one ending nearest to the sample kept (1 = the paper's SST).
+  int blossom = 1;
 };
 
 /// Counters of a run, for progress lines and benchmark logs.
@@ -158,6 +160,7 @@ class LayeredSst {
     // Layer offset: larger than any pruning radius, so different layers/progress never share a witness.
     key_offset_ = 1e3 * (1.0 + opt_.pruning_radius);
     edge_.resize(static_cast<std::size_t>(opt_.max_steps));
+    candidate_.resize(static_cast<std::size_t>(opt_.max_steps));
     scratch_.resize(rec_size_);
     add_root(s);
   }
@@ -206,63 +209,42 @@ class LayeredSst {
     sample_state(sample_, sample_layer);
     // Line 4: SST best-near selection among active nodes.
     const int parent = best_near(sample_);
-    // Lines 5-6: random control, random duration (whole number of steps).
-    const Control u = random_control(parent);
-    int steps = static_cast<int>(rng_.uniform_int(opt_.min_steps, opt_.max_steps));
+    // Lines 5-9: random control held for a random whole number of steps, propagated and tested.
+    // With blossom = k > 1 (beyond the paper, DIRT-style), k such edges are tried and the valid one
+    // ending nearest to the sample is kept.
     const std::int64_t k0 = step_index_[parent];
-    const auto max_k = static_cast<std::int64_t>(std::floor(opt_.horizon / opt_.step + 1e-9));
-    if (k0 + steps > max_k) {
-      steps = static_cast<int>(max_k - k0);
-      if (steps < 1) {
-        ++stats_.rejected_horizon;
-        return;
-      }
-    }
-    // Lines 7-9: propagate, every integration step valid and within r_prop of the lead path.
-    // Both tests are distances (clearance, distance to GP) and the position moves at most
-    // h * max_speed per step, so after one exact test the next floor(slack / (h v)) steps are known
-    // to pass and are not tested again: the same answer as testing every step, for less work.
     const bool guided = lead_ != nullptr;
-    const bool check_prop = guided && opt_.propagation_check;
-    const double reach = opt_.step * dyn_.max_speed() * (1.0 + 1e-9);
-    int free_steps = 0, near_steps = 0;
-    State x = state_[parent];
-    for (int s = 0; s < steps; ++s) {
-      x = integrate_step(dyn_, opt_.integration, x, u, opt_.step);
-      const bool test_free = free_steps == 0;
-      const bool test_near = check_prop && near_steps == 0;
-      if (!test_free) --free_steps;
-      if (check_prop && !test_near) --near_steps;
-      if (test_free || test_near) {
-        const Vec2 p = dyn_.position(x);
-        if (test_free) {
-          const double c = ws_.clearance(p);
-          if (!(c > 0) || !ws_.valid(p)) {
-            ++stats_.rejected_collision;
-            return;
-          }
-          free_steps = safe_steps(c, reach);
-        }
-        if (test_near) {
-          const double slack = opt_.propagation_radius - lead_->distance(p);
-          if (slack < 0) {
-            ++stats_.rejected_propagation;  // Alg. 4 line 8: reject states farther than r_prop from GP
-            return;
-          }
-          near_steps = safe_steps(slack, reach);
+    Control u = Control::Zero();
+    int steps = 0, layer = 0;
+    double best_d2 = kInf;
+    for (int b = 0; b < std::max(1, opt_.blossom); ++b) {
+      const Control ub = random_control(parent);
+      int sb = static_cast<int>(rng_.uniform_int(opt_.min_steps, opt_.max_steps));
+      if (!propagate(parent, ub, sb, candidate_)) continue;
+      // Lines 9-10: layer of the new node, adjacent to the parent's layer.
+      int lb = 0;
+      if (guided) {
+        lb = lead_->assign_layer(dyn_.position(candidate_[static_cast<std::size_t>(sb - 1)]));
+        if (opt_.layer_check && std::abs(lb - layer_[parent]) > 1) {
+          ++stats_.rejected_layer;
+          continue;
         }
       }
-      edge_[static_cast<std::size_t>(s)] = x;
-    }
-    // Lines 9-10: layer of the new node, adjacent to the parent's layer.
-    int layer = 0;
-    if (guided) {
-      layer = lead_->assign_layer(dyn_.position(x));
-      if (opt_.layer_check && std::abs(layer - layer_[parent]) > 1) {
-        ++stats_.rejected_layer;
-        return;
+      if (opt_.blossom > 1) {
+        selection_point(candidate_[static_cast<std::size_t>(sb - 1)], static_cast<double>(k0 + sb) * opt_.step, cq_);
+        double d2 = 0;
+        for (int i = 0; i < kSelDim; ++i) d2 += (cq_[i] - sq_[i]) * (cq_[i] - sq_[i]);
+        if (!(d2 < best_d2)) continue;
+        best_d2 = d2;
       }
+      u = ub;
+      steps = sb;
+      layer = lb;
+      std::swap(candidate_, edge_);
+      if (opt_.blossom <= 1) break;
     }
+    if (steps == 0) return;
+    const State x = edge_[static_cast<std::size_t>(steps - 1)];
     // Line 11: incremental STL monitor over every sample of the edge, and the task progress.
     std::copy_n(record(parent), rec_size_, scratch_.data());
     std::uint32_t progress = progress_[parent];
@@ -316,15 +298,17 @@ class LayeredSst {
   /// The best satisfying trajectory if any, else the best unsatisfying one (highest robustness).
   ControlSequence<D> best() const { return extract(stats_.solved ? best_solution_ : best_partial_); }
 
-  /// Straight segments parent -> child of every live node (for pictures): each edge re-integrated.
-  void edges(std::vector<std::pair<Vec2, Vec2>>& out, std::size_t max_edges = 200000) const {
+  /// The edges of every live node as chains of segments (for pictures): each edge re-integrated,
+  /// keeping every `stride`-th step and the end.
+  void edges(std::vector<std::pair<Vec2, Vec2>>& out, int stride = 3, std::size_t max_segments = 200000) const {
     out.clear();
-    for (std::size_t i = 1; i < parent_.size() && out.size() < max_edges; ++i) {
+    for (std::size_t i = 1; i < parent_.size() && out.size() < max_segments; ++i) {
       if (!alive_[i]) continue;
       State x = state_[static_cast<std::size_t>(parent_[i])];
       Vec2 a = dyn_.position(x);
       for (int s = 0; s < steps_[i]; ++s) {
         x = integrate_step(dyn_, opt_.integration, x, control_[i], opt_.step);
+        if ((s + 1) % std::max(stride, 1) != 0 && s + 1 != steps_[i]) continue;
         const Vec2 b = dyn_.position(x);
         out.emplace_back(a, b);
         a = b;
@@ -363,6 +347,55 @@ class LayeredSst {
   }
 
  private:
+  /// Alg. 4 lines 7-9: integrates `steps` steps of `u` from `parent` into `out` (the count may be cut
+  /// at the horizon), testing every step for validity and for the distance to the lead path. Both
+  /// tests are distances (clearance, distance to GP) and the position moves at most h * max_speed per
+  /// step, so after one exact test the next floor(slack / (h v)) steps are known to pass and are not
+  /// tested again: the same answers as testing every step, for less work.
+  bool propagate(int parent, const Control& u, int& steps, std::vector<State>& out) {
+    const std::int64_t k0 = step_index_[static_cast<std::size_t>(parent)];
+    const auto max_k = static_cast<std::int64_t>(std::floor(opt_.horizon / opt_.step + 1e-9));
+    if (k0 + steps > max_k) {
+      steps = static_cast<int>(max_k - k0);
+      if (steps < 1) {
+        ++stats_.rejected_horizon;
+        return false;
+      }
+    }
+    const bool check_prop = lead_ != nullptr && opt_.propagation_check;
+    const double reach = opt_.step * dyn_.max_speed() * (1.0 + 1e-9);
+    int free_steps = 0, near_steps = 0;
+    State x = state_[static_cast<std::size_t>(parent)];
+    for (int s = 0; s < steps; ++s) {
+      x = integrate_step(dyn_, opt_.integration, x, u, opt_.step);
+      const bool test_free = free_steps == 0;
+      const bool test_near = check_prop && near_steps == 0;
+      if (!test_free) --free_steps;
+      if (check_prop && !test_near) --near_steps;
+      if (test_free || test_near) {
+        const Vec2 p = dyn_.position(x);
+        if (test_free) {
+          const double c = ws_.clearance(p);
+          if (!(c > 0) || !ws_.valid(p)) {
+            ++stats_.rejected_collision;
+            return false;
+          }
+          free_steps = safe_steps(c, reach);
+        }
+        if (test_near) {
+          const double slack = opt_.propagation_radius - lead_->distance(p);
+          if (slack < 0) {
+            ++stats_.rejected_propagation;  // Alg. 4 line 8: reject states farther than r_prop from GP
+            return false;
+          }
+          near_steps = safe_steps(slack, reach);
+        }
+      }
+      out[static_cast<std::size_t>(s)] = x;
+    }
+    return true;
+  }
+
   /// Steps after a test at distance `slack` that cannot cross the boundary (moving at most `reach` per step).
   static int safe_steps(double slack, double reach) noexcept {
     if (!(reach > 0)) return std::numeric_limits<int>::max();
@@ -650,7 +683,8 @@ class LayeredSst {
   std::vector<int> rep_;  // representative node of each witness (-1 none)
 
   // Scratch, reused every iteration (no allocation once warm).
-  std::vector<State> edge_;
+  std::vector<State> edge_, candidate_;  // accepted edge and the one being tried (swapped)
+  std::array<double, kSelDim> cq_{};
   std::vector<double> scratch_;
   std::array<double, kSelDim> sq_{};
   std::array<double, kWitDim> wq_{};

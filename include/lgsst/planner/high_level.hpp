@@ -116,17 +116,19 @@ inline kino::SstOptions sst_options(const PlannerOptions& o, double horizon) {
   s.propagation_radius = o.propagation_radius;
   s.time_spread = o.time_spread;
   s.speed_bias = o.speed_bias;
+  s.blossom = o.blossom;
   return s;
 }
 
 inline void validate(const PlannerOptions& o) {
-  auto bad = [](const std::string& what) { throw InvalidArgument(what); };
+  auto bad = [](const std::string& what) { throw InvalidArgument(what, "planner"); };
   if (!(o.time_limit > 0) || !std::isfinite(o.time_limit))
     bad("time_limit must be a finite number > 0, got " + std::to_string(o.time_limit));
   if (!(o.step > 0) || !std::isfinite(o.step)) bad("step must be > 0, got " + std::to_string(o.step));
   if (o.min_steps < 1 || o.max_steps < o.min_steps)
     bad("need 1 <= min_steps <= max_steps, got " + std::to_string(o.min_steps) + ", " + std::to_string(o.max_steps));
   if (o.threads < 1) bad("threads must be >= 1, got " + std::to_string(o.threads));
+  if (o.blossom < 1) bad("blossom must be >= 1, got " + std::to_string(o.blossom));
   if (!(o.horizon >= 0) || !std::isfinite(o.horizon)) bad("horizon must be >= 0, got " + std::to_string(o.horizon));
 }
 
@@ -158,9 +160,11 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   dynamics.normalize(x0);
   const Vec2 p0 = dynamics.position(x0);
   if (!workspace.in_bounds(p0))
-    throw InvalidArgument("start (" + std::to_string(p0.x()) + ", " + std::to_string(p0.y()) + ") is out of bounds");
+    throw InvalidArgument("start (" + std::to_string(p0.x()) + ", " + std::to_string(p0.y()) + ") is out of bounds",
+                          "start");
   if (!workspace.valid(p0))
-    throw InvalidArgument("start (" + std::to_string(p0.x()) + ", " + std::to_string(p0.y()) + ") is in collision");
+    throw InvalidArgument("start (" + std::to_string(p0.x()) + ", " + std::to_string(p0.y()) + ") is in collision",
+                          "start");
 
   PlanResult<D> result;
   result.algorithm = options.algorithm;
@@ -174,6 +178,21 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
     result.goals = stl::extract_fragment(spec, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi)).goals;
   }
   const std::vector<TimedGoal>& goals = result.goals;
+  // A goal region that does not meet the workspace can never be visited: that is bad input, not a
+  // planning failure.
+  for (std::size_t i = 0; i < goals.size(); ++i) {
+    const Region& r = goals[i].region;
+    const Vec2 lo = workspace.lo(), hi = workspace.hi();
+    const Vec2 nearest = r.center.cwiseMax(lo).cwiseMin(hi);
+    const bool meets = r.kind == Region::Kind::Circle
+                           ? (nearest - r.center).norm() <= r.radius
+                           : (r.min.array() <= hi.array()).all() && (r.max.array() >= lo.array()).all();
+    if (!meets)
+      throw InvalidArgument("goal " + std::to_string(i) + " (" + spec.to_string(goals[i].formula_node) +
+                                ") lies outside the workspace [" + std::to_string(lo.x()) + ", " + std::to_string(hi.x()) +
+                                "] x [" + std::to_string(lo.y()) + ", " + std::to_string(hi.y()) + "]",
+                            "spec");
+  }
 
   // Task layer (Alg. 2) - also used to size the horizon of the baseline.
   std::vector<task::CandidateOrder> orders;
@@ -212,13 +231,14 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
     std::unique_ptr<Planner> planner;
     bool failed = false;  // lead path could not be planned
     std::string failure;
+    double started_at = -1;  // seconds since plan() started, when its tree first grew
   };
   const bool guided = options.algorithm == Algorithm::LgSstStl && !orders.empty();
   if (options.algorithm == Algorithm::LgSstStl && goals.empty())
     result.notes += "the specification has no goals of the paper's fragment: planning without a lead path. ";
   std::vector<Job> jobs(guided ? orders.size() : 1);
   for (std::size_t i = 0; i < jobs.size(); ++i) jobs[i].order = guided ? static_cast<int>(i) : -1;
-  result.candidates = guided ? orders.size() : (orders.empty() ? 0 : orders.size());
+  result.candidates = guided ? orders.size() : 0;
 
   // Aggregate statistics over all jobs, for progress. A running planner publishes its counters
   // through its progress callback (under `mutex`), so other threads never read a live tree.
@@ -334,11 +354,13 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
       // A planner returns at its first solution (the others stop at once through solved_flag),
       // or at the end of its slice. The solved job then runs alone until the deadline (anytime).
       const auto progress = make_progress(ji);
+      if (job.started_at < 0) job.started_at = elapsed();
       job.planner->run(deadline, &solved_flag, progress, progress_period, budget);
       if (job.planner->solved()) {
         int expected = -1;
         if (winner.compare_exchange_strong(expected, static_cast<int>(ji))) {
-          first_time.store(elapsed());
+          // The planner timed its first solution in wall time from its first run(); add when that was.
+          first_time.store(job.started_at + job.planner->stats().first_solution_time);
           solved_flag.store(true);
           if (!options.stop_at_first) {
             const std::uint64_t rest = iterations_left();
@@ -380,7 +402,7 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   for (const auto& j : jobs) {
     if (j.failed) result.notes += "order " + std::to_string(j.order) + ": " + j.failure + ". ";
     if (!j.planner) continue;
-    ++result.tried;
+    if (guided) ++result.tried;
     const auto st = j.planner->stats();
     result.iterations += st.iterations;
     result.tree_states += st.tree_states;

@@ -49,6 +49,7 @@ struct PlannerOptions {
   double nominal_speed = 0.6;   ///< key "nominal_speed": schedule speed as a fraction of the top speed
   double time_spread = 2.0;     ///< key "time_spread": noise (s) around the scheduled time of a sample
   double speed_bias = 0.5;      ///< key "speed_bias": probability of pacing the speed control
+  int blossom = 1;  ///< key "blossom": edges tried per iteration, nearest to the sample kept (1 = SST)
 };
 
 }  // namespace lgsst
