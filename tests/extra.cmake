@@ -67,7 +67,7 @@ endif()
 # scripts/check-ompl-log.py compares every value and type in its SQLite database with the log.
 # (The OMPL side-by-side program registers its own check in examples/ompl/CMakeLists.txt.)
 set(LGSST_OMPL_READER "/usr/bin/ompl_benchmark_statistics")
-if(LGSST_BUILD_EXAMPLES AND EXISTS "${LGSST_OMPL_READER}" AND
+if(LGSST_BUILD_EXAMPLES AND EXISTS "${LGSST_OMPL_READER}" AND EXISTS "${PROJECT_SOURCE_DIR}/examples/lgsst-bench.cpp" AND
    (NOT LGSST_EXAMPLE_FILTER OR "${PROJECT_SOURCE_DIR}/examples/lgsst-bench.cpp" MATCHES "${LGSST_EXAMPLE_FILTER}"))
   find_package(Python3 COMPONENTS Interpreter QUIET)
   if(Python3_Interpreter_FOUND)

@@ -125,6 +125,48 @@ struct WithinSet {
   bool empty() const noexcept { return out.empty(); }
 };
 
+/// Map from caller ids to internal slots: a plain vector for the dense ids a planner hands out
+/// (0, 1, 2, ...: no allocation per insertion beyond amortised growth), a hash map for ids far
+/// beyond the dense range.
+class IdMap {
+ public:
+  static constexpr std::uint32_t kAbsent = std::numeric_limits<std::uint32_t>::max() - 1;
+
+  std::uint32_t* find(std::size_t id) noexcept {
+    if (id < dense_.size()) return dense_[id] == kAbsent ? nullptr : &dense_[id];
+    const auto it = sparse_.find(id);
+    return it == sparse_.end() ? nullptr : &it->second;
+  }
+  const std::uint32_t* find(std::size_t id) const noexcept { return const_cast<IdMap*>(this)->find(id); }
+
+  /// Inserts id -> value unless present; returns the slot and whether it was inserted.
+  std::pair<std::uint32_t*, bool> try_emplace(std::size_t id, std::uint32_t value) {
+    if (id >= dense_.size() && id <= 2 * dense_.size() + 4096 && sparse_.find(id) == sparse_.end())
+      dense_.resize(std::max<std::size_t>(id + 1, 2 * dense_.size()), kAbsent);
+    if (id < dense_.size()) {
+      if (dense_[id] != kAbsent) return {&dense_[id], false};
+      dense_[id] = value;
+      return {&dense_[id], true};
+    }
+    auto [it, fresh] = sparse_.try_emplace(id, value);
+    return {&it->second, fresh};
+  }
+
+  void erase(std::size_t id) {
+    if (id < dense_.size()) dense_[id] = kAbsent;
+    else sparse_.erase(id);
+  }
+
+  void clear() {
+    dense_.clear();
+    sparse_.clear();
+  }
+
+ private:
+  std::vector<std::uint32_t> dense_;
+  std::unordered_map<std::size_t, std::uint32_t> sparse_;
+};
+
 /// Result set that hands every point with squared distance <= r2 to a visitor, storing nothing.
 template <class Visitor>
 struct VisitSet {
@@ -197,19 +239,19 @@ class KdTree {
         throw InvalidArgument("KdTree::insert: point of id " + std::to_string(id) +
                               " has non-finite coordinate " + std::to_string(d) + " (" +
                               std::to_string(p[d]) + ")");
-    auto [it, fresh] = where_.try_emplace(id, kRemoved);
+    auto [slot, fresh] = where_.try_emplace(id, kRemoved);
     if (!fresh)
       throw InvalidArgument("KdTree::insert: id " + std::to_string(id) +
-                            (it->second == kRemoved ? " was removed before; ids may not be reused"
-                                                    : " is already in the tree"));
+                            (*slot == kRemoved ? " was removed before; ids may not be reused"
+                                               : " is already in the tree"));
     if (impl_->cloud.pts.size() >= kMaxInternal) {
-      where_.erase(it);
+      where_.erase(id);
       throw InvalidArgument("KdTree::insert: more than " + std::to_string(kMaxInternal) + " points");
     }
     const auto idx = static_cast<std::uint32_t>(impl_->cloud.pts.size());
     impl_->cloud.pts.push_back(p);
     impl_->ids.push_back(id);
-    it->second = idx;
+    *slot = idx;
     impl_->index.addPoints(idx, idx);
     ++live_;
   }
@@ -218,11 +260,11 @@ class KdTree {
   /// forest is rebuilt from the live points once dead ones outnumber them.
   void remove(std::size_t id) {
     ensure();
-    auto it = where_.find(id);
-    if (it == where_.end() || it->second == kRemoved)
+    std::uint32_t* slot = where_.find(id);
+    if (slot == nullptr || *slot == kRemoved)
       throw InvalidArgument("KdTree::remove: id " + std::to_string(id) + " is not in the tree");
-    impl_->index.removePoint(it->second);
-    it->second = kRemoved;
+    impl_->index.removePoint(*slot);
+    *slot = kRemoved;
     --live_;
     ++dead_;
     if (dead_ > kCompactMin && dead_ > live_) compact();
@@ -230,8 +272,8 @@ class KdTree {
 
   /// True when id is in the tree (inserted and not removed).
   bool contains(std::size_t id) const {
-    const auto it = where_.find(id);
-    return it != where_.end() && it->second != kRemoved;
+    const std::uint32_t* slot = where_.find(id);
+    return slot != nullptr && *slot != kRemoved;
   }
   /// Number of points in the tree.
   std::size_t size() const noexcept { return live_; }
@@ -241,10 +283,10 @@ class KdTree {
   /// The point stored under id (reference valid until the next insert, remove or clear); throws
   /// InvalidArgument if id is not in the tree.
   const Point& point(std::size_t id) const {
-    const auto it = where_.find(id);
-    if (it == where_.end() || it->second == kRemoved)
+    const std::uint32_t* slot = where_.find(id);
+    if (slot == nullptr || *slot == kRemoved)
       throw InvalidArgument("KdTree::point: id " + std::to_string(id) + " is not in the tree");
-    return impl_->cloud.pts[it->second];
+    return impl_->cloud.pts[*slot];
   }
 
   /// The closest point to q, or nullopt when the tree is empty.
@@ -354,9 +396,9 @@ class KdTree {
     fresh->cloud.pts.reserve(live_);
     fresh->ids.reserve(live_);
     for (std::size_t i = 0; i < impl_->ids.size(); ++i) {
-      auto it = where_.find(impl_->ids[i]);
-      if (it->second != static_cast<std::uint32_t>(i)) continue;  // removed
-      it->second = static_cast<std::uint32_t>(fresh->ids.size());
+      std::uint32_t* slot = where_.find(impl_->ids[i]);
+      if (*slot != static_cast<std::uint32_t>(i)) continue;  // removed
+      *slot = static_cast<std::uint32_t>(fresh->ids.size());
       fresh->cloud.pts.push_back(impl_->cloud.pts[i]);
       fresh->ids.push_back(impl_->ids[i]);
     }
@@ -366,7 +408,7 @@ class KdTree {
   }
 
   std::unique_ptr<Impl> impl_;
-  std::unordered_map<std::size_t, std::uint32_t> where_;  // id -> internal index, kRemoved once removed
+  detail::IdMap where_;  // id -> internal index, kRemoved once removed
   std::size_t live_ = 0;
   std::size_t dead_ = 0;
 };
