@@ -1,0 +1,428 @@
+// lgsst-bench: runs planners on a problem file N times and writes an OMPL benchmark log (FORMATS.md section 5).
+//   lgsst-bench PROBLEM.json [--runs N] [--time-limit S] [--algorithms A,B] [--log FILE.log]
+// Runs every chosen algorithm with seeds 1..N, one thread each, the time limit per run; writes the log
+// that OMPL's ompl_benchmark_statistics.py turns into its SQLite database (and Planner Arena into plots),
+// prints a summary table to stdout and one progress line per run to stderr.
+// Exit status: 0 ok, 2 bad input (or the log cannot be written).
+//
+// Log contents (see docs/benchmarks.md):
+//   run properties: time REAL (planning time, s), solved BOOLEAN (the returned trajectory satisfies the
+//   specification), status ENUM (OMPL's PlannerStatus: Exact solution / Approximate solution / Timeout),
+//   graph states INTEGER (tree nodes at the end, over every order tried), iterations INTEGER,
+//   best cost REAL (the paper's cost J of the returned satisfying trajectory; inf = NULL if none),
+//   robustness REAL (offline robustness of the returned trajectory; -inf = NULL), time to first solution
+//   REAL (NULL if none), solution length REAL (length of the trajectory in the plane, m), memory REAL
+//   (peak growth of the heap in use during the run, glibc mallinfo2, MiB: unlike the process RSS it can
+//   be attributed to one run inside one process), plus seed, iterations per second, trajectory cost,
+//   solution duration, solution segments, candidate orders and orders tried (io::BenchColumn).
+//   progress properties (every 0.05 s on a fixed grid, see io::resample_progress): time, best cost,
+//   robustness (of the best trajectory so far), graph states, iterations.
+
+#include <malloc.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <lgsst/io/benchmark_log.hpp>
+#include <lgsst/io/models.hpp>
+#include <lgsst/io/problem.hpp>
+#include <lgsst/io/result.hpp>
+#include <lgsst/planner.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: lgsst-bench PROBLEM.json [--runs N] [--time-limit S] [--algorithms A,B] [--log FILE.log]\n"
+    "  --runs N          runs per algorithm, seeds 1..N (default 10)\n"
+    "  --time-limit S    seconds per run (default: the problem's planner.time_limit)\n"
+    "  --algorithms A,B  comma-separated, from lg-sst-stl, sst-stl (default lg-sst-stl,sst-stl)\n"
+    "  --log FILE.log    OMPL benchmark log to write (default: <problem name>.log in the current folder)\n";
+
+constexpr double kProgressPeriod = 0.05;  // the log's progress grid (s)
+constexpr double kSamplePeriod = 0.005;   // how often the planner reports progress (s)
+
+struct Args {
+  std::string problem;
+  int runs = 10;
+  std::optional<double> time_limit;
+  std::vector<lgsst::Algorithm> algorithms{lgsst::Algorithm::LgSstStl, lgsst::Algorithm::SstStl};
+  std::optional<std::string> log;
+};
+
+struct UsageError {
+  std::string message;
+};
+
+template <class T>
+T parse_number(const std::string& flag, const std::string& text) {
+  T value{};
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end) throw UsageError{flag + ": not a valid number: \"" + text + "\""};
+  return value;
+}
+
+std::vector<lgsst::Algorithm> parse_algorithms(const std::string& text) {
+  std::vector<lgsst::Algorithm> out;
+  std::size_t pos = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', pos);
+    const std::string name = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    lgsst::Algorithm a;
+    if (name == "lg-sst-stl")
+      a = lgsst::Algorithm::LgSstStl;
+    else if (name == "sst-stl")
+      a = lgsst::Algorithm::SstStl;
+    else
+      throw UsageError{"--algorithms: unknown algorithm \"" + name + "\" (expected lg-sst-stl or sst-stl)"};
+    if (std::find(out.begin(), out.end(), a) != out.end())
+      throw UsageError{"--algorithms: \"" + name + "\" given twice"};
+    out.push_back(a);
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  return out;
+}
+
+Args parse_args(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError{arg + " needs a value"};
+      return argv[++i];
+    };
+    if (arg == "--runs") {
+      a.runs = parse_number<int>(arg, value());
+      if (a.runs < 1) throw UsageError{"--runs must be >= 1, got " + std::to_string(a.runs)};
+    } else if (arg == "--time-limit") {
+      const double t = parse_number<double>(arg, value());
+      if (!(t > 0) || !std::isfinite(t)) throw UsageError{"--time-limit must be a number > 0, got " + std::to_string(t)};
+      a.time_limit = t;
+    } else if (arg == "--algorithms") {
+      a.algorithms = parse_algorithms(value());
+    } else if (arg == "--log") {
+      a.log = value();
+      if (a.log->empty()) throw UsageError{"--log needs a file name"};
+    } else if (arg == "--help" || arg == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    } else if (!arg.empty() && arg[0] == '-') {
+      throw UsageError{"unknown option " + arg};
+    } else if (a.problem.empty()) {
+      a.problem = arg;
+    } else {
+      throw UsageError{"more than one problem file: " + a.problem + " and " + arg};
+    }
+  }
+  if (a.problem.empty()) throw UsageError{"missing PROBLEM.json"};
+  return a;
+}
+
+std::string fmt(double v, int digits = 4) {
+  if (std::isnan(v)) return "-";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+std::string num17(double v) { return lgsst::io::round_trip(v); }
+
+/// One word: whitespace replaced by '_' (OMPL's reader keeps only the last token of these lines).
+std::string one_word(std::string s, const std::string& fallback) {
+  for (char& c : s)
+    if (std::isspace(static_cast<unsigned char>(c))) c = '_';
+  return s.empty() ? fallback : s;
+}
+
+std::string host_name() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return one_word(buf, "unknown");
+}
+
+std::string now_text() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&t, &tm);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S", &tm);
+  return buf;
+}
+
+std::string cpu_info() {
+  std::ifstream f("/proc/cpuinfo");
+  std::string line, model;
+  int cpus = 0;
+  while (std::getline(f, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      ++cpus;
+      if (model.empty()) {
+        const auto colon = line.find(':');
+        if (colon != std::string::npos) model = line.substr(colon + 1);
+        while (!model.empty() && model.front() == ' ') model.erase(model.begin());
+      }
+    }
+  }
+  std::string out;
+  if (!model.empty()) out += "model name: " + model + "\n";
+  out += "logical cpus: " + std::to_string(cpus > 0 ? cpus : static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN))) + "\n";
+  return out;
+}
+
+/// Every planner parameter, with the problem file's key names (FORMATS.md section 3).
+std::vector<std::pair<std::string, std::string>> common_properties(const lgsst::PlannerOptions& o, int runs) {
+  auto b = [](bool v) { return std::string(v ? "true" : "false"); };
+  return {{"algorithm", lgsst::to_string(o.algorithm)},
+          {"time_limit", num17(o.time_limit)},
+          {"seeds", "1.." + std::to_string(runs)},
+          {"threads", std::to_string(o.threads)},
+          {"step", num17(o.step)},
+          {"min_steps", std::to_string(o.min_steps)},
+          {"max_steps", std::to_string(o.max_steps)},
+          {"selection_radius", num17(o.selection_radius)},
+          {"pruning_radius", num17(o.pruning_radius)},
+          {"sampler_radius", num17(o.sampler_radius)},
+          {"propagation_radius", num17(o.propagation_radius)},
+          {"goal_bias", num17(o.goal_bias)},
+          {"stop_at_first", b(o.stop_at_first)},
+          {"cost", lgsst::to_string(o.cost)},
+          {"prune", b(o.prune)},
+          {"time_weight", num17(o.time_weight)},
+          {"angle_weight", num17(o.angle_weight)},
+          {"spatial_bias", b(o.spatial_bias)},
+          {"propagation_check", b(o.propagation_check)},
+          {"layer_check", b(o.layer_check)},
+          {"integration", lgsst::to_string(o.integration)},
+          {"max_iterations", std::to_string(o.max_iterations)},
+          {"lead_iterations", std::to_string(o.lead_iterations)},
+          {"lead_margin", num17(o.lead_margin)},
+          {"horizon", num17(o.horizon)},
+          {"timed_lead", b(o.timed_lead)},
+          {"nominal_speed", num17(o.nominal_speed)},
+          {"time_spread", num17(o.time_spread)},
+          {"speed_bias", num17(o.speed_bias)},
+          {"blossom", std::to_string(o.blossom)},
+          {"progress_period", num17(kProgressPeriod)}};
+}
+
+/// Heap bytes in use (glibc mallinfo2: small chunks in every arena plus mmapped blocks).
+double heap_in_use() {
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<double>(m.uordblks) + static_cast<double>(m.hblkhd);
+}
+
+struct Stats {
+  double median = std::nan(""), min = std::nan(""), max = std::nan("");
+};
+
+Stats stats_of(std::vector<double> v) {
+  Stats s;
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }), v.end());
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  s.min = v.front();
+  s.max = v.back();
+  const std::size_t n = v.size();
+  s.median = n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  if (std::isnan(s.median)) s.median = v[n / 2];  // -inf + inf
+  return s;
+}
+
+template <lgsst::Dynamics D>
+int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = lgsst::io::start_state(dynamics, problem);
+  const auto formula = lgsst::io::parse_spec(dynamics, problem);
+  lgsst::PlannerOptions base = problem.planner;
+  if (args.time_limit) base.time_limit = *args.time_limit;
+  base.threads = 1;
+
+  lgsst::io::BenchmarkLog log;
+  log.experiment = one_word(problem.name, std::filesystem::path(args.problem).stem().string());
+  log.hostname = host_name();
+  log.date = now_text();
+  log.cpuinfo = cpu_info();
+  log.seed = 1;
+  log.time_limit = base.time_limit;
+  log.memory_limit = 0;
+  log.run_count = args.runs;
+  log.enums.push_back(lgsst::io::ompl_status_enum());
+  {
+    std::ostringstream setup;
+    setup << "problem file: " << args.problem << "\n"
+          << "name: " << problem.name << "\n"
+          << "spec: " << problem.spec << "\n"
+          << "workspace: x [" << problem.workspace.lo().x() << ", " << problem.workspace.hi().x() << "], y ["
+          << problem.workspace.lo().y() << ", " << problem.workspace.hi().y() << "], "
+          << problem.workspace.obstacles().size() << " obstacles, robot radius " << problem.robot.radius << "\n"
+          << "robot: " << problem.robot.model << ", wheelbase " << problem.robot.wheelbase << ", speed ["
+          << problem.robot.speed[0] << ", " << problem.robot.speed[1] << "], steering [" << problem.robot.steering[0]
+          << ", " << problem.robot.steering[1] << "]\n"
+          << "start:";
+    for (double v : problem.start) setup << " " << num17(v);
+    setup << "\nseeds 1.." << args.runs << ", one thread per run, progress every " << kProgressPeriod << " s\n";
+    log.setup = setup.str();
+  }
+  log.properties.push_back({"problem_file", "TEXT", args.problem});
+  log.properties.push_back({"robot_model", "TEXT", problem.robot.model});
+  log.properties.push_back({"obstacles", "INTEGER", std::to_string(problem.workspace.obstacles().size())});
+  if (problem.spec.find(" = ") == std::string::npos && problem.spec.find_first_of("\r\n") == std::string::npos)
+    log.properties.push_back({"spec", "TEXT", problem.spec});
+
+  const std::string log_path = args.log ? *args.log : log.experiment + ".log";
+  const auto count = static_cast<std::size_t>(std::max(1.0, std::round(base.time_limit / kProgressPeriod)));
+  const auto t_all = Clock::now();
+
+  struct Summary {
+    std::string name;
+    int solved = 0;
+    std::vector<double> first, rho, states, rate;
+  };
+  std::vector<Summary> summaries;
+
+  for (const lgsst::Algorithm algorithm : args.algorithms) {
+    lgsst::PlannerOptions options = base;
+    options.algorithm = algorithm;
+    lgsst::io::LogPlanner planner;
+    planner.name = lgsst::to_string(algorithm);
+    planner.common = common_properties(options, args.runs);
+    planner.run_properties = lgsst::io::bench_run_properties();
+    planner.progress_properties = lgsst::io::bench_progress_properties();
+    Summary summary;
+    summary.name = planner.name;
+    for (int i = 1; i <= args.runs; ++i) {
+      options.seed = static_cast<std::uint64_t>(i);
+      // Progress is taken 10x finer than the log's grid, so that the first sample reporting a solution
+      // bounds the time to first solution within a few milliseconds (see `first` below).
+      lgsst::PlanHooks hooks;
+      hooks.progress_period = kSamplePeriod;
+      // Memory: the peak growth of the heap in use, sampled about every kProgressPeriod from the progress
+      // hook (the planner thread calls it, the last time before the trees are freed).
+      const double heap0 = heap_in_use();
+      double heap_peak = heap0;
+      double next_heap = 0;
+      hooks.on_progress = [&](const lgsst::ProgressSample& s) {
+        if (s.time < next_heap) return;
+        next_heap = s.time + kProgressPeriod;
+        heap_peak = std::max(heap_peak, heap_in_use());
+      };
+      lgsst::PlanResult<D> r;
+      try {
+        r = lgsst::plan(dynamics, problem.workspace, start, formula, options, hooks);
+      } catch (const lgsst::InvalidArgument& e) {
+        throw lgsst::ProblemError("/planner", e.what());
+      }
+      double length = 0;
+      for (std::size_t k = 1; k < r.states.size(); ++k)
+        length += (dynamics.position(r.states[k]) - dynamics.position(r.states[k - 1])).norm();
+      const double rate = r.planning_time > 0 ? static_cast<double>(r.iterations) / r.planning_time : std::nan("");
+      // Time to first solution, as the planner measured it when the satisfying node was found.
+      const double first = r.time_to_first_solution >= 0 ? r.time_to_first_solution : lgsst::kInf;
+      const lgsst::io::LogStatus status = r.satisfied            ? lgsst::io::LogStatus::ExactSolution
+                                          : r.states.size() > 1 ? lgsst::io::LogStatus::ApproximateSolution
+                                                                : lgsst::io::LogStatus::Timeout;
+      using C = lgsst::io::BenchColumn;
+      using lgsst::io::at;
+      std::vector<double> row = lgsst::io::bench_run_row();
+      at(row, C::Time) = r.planning_time;
+      at(row, C::Solved) = r.satisfied ? 1 : 0;
+      at(row, C::Status) = static_cast<double>(static_cast<int>(status));
+      at(row, C::GraphStates) = static_cast<double>(r.tree_states);
+      at(row, C::Iterations) = static_cast<double>(r.iterations);
+      at(row, C::BestCost) = r.satisfied ? r.cost : lgsst::kInf;
+      at(row, C::Robustness) = r.robustness;
+      at(row, C::FirstSolution) = std::isfinite(first) ? first : std::nan("");
+      at(row, C::Length) = length;
+      at(row, C::Memory) = (heap_peak - heap0) / (1024.0 * 1024.0);
+      at(row, C::Seed) = static_cast<double>(i);
+      at(row, C::Rate) = rate;
+      at(row, C::TrajectoryCost) = r.cost;
+      at(row, C::Duration) = r.times.empty() ? 0.0 : r.times.back();
+      at(row, C::Segments) = static_cast<double>(r.controls.size());
+      at(row, C::Candidates) = static_cast<double>(r.candidates);
+      at(row, C::Tried) = static_cast<double>(r.tried);
+      planner.runs.push_back(std::move(row));
+
+      std::vector<std::vector<double>> samples;
+      samples.reserve(r.progress.size());
+      for (const auto& s : r.progress) {
+        if (!samples.empty() && !(s.time > samples.back()[0])) continue;
+        samples.push_back({s.time, s.solved ? s.best_cost : lgsst::kInf, s.best_robustness,
+                           static_cast<double>(s.tree_states), static_cast<double>(s.iterations)});
+      }
+      planner.progress.push_back(lgsst::io::resample_progress(samples, {lgsst::kInf, -lgsst::kInf, 1.0, 0.0},
+                                                              kProgressPeriod, count));
+
+      if (r.satisfied) ++summary.solved;
+      summary.first.push_back(std::isfinite(first) ? first : std::nan(""));
+      summary.rho.push_back(r.robustness);
+      summary.states.push_back(static_cast<double>(r.tree_states));
+      summary.rate.push_back(rate);
+
+      std::fprintf(stderr, "[%s %d/%d] seed %d: %s, robustness %s, first solution %s s, %zu states, %s it/s, %.2f s\n",
+                   planner.name.c_str(), i, args.runs, i, r.satisfied ? "satisfied" : "NOT satisfied",
+                   fmt(r.robustness).c_str(),
+                   std::isfinite(first) ? fmt(first, 3).c_str() : "-", r.tree_states,
+                   fmt(rate, 3).c_str(), r.planning_time);
+      if (std::isfinite(first) != r.satisfied)
+        std::fprintf(stderr, "  warning: the planner %s a solution but the returned trajectory is %s (robustness %s)\n",
+                     std::isfinite(first) ? "reported" : "did not report",
+                     r.satisfied ? "satisfying" : "not satisfying", num17(r.robustness).c_str());
+    }
+    log.planners.push_back(std::move(planner));
+    summaries.push_back(std::move(summary));
+  }
+  log.total_time = std::chrono::duration<double>(Clock::now() - t_all).count();
+  lgsst::io::write_file_atomic(log_path, lgsst::io::benchmark_log_text(log));
+
+  std::printf("%s: %d runs per planner, %.3g s each, log %s\n", log.experiment.c_str(), args.runs, base.time_limit,
+              log_path.c_str());
+  std::printf("%-12s %7s  %-26s %-26s %-26s %-26s\n", "planner", "solved", "first solution (s)", "robustness",
+              "graph states", "iterations/s");
+  std::printf("%-12s %7s  %-26s %-26s %-26s %-26s\n", "", "", "median [min, max]", "median [min, max]",
+              "median [min, max]", "median [min, max]");
+  auto cell = [](const Stats& s, int digits) {
+    return fmt(s.median, digits) + " [" + fmt(s.min, digits) + ", " + fmt(s.max, digits) + "]";
+  };
+  for (const auto& s : summaries) {
+    const std::string solved = std::to_string(s.solved) + "/" + std::to_string(args.runs);
+    std::printf("%-12s %7s  %-26s %-26s %-26s %-26s\n", s.name.c_str(), solved.c_str(), cell(stats_of(s.first), 3).c_str(),
+                cell(stats_of(s.rho), 3).c_str(), cell(stats_of(s.states), 3).c_str(), cell(stats_of(s.rate), 3).c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  try {
+    args = parse_args(argc, argv);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "lgsst-bench: %s\n%s", e.message.c_str(), kUsage);
+    return 2;
+  }
+  try {
+    const lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
+    return lgsst::io::visit_model(problem.robot, [&](const auto& model) { return run(model, problem, args); });
+  } catch (const lgsst::Error& e) {
+    std::fprintf(stderr, "lgsst-bench: %s: %s\n", args.problem.c_str(), e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lgsst-bench: %s: internal error: %s\n", args.problem.c_str(), e.what());
+    return 2;
+  }
+}
