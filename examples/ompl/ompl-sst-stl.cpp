@@ -438,18 +438,13 @@ template <lgsst::Dynamics D>
 double planning_horizon(const D& d, const lgsst::PlannerOptions& o, const std::vector<lgsst::TimedGoal>& goals,
                         const lgsst::Vec2& p0) {
   if (o.horizon > 0) return o.horizon;
-  if (goals.empty()) return 30.0;
   auto orders = lgsst::task::candidate_plans(goals, p0, d.max_speed()).orders;
   if (orders.empty()) {
     lgsst::task::CandidateOptions relaxed;
     relaxed.prune_deadlines = false;
     orders = lgsst::task::candidate_plans(goals, p0, d.max_speed(), relaxed).orders;
   }
-  double latest = 0;
-  for (const auto& g : goals)
-    if (g.bounded()) latest = std::max(latest, g.b);
-  const double travel = orders.empty() ? 0.0 : orders.front().lower_bound / std::max(d.max_speed(), 1e-9);
-  return std::max(latest, 3.0 * travel + 10.0);
+  return lgsst::planning_horizon(goals, orders, d.max_speed());
 }
 
 struct RunOutput {

@@ -16,6 +16,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -141,7 +142,40 @@ int signal_index(const D& d, std::string_view name) {
   return -1;
 }
 
+/// A goal region that does not meet the workspace can never be visited: bad input, not a planning
+/// failure. Throws InvalidArgument (field "spec") naming the goal.
+inline void check_goals_meet_workspace(std::span<const TimedGoal> goals, const stl::Formula& spec,
+                                       const world::Workspace& workspace) {
+  const Vec2 lo = workspace.lo(), hi = workspace.hi();
+  for (std::size_t i = 0; i < goals.size(); ++i) {
+    const Region& r = goals[i].region;
+    const Vec2 nearest = r.center.cwiseMax(lo).cwiseMin(hi);
+    const bool meets = r.kind == Region::Kind::Circle
+                           ? (nearest - r.center).norm() <= r.radius
+                           : (r.min.array() <= hi.array()).all() && (r.max.array() >= lo.array()).all();
+    if (!meets)
+      throw InvalidArgument("goal " + std::to_string(i) + " (" + spec.to_string(goals[i].formula_node) +
+                                ") lies outside the workspace [" + std::to_string(lo.x()) + ", " +
+                                std::to_string(hi.x()) + "] x [" + std::to_string(lo.y()) + ", " +
+                                std::to_string(hi.y()) + "]",
+                            "spec");
+  }
+}
+
 }  // namespace detail
+
+/// The default horizon (latest time of any tree node) when PlannerOptions::horizon is 0: the latest
+/// finite window end, or three times the straight-line travel time of the best order plus 10 s if
+/// that is later (unbounded goals), 30 s without goals.
+inline double planning_horizon(std::span<const TimedGoal> goals, std::span<const task::CandidateOrder> orders,
+                               double max_speed) {
+  if (goals.empty()) return 30.0;
+  double latest = 0;
+  for (const auto& g : goals)
+    if (g.bounded()) latest = std::max(latest, g.b);
+  const double travel = orders.empty() ? 0.0 : orders.front().lower_bound / std::max(max_speed, 1e-9);
+  return std::max(latest, 3.0 * travel + 10.0);
+}
 
 /// Algorithm 1. Plans a trajectory of `dynamics` from `start` in `workspace` satisfying `spec`.
 /// Throws lgsst::Error on bad input (invalid start, bad options); a specification that cannot be
@@ -178,21 +212,7 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
     result.goals = stl::extract_fragment(spec, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi)).goals;
   }
   const std::vector<TimedGoal>& goals = result.goals;
-  // A goal region that does not meet the workspace can never be visited: that is bad input, not a
-  // planning failure.
-  for (std::size_t i = 0; i < goals.size(); ++i) {
-    const Region& r = goals[i].region;
-    const Vec2 lo = workspace.lo(), hi = workspace.hi();
-    const Vec2 nearest = r.center.cwiseMax(lo).cwiseMin(hi);
-    const bool meets = r.kind == Region::Kind::Circle
-                           ? (nearest - r.center).norm() <= r.radius
-                           : (r.min.array() <= hi.array()).all() && (r.max.array() >= lo.array()).all();
-    if (!meets)
-      throw InvalidArgument("goal " + std::to_string(i) + " (" + spec.to_string(goals[i].formula_node) +
-                                ") lies outside the workspace [" + std::to_string(lo.x()) + ", " + std::to_string(hi.x()) +
-                                "] x [" + std::to_string(lo.y()) + ", " + std::to_string(hi.y()) + "]",
-                            "spec");
-  }
+  detail::check_goals_meet_workspace(goals, spec, workspace);
 
   // Task layer (Alg. 2) - also used to size the horizon of the baseline.
   std::vector<task::CandidateOrder> orders;
@@ -209,15 +229,7 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
       orders = task::candidate_plans(goals, p0, dynamics.max_speed(), relaxed).orders;
     }
   }
-  double horizon = options.horizon;
-  if (horizon <= 0) {
-    double latest = 0;
-    for (const auto& g : goals)
-      if (g.bounded()) latest = std::max(latest, g.b);
-    const double travel = orders.empty() ? 0.0 : orders.front().lower_bound / std::max(dynamics.max_speed(), 1e-9);
-    horizon = std::max(latest, 3.0 * travel + 10.0);
-    if (goals.empty()) horizon = 30.0;
-  }
+  const double horizon = options.horizon > 0 ? options.horizon : planning_horizon(goals, orders, dynamics.max_speed());
   const kino::SstOptions sopt = detail::sst_options(options, horizon);
 
   std::mutex mutex;  // guards published counters, progress samples and hooks when threads > 1
