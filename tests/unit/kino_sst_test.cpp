@@ -76,8 +76,8 @@ void check_tree(const Sst& sst, const World& w, const lgsst::kino::SstOptions& o
     REQUIRE((n.progress & par.progress) == par.progress);  // goals once met stay met
     REQUIRE(w.ws.valid(n.p));
     if (lead != nullptr) {
-      REQUIRE(std::abs(n.layer - par.layer) <= 1);  // Alg. 4 line 10
-      REQUIRE(lead->distance(n.p) <= o.propagation_radius + 1e-9);  // Alg. 4 line 8
+      REQUIRE(std::abs(n.layer - par.layer) <= 1);  // Alg. 4 line 11
+      REQUIRE(lead->distance(n.p) <= o.propagation_radius + 1e-9);  // Alg. 4 line 9
       REQUIRE(n.layer == lead->assign_layer(n.p));  // Alg. 6
     }
     if (expect_pruning && n.alive && !n.active) REQUIRE(children[i] > 0);  // inactive leaves are deleted

@@ -50,8 +50,8 @@ struct SstOptions {
   double step = 0.05;              ///< integration step (s)
   int min_steps = 2;               ///< shortest control duration (steps)
   int max_steps = 60;              ///< longest control duration (steps)
-  double selection_radius = 0.5;   ///< delta_s of best-near selection
-  double pruning_radius = 0.3;     ///< delta_bn of the witness set
+  double selection_radius = 0.5;   ///< delta_BN of Li et al.: best-near selection radius
+  double pruning_radius = 0.3;     ///< delta_s of Li et al.: witness (pruning) radius
   double goal_bias = 0.05;         ///< probability of sampling inside a goal region
   double horizon = 60.0;           ///< no node later than this (s)
   CostMode cost = CostMode::Paper;
@@ -63,8 +63,8 @@ struct SstOptions {
   std::uint64_t max_iterations = 0;  ///< 0 = no limit
   // Guidance by a lead path (ignored without one).
   bool spatial_bias = true;         ///< Alg. 4 line 3 / Alg. 5
-  bool propagation_check = true;    ///< Alg. 4 line 8, on every sample of the edge
-  bool layer_check = true;          ///< Alg. 4 line 10
+  bool propagation_check = true;    ///< Alg. 4 line 9, on every sample of the edge
+  bool layer_check = true;          ///< Alg. 4 line 11
   double sampler_radius = 0.5;      ///< s_r
   double propagation_radius = 0.8;  ///< r_prop
   // Beyond the paper: sample a time with each state from the lead path's schedule (TimedLead), so
@@ -221,7 +221,7 @@ class LayeredSst {
       const Control ub = random_control(parent);
       int sb = static_cast<int>(rng_.uniform_int(opt_.min_steps, opt_.max_steps));
       if (!propagate(parent, ub, sb, candidate_)) continue;
-      // Lines 9-10: layer of the new node, adjacent to the parent's layer.
+      // Lines 10-11: layer of the new node, adjacent to the parent's layer.
       int lb = 0;
       if (guided) {
         lb = lead_->assign_layer(dyn_.position(candidate_[static_cast<std::size_t>(sb - 1)]));
@@ -245,7 +245,7 @@ class LayeredSst {
     }
     if (steps == 0) return;
     const State x = edge_[static_cast<std::size_t>(steps - 1)];
-    // Line 11: incremental STL monitor over every sample of the edge, and the task progress.
+    // Line 12: incremental STL monitor over every sample of the edge, and the task progress.
     std::copy_n(record(parent), rec_size_, scratch_.data());
     std::uint32_t progress = progress_[parent];
     for (int s = 0; s < steps; ++s) {
@@ -256,7 +256,7 @@ class LayeredSst {
     }
     const stl::Verdict verdict = mon_.verdict(scratch_.data());
     const double cost = node_cost(opt_.cost, cost_[parent], verdict.star);
-    // Lines 12-16 with SST's witness test (IsNodeLocallyBest): keep only locally best nodes.
+    // Lines 13-16 with SST's witness test (IsNodeLocallyBest): keep only locally best nodes.
     const double t_end = static_cast<double>(k0 + steps) * opt_.step;
     witness_point(x, t_end, layer, progress, wq_);
     int witness = -1;
@@ -385,7 +385,7 @@ class LayeredSst {
         if (test_near) {
           const double slack = opt_.propagation_radius - lead_->distance(p);
           if (slack < 0) {
-            ++stats_.rejected_propagation;  // Alg. 4 line 8: reject states farther than r_prop from GP
+            ++stats_.rejected_propagation;  // Alg. 4 line 9: reject states farther than r_prop from GP
             return false;
           }
           near_steps = safe_steps(slack, reach);
@@ -565,7 +565,7 @@ class LayeredSst {
     return u;
   }
 
-  /// SST BestNear: the lowest-cost active node within delta_s of the sample, else the nearest one.
+  /// SST BestNear: the lowest-cost active node within delta_BN of the sample, else the nearest one.
   int best_near(const State& sample) {
     selection_point(sample, sample_time_, sq_);
     int best = -1;

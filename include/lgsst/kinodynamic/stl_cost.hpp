@@ -8,7 +8,7 @@ namespace lgsst {
 
 /// How node cost is built from the STL robustness.
 enum class CostMode {
-  Paper,       ///< Alg. 4 line 11: cost(child) = cost(parent) + J(child), J = -min(rho_bar, 0)
+  Paper,       ///< Alg. 4 line 12: cost(child) = cost(parent) + J(child), J = -min(rho_bar, 0)
   Robustness,  ///< cost(child) = -rho_bar(child): keeps improving the margin after the first satisfying plan
 };
 

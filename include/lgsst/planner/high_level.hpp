@@ -363,8 +363,9 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
         if (left == kExhausted) return;
         budget = budget == 0 ? left : std::min(budget, left);
       }
-      // A planner returns at its first solution (the others stop at once through solved_flag),
-      // or at the end of its slice. The solved job then runs alone until the deadline (anytime).
+      // A planner returns at the end of its slice, at the deadline, when another job has solved
+      // (solved_flag), or - with stop_at_first - at its own first solution. A solved job then runs
+      // alone until the deadline (anytime) unless stop_at_first.
       const auto progress = make_progress(ji);
       if (job.started_at < 0) job.started_at = elapsed();
       job.planner->run(deadline, &solved_flag, progress, progress_period, budget);

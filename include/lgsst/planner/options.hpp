@@ -23,10 +23,10 @@ struct PlannerOptions {
   double step = 0.05;                         ///< key "step": integration step (s)
   int min_steps = 2;                          ///< key "min_steps": shortest control duration, in steps
   int max_steps = 60;                         ///< key "max_steps": longest control duration, in steps
-  double selection_radius = 0.5;              ///< key "selection_radius": SST delta_s (best-near)
-  double pruning_radius = 0.3;                ///< key "pruning_radius": SST delta_bn (witnesses)
+  double selection_radius = 0.5;              ///< key "selection_radius": SST best-near radius (delta_BN in Li et al.)
+  double pruning_radius = 0.3;                ///< key "pruning_radius": SST witness radius (delta_s in Li et al.)
   double sampler_radius = 0.5;                ///< key "sampler_radius": s_r of Alg. 5
-  double propagation_radius = 0.8;            ///< key "propagation_radius": r_prop of Alg. 4 line 8
+  double propagation_radius = 0.8;            ///< key "propagation_radius": r_prop of Alg. 4 line 9
   double goal_bias = 0.05;                    ///< key "goal_bias": probability of sampling inside a goal
   int threads = 1;                            ///< key "threads": candidate orders planned in parallel
   bool stop_at_first = false;                 ///< key "stop_at_first": return the first satisfying plan

@@ -159,7 +159,7 @@ struct CandidateSearch {
         out->complete = false;
         return;
       }
-      // Alg. 2 line 7: a goal that must come first is still unvisited.
+      // Alg. 2 line 8 (no_violation): a goal that must come first is still unvisited.
       if (pred_mask[g] & ~placed) {
         out->pruned_by_precedence = saturating_add(out->pruned_by_precedence, below);
         continue;
