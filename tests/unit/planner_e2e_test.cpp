@@ -196,6 +196,11 @@ TEST_CASE("safety conjuncts outside the fragment are honoured", "[e2e][planner]"
   const auto r = lgsst::plan(car, ws, Eigen::Vector3d(1, 3, 0), spec, o);
   REQUIRE(r.satisfied);
   for (const auto& s : r.states) REQUIRE(std::hypot(s[0] - 3.5, s[1] - 3) > 0.6);
+  // The lead path itself goes around the forbidden disc (it is an obstacle for GeoPlanner).
+  REQUIRE(r.lead.has_value());
+  for (const auto& sub : r.lead->subpaths())
+    for (std::size_t k = 1; k < sub.size(); ++k)
+      REQUIRE(lgsst::point_segment_distance(Vec2(3.5, 3), sub[k - 1], sub[k]) > 0.6);
 }
 
 TEST_CASE("parallel orders and the robustness cost also give checked, satisfying trajectories", "[e2e][planner]") {

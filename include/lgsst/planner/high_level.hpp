@@ -208,8 +208,23 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   const stl::Monitor monitor(spec);
   const int xi = detail::signal_index(dynamics, "x");
   const int yi = detail::signal_index(dynamics, "y");
+  // The lead path avoids, besides the obstacles, the regions of safety conjuncts G(!region)
+  // (beyond the paper): a lead through a forbidden region would guide the tree into it.
+  world::Workspace lead_world = workspace;
   if (xi >= 0 && yi >= 0) {
-    result.goals = stl::extract_fragment(spec, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi)).goals;
+    const auto fragment = stl::extract_fragment(spec, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
+    result.goals = fragment.goals;
+    for (const Region& r : stl::keep_out_regions(spec, fragment, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi))) {
+      bool blocks_task = r.contains(p0);  // the start or a goal inside: leave it to the cost
+      for (const auto& g : fragment.goals) blocks_task = blocks_task || r.contains(g.region.center);
+      if (blocks_task) continue;
+      try {
+        if (r.kind == Region::Kind::Circle) lead_world.add(world::Circle{r.center, r.radius});
+        else lead_world.add(world::Box{r.min, r.max});
+      } catch (const InvalidArgument&) {
+        // a degenerate region (zero radius, empty box) blocks nothing
+      }
+    }
   }
   const std::vector<TimedGoal>& goals = result.goals;
   detail::check_goals_meet_workspace(goals, spec, workspace);
@@ -325,7 +340,7 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
       ropt.margin = options.lead_margin;
       try {
         job.lead = std::make_unique<geometric::LeadPath>(geometric::LeadPath::plan(
-            workspace, p0, goals, orders[static_cast<std::size_t>(job.order)].order, ropt, lead_rng));
+            lead_world, p0, goals, orders[static_cast<std::size_t>(job.order)].order, ropt, lead_rng));
       } catch (const Error& e) {
         job.failed = true;
         job.failure = e.what();

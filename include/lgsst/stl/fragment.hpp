@@ -175,4 +175,20 @@ inline Fragment extract_fragment(const Formula& f, std::size_t x_index, std::siz
   return out;
 }
 
+/// Regions a safety conjunct keeps the robot out of for the whole trajectory: the other conjuncts of
+/// the form `G(!region)` (interval [0, inf]), region as for goals. The planner hands them to the lead
+/// path planner as obstacles (beyond the paper); the STL cost and goal test still enforce them.
+inline std::vector<Region> keep_out_regions(const Formula& f, const Fragment& fragment, std::size_t x_index,
+                                            std::size_t y_index) {
+  std::vector<Region> out;
+  for (int id : fragment.other_conjuncts) {
+    const Node& n = f.node(id);
+    if (n.kind != Kind::Always || n.interval.a != 0.0 || !std::isinf(n.interval.b)) continue;
+    const int inner = f.child(id, 0);
+    if (f.node(inner).kind != Kind::Not) continue;
+    if (auto r = detail::region_of(f, f.child(inner, 0), x_index, y_index)) out.push_back(*r);
+  }
+  return out;
+}
+
 }  // namespace lgsst::stl
