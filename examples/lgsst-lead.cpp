@@ -271,6 +271,9 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::fprintf(stderr, "lgsst-lead: %s\n%s", e.message.c_str(), kUsage);
     return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lgsst-lead: %s\n", e.what());
+    return 2;
   }
   try {
     const lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
@@ -280,6 +283,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lgsst-lead: %s: internal error: %s\n", args.problem.c_str(), e.what());
+    return 2;
+  } catch (...) {
+    std::fprintf(stderr, "lgsst-lead: %s: internal error\n", args.problem.c_str());
     return 2;
   }
 }

@@ -5,8 +5,13 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <lgsst/io/models.hpp>
 #include <lgsst/io/problem.hpp>
@@ -15,6 +20,7 @@
 #include <lgsst/planner.hpp>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace {
@@ -61,16 +67,21 @@ Args parse_args(int argc, char** argv) {
     } else if (arg == "--seed") {
       a.seed = parse_number<std::uint64_t>(arg, value());
     } else if (arg == "--time-limit") {
-      const double t = parse_number<double>(arg, value());
-      if (!(t > 0) || !std::isfinite(t)) throw UsageError{"--time-limit must be a number > 0, got " + std::to_string(t)};
+      const std::string text = value();
+      const double t = parse_number<double>(arg, text);
+      // The same range as the problem file's planner.time_limit (io/problem.hpp).
+      if (!(t > 0) || !(t <= lgsst::io::kMaxTimeLimit))
+        throw UsageError{"--time-limit must be a number in (0, " + std::to_string(static_cast<long long>(lgsst::io::kMaxTimeLimit)) +
+                         "] (seconds), got " + text};
       a.time_limit = t;
     } else if (arg == "--algorithm") {
       a.algorithm = value();
       if (*a.algorithm != "lg-sst-stl" && *a.algorithm != "sst-stl")
         throw UsageError{"--algorithm must be lg-sst-stl or sst-stl, got \"" + *a.algorithm + "\""};
     } else if (arg == "--threads") {
-      a.threads = parse_number<int>(arg, value());
-      if (*a.threads < 1) throw UsageError{"--threads must be >= 1"};
+      const std::string text = value();
+      a.threads = parse_number<int>(arg, text);
+      if (*a.threads < 1 || *a.threads > 1024) throw UsageError{"--threads must be in [1, 1024], got " + text};
     } else if (arg == "--quiet") {
       a.quiet = true;
     } else if (arg == "--help" || arg == "-h") {
@@ -85,7 +96,27 @@ Args parse_args(int argc, char** argv) {
     }
   }
   if (a.problem.empty()) throw UsageError{"missing PROBLEM.json"};
+  if (a.out && a.svg && *a.out == *a.svg) throw UsageError{"--out and --svg name the same file " + *a.out};
   return a;
+}
+
+/// Fails early (before planning for seconds) when an output file cannot be written: its directory
+/// is missing or not writable, or the path is a directory. Leaves nothing behind.
+void check_writable(const std::string& flag, const std::string& path) {
+  std::error_code ec;
+  if (path.empty()) throw lgsst::Error(flag + ": empty file name");
+  const auto st = std::filesystem::status(path, ec);
+  if (std::filesystem::is_directory(st)) throw lgsst::Error(flag + ": cannot write " + path + ": Is a directory");
+  // /dev/null, a FIFO, ...: written in place (write_file_atomic); opening a FIFO here would block.
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) return;
+  const std::string probe = path + ".tmp";  // the name write_file_atomic / SvgScene::write use
+  const bool existed = std::filesystem::exists(probe, ec);
+  errno = 0;
+  {
+    std::ofstream f(probe, std::ios::binary | std::ios::app);
+    if (!f) throw lgsst::Error(flag + ": cannot write " + path + ": " + std::strerror(errno != 0 ? errno : EACCES));
+  }
+  if (!existed) std::remove(probe.c_str());
 }
 
 std::string format_order(const std::vector<int>& order) {
@@ -131,7 +162,8 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
 
   if (args.out) {
     const auto doc = lgsst::io::result_json(dynamics, result, problem.name, options.seed);
-    lgsst::io::write_file_atomic(*args.out, doc.dump(1) + "\n");
+    // replace: a name taken from a file name need not be UTF-8, and dump() would throw on it.
+    lgsst::io::write_file_atomic(*args.out, doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   }
   if (args.svg) {
     lgsst::io::SvgScene scene(problem.workspace.lo(), problem.workspace.hi());
@@ -146,7 +178,12 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
     for (const auto& s : result.states) points.push_back(dynamics.position(s));
     scene.add_trajectory(points, result.times);
     scene.add_start(dynamics.position(start), start.size() > 2 ? start[2] : 0.0);
-    scene.write(*args.svg);
+    try {
+      scene.write(*args.svg);
+    } catch (...) {
+      if (args.out) std::remove(args.out->c_str());  // exit 2 leaves no output behind
+      throw;
+    }
   }
   std::printf("%s %s seed %llu: %s, robustness %s, cost %s, first solution %s s, %.3f s, %llu iterations, "
               "%zu states, order %s of %zu candidates (%zu tried)\n",
@@ -172,6 +209,9 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::fprintf(stderr, "lgsst-plan: %s\n%s", e.message.c_str(), kUsage);
     return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lgsst-plan: %s\n", e.what());
+    return 2;
   }
   try {
     lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
@@ -180,12 +220,17 @@ int main(int argc, char** argv) {
     if (args.algorithm)
       problem.planner.algorithm = *args.algorithm == "sst-stl" ? lgsst::Algorithm::SstStl : lgsst::Algorithm::LgSstStl;
     if (args.threads) problem.planner.threads = *args.threads;
+    if (args.out) check_writable("--out", *args.out);
+    if (args.svg) check_writable("--svg", *args.svg);
     return lgsst::io::visit_model(problem.robot, [&](const auto& model) { return run(model, problem, args); });
   } catch (const lgsst::Error& e) {
     std::fprintf(stderr, "lgsst-plan: %s: %s\n", args.problem.c_str(), e.what());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lgsst-plan: %s: internal error: %s\n", args.problem.c_str(), e.what());
+    return 2;
+  } catch (...) {
+    std::fprintf(stderr, "lgsst-plan: %s: internal error\n", args.problem.c_str());
     return 2;
   }
 }

@@ -208,7 +208,10 @@ int main(int argc, char** argv) {
     std::cerr << "lgsst-stl-eval: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "lgsst-stl-eval: " << e.what() << "\n";
+    std::cerr << "lgsst-stl-eval: internal error: " << e.what() << "\n";
+    return 2;
+  } catch (...) {
+    std::cerr << "lgsst-stl-eval: internal error\n";
     return 2;
   }
 }

@@ -78,3 +78,6 @@ if(LGSST_BUILD_EXAMPLES AND EXISTS "${LGSST_OMPL_READER}" AND EXISTS "${PROJECT_
     set_tests_properties("bench:ompl-log" PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS bench)
   endif()
 endif()
+
+# --- Bad input to the programs: one `cmake -P` test per row of tests/bad_inputs/cases.json ----------------
+include("${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/tests.cmake")

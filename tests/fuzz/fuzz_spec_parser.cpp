@@ -5,8 +5,9 @@
 //     so printing is idempotent;
 //   * the offline robustness of the original and the re-parsed formula agree bit for bit on a short signal.
 // Any violation calls fuzz_bug(), which prints the reason and aborts so libFuzzer saves the input.
-// LGSST_FUZZ_TOLERATE_DEPTH=1 in the environment skips one known finding (a formula just inside
-// stl::kMaxNesting whose to_string() adds parentheses that push it past the limit) to fuzz on.
+// LGSST_FUZZ_TOLERATE_DEPTH=1 in the environment skips "nested too deeply" failures of the re-parse. It
+// was added for a finding now fixed (255 '!' + "x >= 1" printed as 255 '!' + "(x >= 1)", one level too
+// deep: a '(' right after '!' now shares the operator's level; seed corpus/spec/nots-at-cap.stl).
 #include <lgsst/core/error.hpp>
 #include <lgsst/stl/ast.hpp>
 #include <lgsst/stl/parser.hpp>

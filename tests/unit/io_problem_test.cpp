@@ -1,5 +1,6 @@
 #include <lgsst/io/problem.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -28,6 +29,24 @@ json base() {
 
 std::string problem_path(const std::string& name) {
   return std::string(LGSST_SOURCE_DIR) + "/examples/problems/" + name + ".json";
+}
+
+// {"a":{"a":...{}...}} nested `depth` objects deep.
+std::string deep_objects(std::size_t depth) {
+  std::string text;
+  for (std::size_t i = 0; i < depth; ++i) text += i + 1 < depth ? "{\"a\":" : "{";
+  return text + std::string(depth, '}');
+}
+
+// An array nested `depth` deep, built without recursion.
+json deep_array(std::size_t depth) {
+  json j = json::array();
+  for (std::size_t i = 1; i < depth; ++i) {
+    json outer = json::array();
+    outer.push_back(std::move(j));
+    j = std::move(outer);
+  }
+  return j;
 }
 
 struct BadCase {
@@ -106,6 +125,14 @@ TEST_CASE("io: bad problem documents name the offending value", "[io]") {
       {"step negative", [](json& j) { j["planner"]["step"] = -0.1; }, "/planner/step: ", "must be > 0, got -0.1"},
       {"step zero", [](json& j) { j["planner"]["step"] = 0; }, "/planner/step: ", "must be > 0"},
       {"time_limit zero", [](json& j) { j["planner"]["time_limit"] = 0; }, "/planner/time_limit: ", "must be > 0"},
+      {"time_limit too long for the clock", [](json& j) { j["planner"]["time_limit"] = 1e300; }, "/planner/time_limit: ", "must be <= 1e9 (s), got 1e+300"},
+      {"polygon with too many points",
+       [](json& j) {
+         json pts = json::array();
+         for (int i = 0; i < 10001; ++i) pts.push_back({std::cos(i * 6.283185307179586 / 10001), std::sin(i * 6.283185307179586 / 10001)});
+         j["workspace"]["obstacles"][2]["points"] = pts;
+       },
+       "/workspace/obstacles/2/points: ", "at most 10000 points, got 10001"},
       {"time_limit string", [](json& j) { j["planner"]["time_limit"] = "10"; }, "/planner/time_limit: ", "expected a number"},
       {"unknown algorithm", [](json& j) { j["planner"]["algorithm"] = "rrt"; }, "/planner/algorithm: ", "unknown algorithm \"rrt\""},
       {"unknown cost", [](json& j) { j["planner"]["cost"] = "time"; }, "/planner/cost: ", "unknown cost"},
@@ -136,8 +163,16 @@ TEST_CASE("io: bad problem documents name the offending value", "[io]") {
       {"nominal_speed above one", [](json& j) { j["planner"]["nominal_speed"] = 1.2; }, "/planner/nominal_speed: ", "(0, 1]"},
       {"nominal_speed zero", [](json& j) { j["planner"]["nominal_speed"] = 0; }, "/planner/nominal_speed: ", "must be > 0"},
       {"time_spread negative", [](json& j) { j["planner"]["time_spread"] = -1; }, "/planner/time_spread: ", "must be >= 0"},
+      {"blossom zero", [](json& j) { j["planner"]["blossom"] = 0; }, "/planner/blossom: ", "must be >= 1"},
       {"speed_bias above one", [](json& j) { j["planner"]["speed_bias"] = 2; }, "/planner/speed_bias: ", "must be in [0, 1]"},
       {"max_iterations negative", [](json& j) { j["planner"]["max_iterations"] = -5; }, "/planner/max_iterations: ", "must be >= 0"},
+      // A caller-built document may be deeper than any parsed one: messages must not recurse into it.
+      {"name a 100000-deep array", [](json& j) { j["name"] = deep_array(100000); }, "/name: ",
+       "expected a string, got array [[[[...]]]]"},
+      {"name a huge array", [](json& j) { j["name"] = json(std::vector<int>(1000000, 7)); }, "/name: ",
+       "expected a string, got array [7,7,7,"},
+      {"model with invalid UTF-8", [](json& j) { j["robot"]["model"] = std::string("tank\xff"); }, "/robot/model: ",
+       "unknown robot model \"tank"},
   };
   REQUIRE(cases.size() >= 30);
   for (const auto& c : cases) {
@@ -184,6 +219,14 @@ TEST_CASE("io: bad problem text", "[io]") {
       {"duplicate key in an array element", dup_nested, "/workspace/obstacles/1/radius: ", "duplicate key"},
       {"number overflow", huge, "/: ", "not valid JSON"},
       {"a bare number", "42", "/: ", "expected an object, got number 42"},
+      // Found by hand (issue: hardening): 100,000 nested arrays overflowed the stack in json::dump().
+      {"arrays nested 100000 deep", std::string(100000, '[') + std::string(100000, ']'), "/0/0/0/0/0/",
+       "nested more than 256 levels deep"},
+      {"objects nested 100000 deep", deep_objects(100000), "/a/a/a/a/", "nested more than 256 levels deep"},
+      {"a deep start array", R"({"start": )" + std::string(300, '[') + std::string(300, ']') + "}", "/start/0/0/0/",
+       "nested more than 256 levels deep"},
+      {"nesting just inside the cap is an ordinary error", std::string(256, '[') + std::string(256, ']'), "/: ",
+       "expected an object, got array [[[[...]]]]"},
   };
   for (const auto& c : cases) {
     INFO(c.what);
@@ -254,7 +297,7 @@ TEST_CASE("io: every planner key and the other models", "[io]") {
     "prune": false, "time_weight": 0.2, "angle_weight": 0.4, "spatial_bias": false, "propagation_check": false,
     "layer_check": false, "integration": "euler", "max_iterations": 5000, "lead_iterations": 100,
     "lead_margin": 0.05, "horizon": 80, "timed_lead": false, "nominal_speed": 0.8, "time_spread": 1.5,
-    "speed_bias": 0.25})");
+    "speed_bias": 0.25, "blossom": 4})");
   const auto p = lgsst::io::parse_problem(j);
   const auto& o = p.planner;
   REQUIRE(o.algorithm == lgsst::Algorithm::SstStl);
@@ -286,6 +329,7 @@ TEST_CASE("io: every planner key and the other models", "[io]") {
   REQUIRE(o.nominal_speed == 0.8);
   REQUIRE(o.time_spread == 1.5);
   REQUIRE(o.speed_bias == 0.25);
+  REQUIRE(o.blossom == 4);
 
   json u = base();
   u["robot"] = json::parse(R"({"model": "unicycle", "speed": [-0.5, 1], "turn_rate": [-2, 2], "radius": 0.1})");

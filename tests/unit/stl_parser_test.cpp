@@ -3,6 +3,7 @@
 #include <lgsst/stl/robustness.hpp>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "catch.hpp"
@@ -270,6 +271,38 @@ TEST_CASE("nesting within the limit parses, prints and re-parses", "[stl]") {
   for (std::size_t i = 0; i < lgsst::stl::kMaxNesting - 1; ++i) fchain += "F ";
   fchain += "x >= 1";
   REQUIRE(canon(canon(fchain)) == canon(fchain));
+}
+
+TEST_CASE("prefix chains at the nesting cap print and re-parse (regression)", "[stl]") {
+  // Found by fuzz_spec_parser: 255 '!' + "x >= 1" parsed, printed as 255 '!' + "(x >= 1)" and that
+  // failed with "nested too deeply" because the added '(' counted as one more level.
+  const std::size_t n = lgsst::stl::kMaxNesting - 1;  // the top-level formula takes one level
+  const std::pair<std::string, std::size_t> ops[] = {{"!", 1},  {"not ", 1}, {"F ", 1},         {"G[1,2] ", 1},
+                                                      {"!F ", 2}, {"G !", 2},   {"F[0,3] !G ", 3}};
+  for (const auto& [op, levels] : ops) {
+    std::string text;
+    for (std::size_t i = 0; i < n / levels; ++i) text += op;
+    INFO(text);
+    const Formula f = parse(text + "x >= 1", kXY);
+    const std::string printed = f.to_string();
+    INFO(printed);
+    const Formula g = parse(printed, kXY);
+    REQUIRE(g.to_string() == printed);
+    REQUIRE(g.size() == f.size());
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      REQUIRE(f.node(static_cast<int>(k)).kind == g.node(static_cast<int>(k)).kind);
+      REQUIRE(f.node(static_cast<int>(k)).interval == g.node(static_cast<int>(k)).interval);
+    }
+    // One more prefix operator is past the cap, with or without the parentheses.
+    REQUIRE(error_of(op + text + "x >= 1").find("nested too deeply") != std::string::npos);
+    REQUIRE(error_of(op + printed).find("nested too deeply") != std::string::npos);
+  }
+  const std::string nots(n, '!');
+  REQUIRE(canon(nots + "x >= 1") == nots + "(x >= 1)");
+  // The parenthesis after a prefix operator is free, the next one is not.
+  REQUIRE(error_of(nots + "(x >= 1)").empty());
+  REQUIRE(error_of(nots + "((x >= 1))").find("nested too deeply") != std::string::npos);
+  REQUIRE(error_of(nots.substr(1) + "((x >= 1))").empty());
 }
 
 TEST_CASE("long chains (no nesting limit) are handled without recursion", "[stl]") {

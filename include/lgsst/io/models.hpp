@@ -13,27 +13,39 @@
 
 namespace lgsst::io {
 
-/// Calls `f(model)` with the Dynamics model the problem's robot names. Bad parameters throw
-/// ProblemError at /robot.
-template <class F>
-decltype(auto) visit_model(const RobotSpec& robot, F&& f) {
+namespace detail {
+
+/// Builds a model, reporting a bad parameter at /robot.
+template <class Make>
+auto make_model(Make&& make) {
   try {
-    if (robot.model == "ackermann") {
-      return std::forward<F>(f)(dynamics::Ackermann(robot.wheelbase, robot.speed, robot.steering));
-    }
-    if (robot.model == "unicycle") {
-      return std::forward<F>(f)(dynamics::Unicycle(robot.speed, robot.turn_rate));
-    }
-    if (robot.model == "second-order-car") {
-      return std::forward<F>(f)(
-          dynamics::SecondOrderCar(robot.wheelbase, robot.speed, robot.steering, robot.acceleration, robot.steering_rate));
-    }
+    return std::forward<Make>(make)();
   } catch (const ProblemError&) {
     throw;
   } catch (const Error& e) {
     throw ProblemError("/robot", e.what());
   }
-  throw ProblemError("/robot/model", "unknown model \"" + robot.model + "\" (expected ackermann, unicycle or second-order-car)");
+}
+
+}  // namespace detail
+
+/// Calls `f(model)` with the Dynamics model the problem's robot names. Bad parameters throw
+/// ProblemError at /robot; whatever `f` throws passes through unchanged (only building the model is
+/// inside the try, so an error of the caller's own work is never blamed on /robot).
+template <class F>
+decltype(auto) visit_model(const RobotSpec& robot, F&& f) {
+  if (robot.model == "ackermann")
+    return std::forward<F>(f)(
+        detail::make_model([&] { return dynamics::Ackermann(robot.wheelbase, robot.speed, robot.steering); }));
+  if (robot.model == "unicycle")
+    return std::forward<F>(f)(detail::make_model([&] { return dynamics::Unicycle(robot.speed, robot.turn_rate); }));
+  if (robot.model == "second-order-car")
+    return std::forward<F>(f)(detail::make_model([&] {
+      return dynamics::SecondOrderCar(robot.wheelbase, robot.speed, robot.steering, robot.acceleration,
+                                      robot.steering_rate);
+    }));
+  throw ProblemError("/robot/model",
+                     "unknown model " + detail::quote_text(robot.model) + " (expected ackermann, unicycle or second-order-car)");
 }
 
 /// The start state of `D` from the problem's `start` array (the loader checked its length).

@@ -5,6 +5,8 @@
 /// finite and in range, and every error is a ProblemError whose message starts with the RFC 6901 JSON
 /// pointer of the offending value, e.g. `/planner/step: must be > 0, got -0.1`. The specification text is
 /// only checked to be a non-empty string here; the programs parse it with the STL parser (errors at /spec).
+/// Limits that keep hostile input cheap: JSON nesting <= kMaxJsonDepth (256), planner.time_limit <=
+/// kMaxTimeLimit (1e9 s), polygons <= kMaxPolygonPoints (10000) vertices.
 
 #include <lgsst/core/error.hpp>
 #include <lgsst/core/geometry.hpp>
@@ -16,6 +18,7 @@
 #include <array>
 #include <cerrno>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -60,6 +63,13 @@ struct Problem {
   PlannerOptions planner;
 };
 
+/// Longest planner time limit accepted (s, about 31 years): a time point that far ahead still fits
+/// std::chrono::steady_clock's 64-bit nanoseconds, a longer one would overflow.
+inline constexpr double kMaxTimeLimit = 1e9;
+
+/// Most vertices a polygon obstacle may have (the workspace's simple-polygon check is quadratic).
+inline constexpr std::size_t kMaxPolygonPoints = 10000;
+
 /// Number of state variables of a robot model (the length of `start`), or 0 for an unknown model.
 inline std::size_t model_state_dim(std::string_view model) noexcept {
   if (model == "ackermann" || model == "unicycle") return 3;  // x, y, theta
@@ -100,13 +110,53 @@ inline std::string num(double v) {
   return buf;
 }
 
+/// Deepest JSON nesting a problem file may have (a real one needs 6); deeper input is rejected while
+/// parsing, so no recursive nlohmann routine (dump, copy, ==) ever sees an unbounded document.
+inline constexpr std::size_t kMaxJsonDepth = 256;
+
+/// Appends at most about `budget` characters of the JSON text of `j`. Iterative over elements and at
+/// most 3 containers deep (deeper ones print as `[...]` / `{...}`), so a huge or deeply nested value
+/// given to parse_problem(json) by a caller costs O(budget), never a stack overflow.
+inline void preview(const json& j, std::string& out, std::size_t budget, int depth = 0) {
+  if (out.size() >= budget) return;
+  if (!j.is_structured()) {
+    // replace: a caller-built string with invalid UTF-8 must not throw from an error message.
+    std::string text = j.dump(-1, ' ', false, json::error_handler_t::replace);
+    if (text.size() > budget) text.resize(budget);
+    out += text;
+    return;
+  }
+  const bool array = j.is_array();
+  if (depth >= 3 && !j.empty()) {
+    out += array ? "[...]" : "{...}";
+    return;
+  }
+  out += array ? '[' : '{';
+  bool first = true;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (out.size() >= budget) return;
+    if (!first) out += ',';
+    first = false;
+    if (!array) {
+      preview(json(it.key()), out, budget, depth + 1);
+      out += ':';
+    }
+    preview(*it, out, budget, depth + 1);
+  }
+  out += array ? ']' : '}';
+}
+
 /// "string \"a\"", "number 3", "array [1,2]", ... (long values cut).
 inline std::string describe(const json& j) {
-  std::string text = j.dump();
+  std::string text;
+  preview(j, text, 61);
   if (text.size() > 60) text = text.substr(0, 57) + "...";
   const char* type = j.is_boolean() ? "boolean" : j.is_number() ? "number" : j.type_name();
   return std::string(type) + " " + text;
 }
+
+/// `"text"` for a message, cut to 60 characters.
+inline std::string quote_text(const std::string& s) { return describe(json(s)).substr(7); }
 
 [[noreturn]] inline void fail(const std::string& path, const std::string& message) { throw ProblemError(path, message); }
 
@@ -225,7 +275,7 @@ inline RobotSpec parse_robot(const json& j, const std::string& path) {
     check_keys(j, path, {"model", "wheelbase", "speed", "steering", "acceleration", "steering_rate", "radius"},
                " for model second-order-car");
   } else {
-    fail(mp, "unknown robot model \"" + r.model + "\" (expected ackermann, unicycle or second-order-car)");
+    fail(mp, "unknown robot model " + quote_text(r.model) + " (expected ackermann, unicycle or second-order-car)");
   }
   if (const json* v = find(j, "wheelbase")) r.wheelbase = positive(*v, child(path, "wheelbase"));
   if (const json* v = find(j, "speed")) {
@@ -273,11 +323,13 @@ inline world::Shape parse_obstacle(const json& j, const std::string& path) {
     const json& pts = require(j, path, "points");
     if (!pts.is_array()) fail(pp, "expected an array of [x, y] points, got " + describe(pts));
     if (pts.size() < 3) fail(pp, "a polygon needs at least 3 points, got " + std::to_string(pts.size()));
+    if (pts.size() > kMaxPolygonPoints)
+      fail(pp, "a polygon may have at most " + std::to_string(kMaxPolygonPoints) + " points, got " + std::to_string(pts.size()));
     world::Polygon poly;
     for (std::size_t i = 0; i < pts.size(); ++i) poly.points.push_back(point(pts[i], child(pp, i)));
     return poly;
   }
-  fail(child(path, "type"), "unknown obstacle type \"" + type + "\" (expected box, circle or polygon)");
+  fail(child(path, "type"), "unknown obstacle type " + quote_text(type) + " (expected box, circle or polygon)");
 }
 
 inline world::Workspace parse_workspace(const json& j, const std::string& path, double robot_radius) {
@@ -316,7 +368,7 @@ inline PlannerOptions parse_planner(const json& j, const std::string& path) {
               "sampler_radius", "propagation_radius", "goal_bias", "threads", "stop_at_first", "cost", "prune",
               "time_weight", "angle_weight", "spatial_bias", "propagation_check", "layer_check", "integration",
               "max_iterations", "lead_iterations", "lead_margin", "horizon", "timed_lead", "nominal_speed", "time_spread",
-              "speed_bias"});
+              "speed_bias", "blossom"});
   PlannerOptions o;
   auto at = [&](std::string_view key) { return child(path, key); };
   if (const json* v = find(j, "algorithm")) {
@@ -326,9 +378,12 @@ inline PlannerOptions parse_planner(const json& j, const std::string& path) {
     else if (a == "sst-stl")
       o.algorithm = Algorithm::SstStl;
     else
-      fail(at("algorithm"), "unknown algorithm \"" + a + "\" (expected lg-sst-stl or sst-stl)");
+      fail(at("algorithm"), "unknown algorithm " + quote_text(a) + " (expected lg-sst-stl or sst-stl)");
   }
-  if (const json* v = find(j, "time_limit")) o.time_limit = positive(*v, at("time_limit"));
+  if (const json* v = find(j, "time_limit")) {
+    o.time_limit = positive(*v, at("time_limit"));
+    if (o.time_limit > kMaxTimeLimit) fail(at("time_limit"), "must be <= 1e9 (s), got " + num(o.time_limit));
+  }
   if (const json* v = find(j, "seed")) o.seed = unsigned_integer(*v, at("seed"));
   if (const json* v = find(j, "step")) o.step = positive(*v, at("step"));
   constexpr std::int64_t kMaxSteps = 1000000;
@@ -356,7 +411,7 @@ inline PlannerOptions parse_planner(const json& j, const std::string& path) {
     else if (c == "robustness")
       o.cost = CostMode::Robustness;
     else
-      fail(at("cost"), "unknown cost \"" + c + "\" (expected paper or robustness)");
+      fail(at("cost"), "unknown cost " + quote_text(c) + " (expected paper or robustness)");
   }
   if (const json* v = find(j, "prune")) o.prune = boolean(*v, at("prune"));
   if (const json* v = find(j, "time_weight")) o.time_weight = non_negative(*v, at("time_weight"));
@@ -371,7 +426,7 @@ inline PlannerOptions parse_planner(const json& j, const std::string& path) {
     else if (m == "euler")
       o.integration = IntegrationMethod::Euler;
     else
-      fail(at("integration"), "unknown integration method \"" + m + "\" (expected rk4 or euler)");
+      fail(at("integration"), "unknown integration method " + quote_text(m) + " (expected rk4 or euler)");
   }
   if (const json* v = find(j, "max_iterations")) o.max_iterations = unsigned_integer(*v, at("max_iterations"));
   if (const json* v = find(j, "lead_iterations"))
@@ -385,6 +440,7 @@ inline PlannerOptions parse_planner(const json& j, const std::string& path) {
       fail(at("nominal_speed"), "is a fraction of the top speed: must be in (0, 1], got " + num(o.nominal_speed));
   }
   if (const json* v = find(j, "time_spread")) o.time_spread = non_negative(*v, at("time_spread"));
+  if (const json* v = find(j, "blossom")) o.blossom = static_cast<int>(integer(*v, at("blossom"), 1, 1000));
   if (const json* v = find(j, "speed_bias")) {
     o.speed_bias = number(*v, at("speed_bias"));
     if (!(o.speed_bias >= 0.0 && o.speed_bias <= 1.0)) fail(at("speed_bias"), "must be in [0, 1], got " + num(o.speed_bias));
@@ -430,6 +486,8 @@ class DuplicateKeyCheck {
       case json::parse_event_t::array_start:
         element();
         frames_.push_back({event == json::parse_event_t::array_start, 0, {}, {}});
+        if (frames_.size() > kMaxJsonDepth)
+          fail(path(), "nested more than " + std::to_string(kMaxJsonDepth) + " levels deep");
         break;
       case json::parse_event_t::object_end:
       case json::parse_event_t::array_end:

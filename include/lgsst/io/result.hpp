@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "lgsst/core/error.hpp"
+#include "lgsst/io/file.hpp"  // write_file_atomic (was defined here)
 #include "lgsst/planner.hpp"
 
 namespace lgsst::io {
@@ -73,27 +74,6 @@ nlohmann::json result_json(const D& dynamics, const PlanResult<D>& r, const std:
   out["monitor_robustness"] = number(r.monitor_robustness);
   if (!r.notes.empty()) out["notes"] = r.notes;
   return out;
-}
-
-/// Writes `text` to `path` through a temporary file and a rename, so that a failure never leaves a
-/// partial file behind. Throws lgsst::Error naming the path.
-inline void write_file_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw Error("cannot write " + path + ": " + std::generic_category().message(errno));
-    f << text;
-    f.flush();
-    if (!f) {
-      std::remove(tmp.c_str());
-      throw Error("cannot write " + path + ": write failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    std::remove(tmp.c_str());
-    throw Error("cannot write " + path + ": " + std::generic_category().message(err));
-  }
 }
 
 }  // namespace lgsst::io

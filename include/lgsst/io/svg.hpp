@@ -6,6 +6,7 @@
 #include <lgsst/core/error.hpp>
 #include <lgsst/core/geometry.hpp>
 #include <lgsst/geometric/lead_path.hpp>
+#include <lgsst/io/file.hpp>
 #include <lgsst/world/shapes.hpp>
 #include <lgsst/world/workspace.hpp>
 
@@ -384,27 +385,9 @@ class SvgScene {
     return out;
   }
 
-  /// Writes str() to `path` through a temporary file and a rename (a failure leaves no partial file).
-  /// Throws lgsst::Error naming the path.
-  void write(const std::string& path) const {
-    const std::string tmp = path + ".tmp";
-    const std::string text = str();
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) throw Error("cannot write " + path + ": " + std::strerror(errno));
-      out << text;
-      out.flush();
-      if (!out) {
-        std::remove(tmp.c_str());
-        throw Error("cannot write " + path + ": write failed");
-      }
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-      const int err = errno;
-      std::remove(tmp.c_str());
-      throw Error("cannot write " + path + ": " + std::strerror(err));
-    }
-  }
+  /// Writes str() to `path` through a temporary file and a rename (a failure leaves no partial file;
+  /// see write_file_atomic). Throws lgsst::Error naming the path.
+  void write(const std::string& path) const { write_file_atomic(path, str()); }
 
  private:
   enum class Z : int { Inflated, Obstacles, Propagation, Sampler, Tree, Goals, Lead, Trajectory, Start, Count };

@@ -412,7 +412,7 @@ inline std::string Formula::to_string(int id) const {
         if (n.kind != Kind::Not) out += detail::interval_text(n.interval);
         const Kind ck = nodes_[static_cast<std::size_t>(kids[0])].kind;
         // Readability: F[0,2](x >= 1), !(x >= 1), G(!(x >= 1)). The parser does not count a '('
-        // right after F/G as a nesting level, so printing never nests deeper than the source.
+        // right after !, F or G as a nesting level, so printing never nests deeper than the source.
         const bool p = prec_of(kids[0]) < 5 || is_comparison(ck) || (n.kind != Kind::Not && ck == Kind::Not);
         push_node(kids[0], p);
         if (!p && n.kind != Kind::Not) push_text(" ");  // F G(x >= 1), F true

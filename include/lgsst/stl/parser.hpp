@@ -15,7 +15,9 @@
 /// (`(F[0,2](x >= 1)) & G(y <= 4)`). Matching parentheses are found once by the lexer, so the choice
 /// costs O(1) and there is no backtracking. Nesting (parentheses, prefix operators, unary minus,
 /// function calls, `->` chains) is capped at kMaxNesting levels with a SpecError, so the parser's own
-/// recursion can never overflow the stack; all other routines on a Formula are iterative.
+/// recursion can never overflow the stack; all other routines on a Formula are iterative. A formula
+/// '(' directly after `!`, `F` or `G` shares that operator's level, so to_string() (which writes
+/// `!(x >= 1)` for `!x >= 1`) always re-parses.
 
 #include <cstddef>
 #include <initializer_list>
@@ -108,7 +110,9 @@ class Parser {
 
   // ---- formulas ---------------------------------------------------------------------------------
   int parse_formula(bool free_level = false) {
-    // `F(...)`: the parenthesis right after F/G shares the F's level (see Formula::to_string).
+    // `F(...)`, `!(...)`: a parenthesis right after a prefix operator shares the operator's level, so
+    // the parentheses Formula::to_string adds there (`!x >= 1` prints as `!(x >= 1)`) never push a
+    // formula accepted near kMaxNesting past it.
     std::optional<Nest> guard;
     if (!free_level) guard.emplace(*this, peek());
     const int lhs = parse_or();
@@ -150,10 +154,11 @@ class Parser {
   }
   int parse_unary() {
     const Token& t = peek();
-    const bool after_temporal = std::exchange(after_temporal_, false);
+    const bool after_prefix = std::exchange(after_prefix_, false);
     if (t.kind == Tok::Bang || is_word(t, "not")) {
       const Nest guard(*this, t);
       take();
+      after_prefix_ = true;
       const int op = parse_unary();
       return add(at(Kind::Not, t), {op});
     }
@@ -163,13 +168,13 @@ class Parser {
       take();
       Node n = at(ev ? Kind::Eventually : Kind::Always, t);
       n.interval = parse_interval();
-      after_temporal_ = true;
+      after_prefix_ = true;
       const int op = parse_unary();
       return add(n, {op});
     }
-    return parse_atom(after_temporal);
+    return parse_atom(after_prefix);
   }
-  int parse_atom(bool after_temporal = false) {
+  int parse_atom(bool after_prefix = false) {
     const Token& t = peek();
     if (is_word(t, "true") || is_word(t, "false")) {
       take();
@@ -177,7 +182,7 @@ class Parser {
     }
     if (t.kind == Tok::LParen && paren_holds_formula(pos_)) {
       take();
-      const int inner = parse_formula(after_temporal);
+      const int inner = parse_formula(after_prefix);
       expect(Tok::RParen, "')'");
       return inner;
     }
@@ -345,7 +350,7 @@ class Parser {
   Formula f_;
   std::size_t pos_ = 0;
   std::size_t depth_ = 0;
-  bool after_temporal_ = false;  // the next unary operand directly follows F/G (and its interval)
+  bool after_prefix_ = false;  // the next unary operand directly follows !, F or G (and its interval)
 };
 
 }  // namespace detail
