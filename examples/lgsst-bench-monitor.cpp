@@ -30,8 +30,10 @@
 namespace {
 
 const char* const kExp3 =
-    "F[0,2](dist((x,y),(0.5,4)) <= 0.3) & F[6,20](dist((x,y),(5,4)) <= 0.3) & F[20,30](dist((x,y),(4,1)) <= 0.3) & "
-    "F[25,90](dist((x,y),(1,1)) <= 0.3) & F[30,120](dist((x,y),(1.25,3.5)) <= 0.3) & F[35,150](dist((x,y),(4,6)) <= 0.3)";
+    "F[0,2](dist((x,y),(0.5,4)) <= 0.3) & F[6,20](dist((x,y),(5,4)) <= 0.3) & F[20,30](dist((x,y),(4,1)) <= "
+    "0.3) & "
+    "F[25,90](dist((x,y),(1,1)) <= 0.3) & F[30,120](dist((x,y),(1.25,3.5)) <= 0.3) & "
+    "F[35,150](dist((x,y),(4,6)) <= 0.3)";
 
 using Clock = std::chrono::steady_clock;
 
@@ -61,17 +63,17 @@ void make_trajectory(std::size_t n, double dt, std::vector<double>& t, std::vect
 }
 
 struct Result {
-  double ns_per_sample;       // step() incl. record copies, whole path
-  double ns_last_window;      // step() for the last 1000 samples of the path
-  double ns_verdict;          // one verdict() per edge
-  double value;               // final verdict value (checked against offline)
+  double ns_per_sample;   // step() incl. record copies, whole path
+  double ns_last_window;  // step() for the last 1000 samples of the path
+  double ns_verdict;      // one verdict() per edge
+  double value;           // final verdict value (checked against offline)
 };
 
 volatile double g_sink = 0;
 
 /// Grow a path of n samples in edges of `chunk` samples, one arena record per edge.
-Result run_monitor(const lgsst::stl::Monitor& mon, const std::vector<double>& t, const std::vector<double>& s, std::size_t n,
-                   std::size_t chunk, int reps) {
+Result run_monitor(const lgsst::stl::Monitor& mon, const std::vector<double>& t, const std::vector<double>& s,
+                   std::size_t n, std::size_t chunk, int reps) {
   const std::size_t rs = mon.record_size();
   const std::size_t edges = (n - 1 + chunk - 1) / chunk;
   std::vector<double> arena((edges + 1) * rs);
@@ -111,21 +113,23 @@ Result run_monitor(const lgsst::stl::Monitor& mon, const std::vector<double>& t,
   return best;
 }
 
-void bench(const std::string& label, const std::string& spec, std::size_t max_n, std::size_t chunk, double dt) {
+void bench(const std::string& label, const std::string& spec, std::size_t max_n, std::size_t chunk,
+           double dt) {
   const std::vector<std::string> names = {"x", "y", "theta"};
   const auto f = lgsst::stl::parse(spec, names);
   const lgsst::stl::Monitor mon(f);
   std::vector<double> t, s;
   make_trajectory(max_n, dt, t, s);
-  std::printf("\n%s  (dt = %g s, %zu samples per edge, record %zu doubles, exact %s)\n", label.c_str(), dt, chunk,
-              mon.record_size(), mon.exact() ? "yes" : "no");
+  std::printf("\n%s  (dt = %g s, %zu samples per edge, record %zu doubles, exact %s)\n", label.c_str(), dt,
+              chunk, mon.record_size(), mon.exact() ? "yes" : "no");
   std::printf("  %9s %12s %16s %14s %16s %14s %9s\n", "samples", "path (s)", "step ns/sample", "last-1k ns/s",
               "verdict ns/edge", "offline ns/s", "call/step");
   for (std::size_t n = 1000; n <= max_n; n *= 10) {
     const int reps = n <= 1000 ? 200 : n <= 10000 ? 20 : 3;
     const Result r = run_monitor(mon, t, s, n, chunk, reps);
     // Offline robustness of the whole path: what re-evaluation at a node of depth n costs.
-    const lgsst::stl::SignalView view{std::span<const double>(t.data(), n), std::span<const double>(s.data(), 3 * n), 3};
+    const lgsst::stl::SignalView view{std::span<const double>(t.data(), n),
+                                      std::span<const double>(s.data(), 3 * n), 3};
     double off_best = 1e300, off_value = 0;
     for (int rep = 0; rep < std::max(3, reps / 4); ++rep) {
       const auto o0 = Clock::now();
@@ -133,8 +137,8 @@ void bench(const std::string& label, const std::string& spec, std::size_t max_n,
       off_best = std::min(off_best, std::chrono::duration<double, std::nano>(Clock::now() - o0).count());
     }
     const bool match = !mon.exact() || r.value == off_value;
-    std::printf("  %9zu %12.1f %16.1f %14.1f %16.1f %14.1f %9.0f%s\n", n, t[n - 1], r.ns_per_sample, r.ns_last_window,
-                r.ns_verdict, off_best / static_cast<double>(n), off_best / r.ns_per_sample,
+    std::printf("  %9zu %12.1f %16.1f %14.1f %16.1f %14.1f %9.0f%s\n", n, t[n - 1], r.ns_per_sample,
+                r.ns_last_window, r.ns_verdict, off_best / static_cast<double>(n), off_best / r.ns_per_sample,
                 match ? "" : "  MISMATCH with offline");
     if (!match) std::printf("    monitor %.17g, offline %.17g\n", r.value, off_value);
   }
@@ -175,14 +179,16 @@ int main(int argc, char** argv) {
     if (samples < 1000) throw std::runtime_error("--samples must be at least 1000");
     bench(label, spec, samples, chunk, dt);
     if (argc == 1) {  // default run: also the same spec with every window active, and other shapes
-      bench("experiment 3, dense samples (all windows active over the whole path)", kExp3, samples, chunk, 150.0 / 100000);
+      bench("experiment 3, dense samples (all windows active over the whole path)", kExp3, samples, chunk,
+            150.0 / 100000);
       bench("paper experiment 1 (two unbounded F goals: never decided)",
             "F(dist((x,y),(5,4)) <= 0.3) & F(dist((x,y),(10,4)) <= 0.3)", samples, chunk, dt);
       bench("goals + safety G(!box)",
             "G(!(x >= 2.1 & x <= 2.5 & y >= 0.5 & y <= 2.5)) & F[6,20](dist((x,y),(5,4)) <= 0.3) & "
             "F[20,30](dist((x,y),(4,1)) <= 0.3)",
             samples, chunk, dt);
-      bench("U[a,b] operator", "(x >= 0.2 U[5,40] dist((x,y),(5,4)) <= 0.3) & F[0,2](x >= 0)", samples, chunk, dt);
+      bench("U[a,b] operator", "(x >= 0.2 U[5,40] dist((x,y),(5,4)) <= 0.3) & F[0,2](x >= 0)", samples, chunk,
+            dt);
     }
   } catch (const std::exception& e) {
     std::cerr << "lgsst-bench-monitor: " << e.what() << "\n";

@@ -3,7 +3,8 @@
 // The first two parts of the paper's method on a problem file, without the kinodynamic planner:
 // CandidatePlans (Alg. 2) lists the visiting orders that survive the precedence and deadline tests, and
 // GeoPlanner (Alg. 3) plans the lead path of the best one (or of --order K) with its 2n-1 layers. The SVG
-// shows the layers, the sampler band (s_r) and the propagation band (r_prop) of the problem's planner options.
+// shows the layers, the sampler band (s_r) and the propagation band (r_prop) of the problem's planner
+// options.
 // --bench times the per-iteration queries the planner makes (distance, layer assignment, sampling).
 //
 // Exit status: 0 ok, 1 no order meets the deadlines or no lead path was found, 2 bad input.
@@ -53,7 +54,8 @@ Args parse_args(int argc, char** argv) {
       char* end = nullptr;
       errno = 0;
       const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || errno != 0 || v[0] == '-') throw UsageError{arg + ": not a non-negative integer: " + v};
+      if (v.empty() || *end != '\0' || errno != 0 || v[0] == '-')
+        throw UsageError{arg + ": not a non-negative integer: " + v};
       return n;
     };
     if (arg == "--svg") {
@@ -118,24 +120,29 @@ double time_ns(std::size_t n, F&& f) {
   return best;
 }
 
-void bench(const lgsst::geometric::LeadPath& lead, const lgsst::world::Workspace& ws, double s_r, double r_prop) {
+void bench(const lgsst::geometric::LeadPath& lead, const lgsst::world::Workspace& ws, double s_r,
+           double r_prop) {
   using lgsst::Vec2;
   constexpr std::size_t kN = 1 << 16;
   lgsst::Rng rng(12345);
   std::vector<Vec2> anywhere(kN), near(kN);
-  for (auto& p : anywhere) p = Vec2(rng.uniform(ws.lo().x(), ws.hi().x()), rng.uniform(ws.lo().y(), ws.hi().y()));
+  for (auto& p : anywhere)
+    p = Vec2(rng.uniform(ws.lo().x(), ws.hi().x()), rng.uniform(ws.lo().y(), ws.hi().y()));
   // Points the planner actually asks about: samples of the sampler, spread to r_prop.
   for (auto& p : near) {
     lead.sample(rng, r_prop, p);
   }
   const auto [gx, gy] = lead.grid_size();
-  std::printf("\nbenchmark (best of 25 runs of %zu queries each; grid %d x %d cells, %.2f primitives per cell on average):\n", kN, gx, gy,
-              lead.mean_candidates());
+  std::printf(
+      "\nbenchmark (best of 25 runs of %zu queries each; grid %d x %d cells, %.2f primitives per cell on "
+      "average):\n",
+      kN, gx, gy, lead.mean_candidates());
   for (int pass = 0; pass < 2; ++pass) {
     const auto& pts = pass == 0 ? near : anywhere;
     const char* where = pass == 0 ? "within r_prop of the path" : "uniform in the workspace ";
     const double d = time_ns(kN, [&](std::size_t i) { return lead.distance(pts[i]); });
-    const double l = time_ns(kN, [&](std::size_t i) { return static_cast<double>(lead.assign_layer(pts[i])); });
+    const double l =
+        time_ns(kN, [&](std::size_t i) { return static_cast<double>(lead.assign_layer(pts[i])); });
     const double b = time_ns(kN, [&](std::size_t i) {
       const auto r = lead.assign_layer_and_distance(pts[i]);
       return r.second + r.first;
@@ -144,10 +151,12 @@ void bench(const lgsst::geometric::LeadPath& lead, const lgsst::world::Workspace
       const auto r = lead.assign_layer_and_distance_exhaustive(pts[i]);
       return r.second + r.first;
     });
-    std::printf("  %s: distance %.1f ns, assign_layer %.1f ns, both %.1f ns (exhaustive loop %.1f ns)\n", where, d, l, b, e);
+    std::printf("  %s: distance %.1f ns, assign_layer %.1f ns, both %.1f ns (exhaustive loop %.1f ns)\n",
+                where, d, l, b, e);
   }
   Vec2 out;
-  const double s = time_ns(kN, [&](std::size_t) { return static_cast<double>(lead.sample(rng, s_r, out)) + out.x(); });
+  const double s =
+      time_ns(kN, [&](std::size_t) { return static_cast<double>(lead.sample(rng, s_r, out)) + out.x(); });
   std::printf("  sample (Alg. 5, s_r = %g m): %.1f ns\n", s_r, s);
   const auto t0 = std::chrono::steady_clock::now();
   constexpr int kBuilds = 20;
@@ -172,7 +181,8 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
   }
   std::vector<lgsst::TimedGoal> goals;
   if (xi >= 0 && yi >= 0)
-    goals = lgsst::stl::extract_fragment(formula, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi)).goals;
+    goals = lgsst::stl::extract_fragment(formula, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi))
+                .goals;
   const Vec2 start(problem.start[0], problem.start[1]);
   const double heading = problem.start.size() > 2 ? problem.start[2] : 0.0;
   const auto& popt = problem.planner;
@@ -183,11 +193,11 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
   for (std::size_t i = 0; i < goals.size(); ++i) {
     const auto& r = goals[i].region;
     if (r.kind == lgsst::Region::Kind::Circle)
-      std::printf("  G%zu: disc centre (%g, %g) radius %g, window %s\n", i, r.center.x(), r.center.y(), r.radius,
-                  window(goals[i]).c_str());
+      std::printf("  G%zu: disc centre (%g, %g) radius %g, window %s\n", i, r.center.x(), r.center.y(),
+                  r.radius, window(goals[i]).c_str());
     else
-      std::printf("  G%zu: box [%g, %g] x [%g, %g], window %s\n", i, r.min.x(), r.max.x(), r.min.y(), r.max.y(),
-                  window(goals[i]).c_str());
+      std::printf("  G%zu: box [%g, %g] x [%g, %g], window %s\n", i, r.min.x(), r.max.x(), r.min.y(),
+                  r.max.y(), window(goals[i]).c_str());
   }
 
   lgsst::io::SvgScene scene(problem.workspace);
@@ -199,11 +209,12 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
     scene.set_title(problem.name + ": no goals of the fragment");
   } else {
     const auto plans = lgsst::task::candidate_plans(goals, start, model.max_speed());
-    std::printf("\ncandidate orders (Alg. 2 + straight-line deadline test):\n%s\n", plans.explanation.c_str());
+    std::printf("\ncandidate orders (Alg. 2 + straight-line deadline test):\n%s\n",
+                plans.explanation.c_str());
     for (std::size_t k = 0; k < plans.orders.size() && k < 20; ++k) {
       const auto& o = plans.orders[k];
-      std::printf("  #%zu %-40s length >= %7.3f m, last goal at t >= %7.3f s\n", k, order_text(o.order).c_str(),
-                  o.lower_bound, o.earliest_finish);
+      std::printf("  #%zu %-40s length >= %7.3f m, last goal at t >= %7.3f s\n", k,
+                  order_text(o.order).c_str(), o.lower_bound, o.earliest_finish);
     }
     if (plans.orders.size() > 20) std::printf("  ... %zu more\n", plans.orders.size() - 20);
 
@@ -213,7 +224,7 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
       status = 1;
     } else if (args.order >= plans.orders.size()) {
       throw lgsst::InvalidArgument("--order " + std::to_string(args.order) + ": there are only " +
-                                        std::to_string(plans.orders.size()) + " candidate orders");
+                                   std::to_string(plans.orders.size()) + " candidate orders");
     } else {
       const auto& chosen = plans.orders[args.order];
       lgsst::geometric::RrtStarOptions ropt;
@@ -222,21 +233,29 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
       lgsst::Rng rng(lead_seed(seed, args.order));
       try {
         const auto t0 = std::chrono::steady_clock::now();
-        const auto lead = lgsst::geometric::LeadPath::plan(problem.workspace, start, goals, chosen.order, ropt, rng);
-        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        std::printf("\nlead path for order #%zu (%s): %d layers, length %.3f m (straight-line bound %.3f m), planned in "
-                    "%.1f ms (%d RRT* iterations per sub-path)\n",
-                    args.order, order_text(chosen.order).c_str(), lead.num_layers(), lead.length(), chosen.lower_bound, ms,
-                    ropt.iterations);
+        const auto lead =
+            lgsst::geometric::LeadPath::plan(problem.workspace, start, goals, chosen.order, ropt, rng);
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        std::printf(
+            "\nlead path for order #%zu (%s): %d layers, length %.3f m (straight-line bound %.3f m), planned "
+            "in "
+            "%.1f ms (%d RRT* iterations per sub-path)\n",
+            args.order, order_text(chosen.order).c_str(), lead.num_layers(), lead.length(),
+            chosen.lower_bound, ms, ropt.iterations);
         const auto times = lead.arrival_times(model.max_speed());
         for (std::size_t i = 0; i < lead.subpaths().size(); ++i) {
           const int g = chosen.order[i];
-          std::printf("  layer %2zu: sub-path to G%d, %zu vertices; at top speed G%d is reached at t = %.2f s (window %s)\n",
-                      2 * i, g, lead.subpaths()[i].size(), g, times[i], window(goals[static_cast<std::size_t>(g)]).c_str());
+          std::printf(
+              "  layer %2zu: sub-path to G%d, %zu vertices; at top speed G%d is reached at t = %.2f s "
+              "(window %s)\n",
+              2 * i, g, lead.subpaths()[i].size(), g, times[i],
+              window(goals[static_cast<std::size_t>(g)]).c_str());
           if (i + 1 < lead.subpaths().size()) std::printf("  layer %2zu: region of G%d\n", 2 * i + 1, g);
         }
         std::string arrows = order_text(chosen.order);
-        for (std::size_t k = 0; (k = arrows.find("->", k)) != std::string::npos;) arrows.replace(k, 2, "\u2192");
+        for (std::size_t k = 0; (k = arrows.find("->", k)) != std::string::npos;)
+          arrows.replace(k, 2, "\u2192");
         scene.set_title(problem.name + ": lead path for order " + arrows + " (" +
                         std::to_string(lead.num_layers()) + " layers)");
         scene.add_lead_path(lead, popt.sampler_radius, popt.propagation_radius);
@@ -277,7 +296,8 @@ int main(int argc, char** argv) {
   }
   try {
     const lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
-    return lgsst::io::visit_model(problem.robot, [&](const auto& model) { return run(model, problem, args); });
+    return lgsst::io::visit_model(problem.robot,
+                                  [&](const auto& model) { return run(model, problem, args); });
   } catch (const lgsst::Error& e) {
     std::fprintf(stderr, "lgsst-lead: %s: %s\n", args.problem.c_str(), e.what());
     return 2;

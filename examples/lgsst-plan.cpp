@@ -71,7 +71,8 @@ Args parse_args(int argc, char** argv) {
       const double t = parse_number<double>(arg, text);
       // The same range as the problem file's planner.time_limit (io/problem.hpp).
       if (!(t > 0) || !(t <= lgsst::io::kMaxTimeLimit))
-        throw UsageError{"--time-limit must be a number in (0, " + std::to_string(static_cast<long long>(lgsst::io::kMaxTimeLimit)) +
+        throw UsageError{"--time-limit must be a number in (0, " +
+                         std::to_string(static_cast<long long>(lgsst::io::kMaxTimeLimit)) +
                          "] (seconds), got " + text};
       a.time_limit = t;
     } else if (arg == "--algorithm") {
@@ -81,7 +82,8 @@ Args parse_args(int argc, char** argv) {
     } else if (arg == "--threads") {
       const std::string text = value();
       a.threads = parse_number<int>(arg, text);
-      if (*a.threads < 1 || *a.threads > 1024) throw UsageError{"--threads must be in [1, 1024], got " + text};
+      if (*a.threads < 1 || *a.threads > 1024)
+        throw UsageError{"--threads must be in [1, 1024], got " + text};
     } else if (arg == "--quiet") {
       a.quiet = true;
     } else if (arg == "--help" || arg == "-h") {
@@ -106,7 +108,8 @@ void check_writable(const std::string& flag, const std::string& path) {
   std::error_code ec;
   if (path.empty()) throw lgsst::Error(flag + ": empty file name");
   const auto st = std::filesystem::status(path, ec);
-  if (std::filesystem::is_directory(st)) throw lgsst::Error(flag + ": cannot write " + path + ": Is a directory");
+  if (std::filesystem::is_directory(st))
+    throw lgsst::Error(flag + ": cannot write " + path + ": Is a directory");
   // /dev/null, a FIFO, ...: written in place (write_file_atomic); opening a FIFO here would block.
   if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) return;
   const std::string probe = path + ".tmp";  // the name write_file_atomic / SvgScene::write use
@@ -114,7 +117,8 @@ void check_writable(const std::string& flag, const std::string& path) {
   errno = 0;
   {
     std::ofstream f(probe, std::ios::binary | std::ios::app);
-    if (!f) throw lgsst::Error(flag + ": cannot write " + path + ": " + std::strerror(errno != 0 ? errno : EACCES));
+    if (!f)
+      throw lgsst::Error(flag + ": cannot write " + path + ": " + std::strerror(errno != 0 ? errno : EACCES));
   }
   if (!existed) std::remove(probe.c_str());
 }
@@ -147,8 +151,8 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
       if (s.time < next_line) return;
       next_line = s.time + 0.25;
       std::fprintf(stderr, "\r%6.2f s  %10llu iterations  %8zu states  best robustness %-10s %s", s.time,
-                   static_cast<unsigned long long>(s.iterations), s.tree_states, fmt(s.best_robustness).c_str(),
-                   s.solved ? "satisfied" : "");
+                   static_cast<unsigned long long>(s.iterations), s.tree_states,
+                   fmt(s.best_robustness).c_str(), s.solved ? "satisfied" : "");
       std::fflush(stderr);
     };
   }
@@ -163,12 +167,14 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
   if (args.out) {
     const auto doc = lgsst::io::result_json(dynamics, result, problem.name, options.seed);
     // replace: a name taken from a file name need not be UTF-8, and dump() would throw on it.
-    lgsst::io::write_file_atomic(*args.out, doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    lgsst::io::write_file_atomic(*args.out,
+                                 doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   }
   if (args.svg) {
     lgsst::io::SvgScene scene(problem.workspace.lo(), problem.workspace.hi());
-    scene.set_title(problem.name + " - " + lgsst::to_string(result.algorithm) + ", seed " + std::to_string(options.seed) +
-                    (result.satisfied ? ", satisfied" : ", NOT satisfied") + ", robustness " + fmt(result.robustness));
+    scene.set_title(problem.name + " - " + lgsst::to_string(result.algorithm) + ", seed " +
+                    std::to_string(options.seed) + (result.satisfied ? ", satisfied" : ", NOT satisfied") +
+                    ", robustness " + fmt(result.robustness));
     scene.add_workspace(problem.workspace);
     if (result.lead) scene.add_lead_path(*result.lead, options.sampler_radius, options.propagation_radius);
     scene.set_tree_label("tree (" + std::to_string(result.tree_states) + " states)");
@@ -185,13 +191,15 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
       throw;
     }
   }
-  std::printf("%s %s seed %llu: %s, robustness %s, cost %s, first solution %s s, %.3f s, %llu iterations, "
-              "%zu states, order %s of %zu candidates (%zu tried)\n",
-              problem.name.c_str(), lgsst::to_string(result.algorithm), static_cast<unsigned long long>(options.seed),
-              result.satisfied ? "satisfied" : "NOT satisfied", fmt(result.robustness, 6).c_str(),
-              fmt(result.cost, 6).c_str(), result.time_to_first_solution >= 0 ? fmt(result.time_to_first_solution, 3).c_str() : "-",
-              result.planning_time, static_cast<unsigned long long>(result.iterations), result.tree_states,
-              format_order(result.chosen).c_str(), result.candidates, result.tried);
+  std::printf(
+      "%s %s seed %llu: %s, robustness %s, cost %s, first solution %s s, %.3f s, %llu iterations, "
+      "%zu states, order %s of %zu candidates (%zu tried)\n",
+      problem.name.c_str(), lgsst::to_string(result.algorithm), static_cast<unsigned long long>(options.seed),
+      result.satisfied ? "satisfied" : "NOT satisfied", fmt(result.robustness, 6).c_str(),
+      fmt(result.cost, 6).c_str(),
+      result.time_to_first_solution >= 0 ? fmt(result.time_to_first_solution, 3).c_str() : "-",
+      result.planning_time, static_cast<unsigned long long>(result.iterations), result.tree_states,
+      format_order(result.chosen).c_str(), result.candidates, result.tried);
   if (!result.notes.empty() && !args.quiet) std::fprintf(stderr, "note: %s\n", result.notes.c_str());
   if (!args.quiet) {
     if (args.out) std::fprintf(stderr, "wrote result %s\n", args.out->c_str());
@@ -218,11 +226,13 @@ int main(int argc, char** argv) {
     if (args.seed) problem.planner.seed = *args.seed;
     if (args.time_limit) problem.planner.time_limit = *args.time_limit;
     if (args.algorithm)
-      problem.planner.algorithm = *args.algorithm == "sst-stl" ? lgsst::Algorithm::SstStl : lgsst::Algorithm::LgSstStl;
+      problem.planner.algorithm =
+          *args.algorithm == "sst-stl" ? lgsst::Algorithm::SstStl : lgsst::Algorithm::LgSstStl;
     if (args.threads) problem.planner.threads = *args.threads;
     if (args.out) check_writable("--out", *args.out);
     if (args.svg) check_writable("--svg", *args.svg);
-    return lgsst::io::visit_model(problem.robot, [&](const auto& model) { return run(model, problem, args); });
+    return lgsst::io::visit_model(problem.robot,
+                                  [&](const auto& model) { return run(model, problem, args); });
   } catch (const lgsst::Error& e) {
     std::fprintf(stderr, "lgsst-plan: %s: %s\n", args.problem.c_str(), e.what());
     return 2;

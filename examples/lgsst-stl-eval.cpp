@@ -60,7 +60,8 @@ std::vector<std::string_view> split(std::string_view line) {
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
+    out.push_back(
+        trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -98,7 +99,8 @@ Csv read_csv(const std::string& path) {
   const std::string where = path + ":";
   while (pos < text.size()) {
     const std::size_t nl = text.find('\n', pos);
-    const std::string_view line = trim(std::string_view(text).substr(pos, nl == std::string::npos ? std::string::npos : nl - pos));
+    const std::string_view line =
+        trim(std::string_view(text).substr(pos, nl == std::string::npos ? std::string::npos : nl - pos));
     pos = nl == std::string::npos ? text.size() : nl + 1;
     ++line_no;
     if (line.empty()) continue;  // blank lines are skipped
@@ -107,12 +109,16 @@ Csv read_csv(const std::string& path) {
     if (!have_header) {
       double dummy = 0.0;
       if (parse_number(fields[0], dummy))
-        throw InputError(at + "no header: the first line must be 't,<signal names>', found '" + std::string(line) + "'");
-      if (fields[0] != "t") throw InputError(at + "the header must start with 't', found '" + std::string(fields[0]) + "'");
+        throw InputError(at + "no header: the first line must be 't,<signal names>', found '" +
+                         std::string(line) + "'");
+      if (fields[0] != "t")
+        throw InputError(at + "the header must start with 't', found '" + std::string(fields[0]) + "'");
       for (std::size_t i = 1; i < fields.size(); ++i) {
-        if (fields[i].empty()) throw InputError(at + "header column " + std::to_string(i + 1) + " has no name");
+        if (fields[i].empty())
+          throw InputError(at + "header column " + std::to_string(i + 1) + " has no name");
         for (std::size_t j = 0; j < i; ++j)
-          if (fields[j] == fields[i]) throw InputError(at + "header names '" + std::string(fields[i]) + "' twice");
+          if (fields[j] == fields[i])
+            throw InputError(at + "header names '" + std::string(fields[i]) + "' twice");
         csv.names.emplace_back(fields[i]);
       }
       header = fields;
@@ -120,13 +126,16 @@ Csv read_csv(const std::string& path) {
       continue;
     }
     if (fields.size() != header.size())
-      throw InputError(at + "expected " + std::to_string(header.size()) + " fields (as in the header) but found " +
-                       std::to_string(fields.size()));
+      throw InputError(at + "expected " + std::to_string(header.size()) +
+                       " fields (as in the header) but found " + std::to_string(fields.size()));
     for (std::size_t i = 0; i < fields.size(); ++i) {
       double v = 0.0;
-      const std::string col = "column " + std::to_string(i + 1) + " ('" + (i == 0 ? std::string("t") : csv.names[i - 1]) + "')";
-      if (!parse_number(fields[i], v)) throw InputError(at + col + ": '" + std::string(fields[i]) + "' is not a number");
-      if (!std::isfinite(v)) throw InputError(at + col + ": '" + std::string(fields[i]) + "' is not a finite number");
+      const std::string col =
+          "column " + std::to_string(i + 1) + " ('" + (i == 0 ? std::string("t") : csv.names[i - 1]) + "')";
+      if (!parse_number(fields[i], v))
+        throw InputError(at + col + ": '" + std::string(fields[i]) + "' is not a number");
+      if (!std::isfinite(v))
+        throw InputError(at + col + ": '" + std::string(fields[i]) + "' is not a finite number");
       if (i == 0) {
         if (csv.times.empty() && v != 0.0)
           throw InputError(at + "the first sample must be at t = 0, found t = " + std::string(fields[i]));
@@ -139,7 +148,8 @@ Csv read_csv(const std::string& path) {
       }
     }
   }
-  if (!have_header) throw InputError(where + " empty file (expected a header 't,<signal names>' and samples)");
+  if (!have_header)
+    throw InputError(where + " empty file (expected a header 't,<signal names>' and samples)");
   if (csv.times.empty()) throw InputError(where + " no samples after the header");
   return csv;
 }
@@ -184,7 +194,8 @@ int run(int argc, char** argv) {
   const std::vector<double> rho = lgsst::stl::robustness_trace(f, view);
   if (trace) {
     std::string out = "t,rho\n";
-    for (std::size_t k = 0; k < rho.size(); ++k) out += shortest(csv.times[k]) + "," + format17(rho[k]) + "\n";
+    for (std::size_t k = 0; k < rho.size(); ++k)
+      out += shortest(csv.times[k]) + "," + format17(rho[k]) + "\n";
     std::cout << out;
   } else {
     std::cout << format17(rho[0]) << "\n";

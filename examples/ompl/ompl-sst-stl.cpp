@@ -145,7 +145,8 @@ Args parse_args(int argc, char** argv) {
       if (a.runs < 1) throw UsageError{"--runs must be >= 1, got " + std::to_string(a.runs)};
     } else if (arg == "--time-limit") {
       const double t = parse_number<double>(arg, value());
-      if (!(t > 0) || !std::isfinite(t)) throw UsageError{"--time-limit must be a number > 0, got " + std::to_string(t)};
+      if (!(t > 0) || !std::isfinite(t))
+        throw UsageError{"--time-limit must be a number > 0, got " + std::to_string(t)};
       a.time_limit = t;
     } else if (arg == "--log") {
       a.log = value();
@@ -192,19 +193,28 @@ std::uint_fast32_t seed32(std::uint64_t seed, std::uint64_t salt) {
   return static_cast<std::uint_fast32_t>((z ^ (z >> 31)) & 0xFFFFFFFFu);
 }
 
-// ---- the state: compound (SE2, time, monitor record) -------------------------------------------------------
+// ---- the state: compound (SE2, time, monitor record)
+// -------------------------------------------------------
 
 struct Layout {
   static const ob::SE2StateSpace::StateType* se2(const ob::State* s) {
     return s->as<ob::CompoundState>()->as<ob::SE2StateSpace::StateType>(0);
   }
-  static ob::SE2StateSpace::StateType* se2(ob::State* s) { return s->as<ob::CompoundState>()->as<ob::SE2StateSpace::StateType>(0); }
-  static double time(const ob::State* s) { return s->as<ob::CompoundState>()->as<ob::RealVectorStateSpace::StateType>(1)->values[0]; }
-  static double& time(ob::State* s) { return s->as<ob::CompoundState>()->as<ob::RealVectorStateSpace::StateType>(1)->values[0]; }
+  static ob::SE2StateSpace::StateType* se2(ob::State* s) {
+    return s->as<ob::CompoundState>()->as<ob::SE2StateSpace::StateType>(0);
+  }
+  static double time(const ob::State* s) {
+    return s->as<ob::CompoundState>()->as<ob::RealVectorStateSpace::StateType>(1)->values[0];
+  }
+  static double& time(ob::State* s) {
+    return s->as<ob::CompoundState>()->as<ob::RealVectorStateSpace::StateType>(1)->values[0];
+  }
   static const double* record(const ob::State* s) {
     return s->as<ob::CompoundState>()->as<ob::RealVectorStateSpace::StateType>(2)->values;
   }
-  static double* record(ob::State* s) { return s->as<ob::CompoundState>()->as<ob::RealVectorStateSpace::StateType>(2)->values; }
+  static double* record(ob::State* s) {
+    return s->as<ob::CompoundState>()->as<ob::RealVectorStateSpace::StateType>(2)->values;
+  }
   /// Index (in the record subspace) of the node's accumulated OMPL cost, after the monitor record.
   static inline std::size_t acc_slot = 0;
 };
@@ -249,12 +259,13 @@ bool satisfied(const lgsst::stl::Verdict& v, double& rho) {
 template <lgsst::Dynamics D>
 class Propagator : public oc::StatePropagator {
  public:
-  Propagator(const oc::SpaceInformationPtr& si, const D& d, const lgsst::stl::Monitor& m, lgsst::IntegrationMethod method,
-             double step)
+  Propagator(const oc::SpaceInformationPtr& si, const D& d, const lgsst::stl::Monitor& m,
+             lgsst::IntegrationMethod method, double step)
       : oc::StatePropagator(si), d_(d), mon_(m), method_(method), step_(step) {}
 
   // propagateWhileValid calls this once per integration step (duration = the propagation step size).
-  void propagate(const ob::State* from, const oc::Control* control, double duration, ob::State* result) const override {
+  void propagate(const ob::State* from, const oc::Control* control, double duration,
+                 ob::State* result) const override {
     if (result != from) si_->copyState(result, from);  // the record goes along, then is stepped in place
     const double* uv = control->as<oc::RealVectorControlSpace::ControlType>()->values;
     typename D::Control u;
@@ -289,7 +300,8 @@ class Propagator : public oc::StatePropagator {
 /// witnesses'), record untouched; seeded per run.
 class UniformSampler : public ob::StateSampler {
  public:
-  UniformSampler(const ob::StateSpace* space, lgsst::Vec2 lo, lgsst::Vec2 hi, double horizon, std::uint_fast32_t seed)
+  UniformSampler(const ob::StateSpace* space, lgsst::Vec2 lo, lgsst::Vec2 hi, double horizon,
+                 std::uint_fast32_t seed)
       : ob::StateSampler(space), lo_(lo), hi_(hi), horizon_(horizon) {
     rng_.setLocalSeed(seed);
   }
@@ -310,7 +322,8 @@ class UniformSampler : public ob::StateSampler {
 /// Uniform controls in the control bounds; counts SST iterations (one control per iteration).
 class CountingControlSampler : public oc::ControlSampler {
  public:
-  CountingControlSampler(const oc::ControlSpace* space, std::uint_fast32_t seed, std::atomic<std::uint64_t>& count)
+  CountingControlSampler(const oc::ControlSpace* space, std::uint_fast32_t seed,
+                         std::atomic<std::uint64_t>& count)
       : oc::ControlSampler(space), count_(count) {
     rng_.setLocalSeed(seed);
   }
@@ -328,7 +341,8 @@ class CountingControlSampler : public oc::ControlSampler {
 /// The paper's cost: motionCost(s1, s2) = J(s2) (s2's record holds the whole prefix), added up.
 class StlObjective : public ob::OptimizationObjective {
  public:
-  StlObjective(const ob::SpaceInformationPtr& si, const lgsst::stl::Monitor& m) : ob::OptimizationObjective(si), mon_(m) {
+  StlObjective(const ob::SpaceInformationPtr& si, const lgsst::stl::Monitor& m)
+      : ob::OptimizationObjective(si), mon_(m) {
     description_ = "paper STL cost: sum of J = -min(rho_bar, 0) over the nodes";
     setCostThreshold(ob::Cost(-std::numeric_limits<double>::infinity()));  // anytime: never "good enough"
   }
@@ -352,9 +366,13 @@ class StlObjective : public ob::OptimizationObjective {
 /// fragment (goal bias); records progress counters (isSatisfied is called once per new SST node).
 class StlGoal : public ob::GoalSampleableRegion {
  public:
-  StlGoal(const ob::SpaceInformationPtr& si, Shared& shared, std::vector<lgsst::TimedGoal> goals, double horizon,
-          std::uint_fast32_t seed)
-      : ob::GoalSampleableRegion(si), shared_(shared), goals_(std::move(goals)), horizon_(horizon), rng_(seed) {
+  StlGoal(const ob::SpaceInformationPtr& si, Shared& shared, std::vector<lgsst::TimedGoal> goals,
+          double horizon, std::uint_fast32_t seed)
+      : ob::GoalSampleableRegion(si),
+        shared_(shared),
+        goals_(std::move(goals)),
+        horizon_(horizon),
+        rng_(seed) {
     setThreshold(0.0);
   }
   bool isSatisfied(const ob::State* st, double* distance) const override {
@@ -367,7 +385,8 @@ class StlGoal : public ob::GoalSampleableRegion {
     if (sat && acc < best_acc_) {
       best_acc_ = acc;
       if (shared_.first_solution.load() < 0)
-        shared_.first_solution.store(std::chrono::duration<double>(std::chrono::steady_clock::now() - shared_.started).count());
+        shared_.first_solution.store(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - shared_.started).count());
       shared_.best_cost.store(acc + shared_.root_cost);
       shared_.best_robustness.store(rho);
       shared_.solved.store(true);
@@ -388,7 +407,8 @@ class StlGoal : public ob::GoalSampleableRegion {
     const auto& g = goals_[static_cast<std::size_t>(rng_.uniformInt(0, static_cast<int>(goals_.size()) - 1))];
     lgsst::Vec2 p;
     if (g.region.kind == lgsst::Region::Kind::Box) {
-      p = lgsst::Vec2(rng_.uniformReal(g.region.min.x(), g.region.max.x()), rng_.uniformReal(g.region.min.y(), g.region.max.y()));
+      p = lgsst::Vec2(rng_.uniformReal(g.region.min.x(), g.region.max.x()),
+                      rng_.uniformReal(g.region.min.y(), g.region.max.y()));
     } else {
       const double r = g.region.radius * std::sqrt(rng_.uniform01());
       const double a = rng_.uniformReal(-std::numbers::pi, std::numbers::pi);
@@ -435,8 +455,8 @@ class SeededSst : public oc::SST {
 /// lgsst's horizon rule (lgsst::plan, planner/high_level.hpp): options.horizon, else the latest window
 /// end or 3 x the straight-line length of the best order at top speed + 10 s, whichever is larger.
 template <lgsst::Dynamics D>
-double planning_horizon(const D& d, const lgsst::PlannerOptions& o, const std::vector<lgsst::TimedGoal>& goals,
-                        const lgsst::Vec2& p0) {
+double planning_horizon(const D& d, const lgsst::PlannerOptions& o,
+                        const std::vector<lgsst::TimedGoal>& goals, const lgsst::Vec2& p0) {
   if (o.horizon > 0) return o.horizon;
   auto orders = lgsst::task::candidate_plans(goals, p0, d.max_speed()).orders;
   if (orders.empty()) {
@@ -456,9 +476,10 @@ struct RunOutput {
 };
 
 template <lgsst::Dynamics D>
-RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::PlannerOptions& o, const lgsst::stl::Formula& f,
-                   const lgsst::stl::Monitor& mon, const std::vector<lgsst::TimedGoal>& goals, double horizon,
-                   const typename D::State& x0, std::uint64_t seed, std::size_t grid) {
+RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::PlannerOptions& o,
+                   const lgsst::stl::Formula& f, const lgsst::stl::Monitor& mon,
+                   const std::vector<lgsst::TimedGoal>& goals, double horizon, const typename D::State& x0,
+                   std::uint64_t seed, std::size_t grid) {
   using Clock = std::chrono::steady_clock;
   const lgsst::world::Workspace& ws = problem.workspace;
   const std::size_t rec_size = mon.record_size();
@@ -473,19 +494,22 @@ RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::P
   se2->setSubspaceWeight(1, o.angle_weight);  // SO2 part
   auto time_space = std::make_shared<ob::RealVectorStateSpace>(1);
   time_space->setBounds(0.0, horizon);
-  auto rec_space = std::make_shared<RecordSpace>(static_cast<unsigned int>(rec_size + 1));  // + accumulated cost
+  auto rec_space =
+      std::make_shared<RecordSpace>(static_cast<unsigned int>(rec_size + 1));  // + accumulated cost
   Layout::acc_slot = rec_size;
   auto space = std::make_shared<ob::CompoundStateSpace>();
   space->addSubspace(se2, 1.0);
   space->addSubspace(time_space, o.time_weight);
   space->addSubspace(rec_space, 0.0);
-  space->setStateSamplerAllocator([lo = ws.lo(), hi = ws.hi(), horizon, s = seed32(seed, 2)](const ob::StateSpace* sp) {
-    return std::make_shared<UniformSampler>(sp, lo, hi, horizon, s);
-  });
+  space->setStateSamplerAllocator(
+      [lo = ws.lo(), hi = ws.hi(), horizon, s = seed32(seed, 2)](const ob::StateSpace* sp) {
+        return std::make_shared<UniformSampler>(sp, lo, hi, horizon, s);
+      });
 
   Shared shared;
   shared.monitor = &mon;
-  auto cspace = std::make_shared<oc::RealVectorControlSpace>(space, static_cast<unsigned int>(D::kControlDim));
+  auto cspace =
+      std::make_shared<oc::RealVectorControlSpace>(space, static_cast<unsigned int>(D::kControlDim));
   ob::RealVectorBounds cb(static_cast<unsigned int>(D::kControlDim));
   for (int i = 0; i < D::kControlDim; ++i) {
     cb.setLow(static_cast<unsigned int>(i), d.control_lower()[i]);
@@ -503,7 +527,8 @@ RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::P
   });
   si->setStatePropagator(std::make_shared<Propagator<D>>(si, d, mon, o.integration, o.step));
   si->setPropagationStepSize(o.step);
-  si->setMinMaxControlDuration(static_cast<unsigned int>(o.min_steps), static_cast<unsigned int>(o.max_steps));
+  si->setMinMaxControlDuration(static_cast<unsigned int>(o.min_steps),
+                               static_cast<unsigned int>(o.max_steps));
   si->setup();
 
   ob::ScopedState<> start(space);
@@ -512,7 +537,7 @@ RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::P
   Layout::time(start.get()) = 0.0;
   mon.reset(Layout::record(start.get()));
   mon.step(Layout::record(start.get()), 0.0, x0.data());  // the start state is the sample at t = 0
-  Layout::record(start.get())[Layout::acc_slot] = 0.0;      // SST's identityCost() of the root
+  Layout::record(start.get())[Layout::acc_slot] = 0.0;    // SST's identityCost() of the root
   shared.root_cost = node_j(mon, start.get());
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
@@ -537,15 +562,17 @@ RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::P
     // the heap every kProgressPeriod (mallinfo2 walks the allocator's bins).
     const auto ratio = static_cast<std::size_t>(std::llround(kProgressPeriod / kSamplePeriod));
     for (std::size_t k = 1; !done.load(); ++k) {
-      std::this_thread::sleep_until(shared.started + std::chrono::duration_cast<Clock::duration>(
-                                                         std::chrono::duration<double>(static_cast<double>(k) * kSamplePeriod)));
+      std::this_thread::sleep_until(
+          shared.started + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(static_cast<double>(k) * kSamplePeriod)));
       if (done.load()) break;
       if (k % ratio == 0) {
         const double h = heap_in_use();
         if (h > heap_peak.load()) heap_peak.store(h);
       }
-      samples.push_back({std::chrono::duration<double>(Clock::now() - shared.started).count(), shared.best_cost.load(),
-                         shared.best_robustness.load(), static_cast<double>(shared.nodes.load()),
+      samples.push_back({std::chrono::duration<double>(Clock::now() - shared.started).count(),
+                         shared.best_cost.load(), shared.best_robustness.load(),
+                         static_cast<double>(shared.nodes.load()),
                          static_cast<double>(shared.iterations.load())});
     }
   });
@@ -556,8 +583,8 @@ RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::P
   const double h = heap_in_use();
   if (h > heap_peak.load()) heap_peak.store(h);
   const std::size_t tree = planner->tree_size();
-  samples.push_back({planning_time, shared.best_cost.load(), shared.best_robustness.load(), static_cast<double>(tree),
-                     static_cast<double>(shared.iterations.load())});
+  samples.push_back({planning_time, shared.best_cost.load(), shared.best_robustness.load(),
+                     static_cast<double>(tree), static_cast<double>(shared.iterations.load())});
 
   // The returned path, re-integrated from its controls with lgsst's integrator and evaluated offline.
   std::vector<typename D::Control> controls;
@@ -579,7 +606,8 @@ RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::P
     lgsst::kino::simulate(d, o.integration, o.step, x0, std::span<const typename D::Control>(controls),
                           std::span<const int>(durations), times, states);
     const auto* last = Layout::se2(path->getStates().back());
-    end_mismatch = std::abs(states.back()[0] - last->getX()) > 1e-9 || std::abs(states.back()[1] - last->getY()) > 1e-9;
+    end_mismatch =
+        std::abs(states.back()[0] - last->getX()) > 1e-9 || std::abs(states.back()[1] - last->getY()) > 1e-9;
   }
   std::vector<double> times;
   std::vector<typename D::State> states;
@@ -590,21 +618,25 @@ RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::P
   const double rho = lgsst::stl::robustness(f, lgsst::stl::SignalView{times, flat, D::kStateDim});
   const bool sat = rho >= 0;
   double length = 0;
-  for (std::size_t k = 1; k < states.size(); ++k) length += (d.position(states[k]) - d.position(states[k - 1])).norm();
-  if (end_mismatch) std::fprintf(stderr, "  warning: re-integrated path does not end where OMPL's path ends\n");
+  for (std::size_t k = 1; k < states.size(); ++k)
+    length += (d.position(states[k]) - d.position(states[k - 1])).norm();
+  if (end_mismatch)
+    std::fprintf(stderr, "  warning: re-integrated path does not end where OMPL's path ends\n");
   if (sat != pdef->hasExactSolution())
     std::fprintf(stderr, "  warning: OMPL %s an exact solution, the re-integrated path has robustness %s\n",
-                 pdef->hasExactSolution() ? "reports" : "does not report", lgsst::io::round_trip(rho).c_str());
+                 pdef->hasExactSolution() ? "reports" : "does not report",
+                 lgsst::io::round_trip(rho).c_str());
 
   RunOutput out;
   using C = lgsst::io::BenchColumn;
   using lgsst::io::at;
   out.row = lgsst::io::bench_run_row();
-  const lgsst::io::LogStatus st = sat                       ? lgsst::io::LogStatus::ExactSolution
-                                  : pdef->hasSolution()   ? lgsst::io::LogStatus::ApproximateSolution
-                                  : status == ob::PlannerStatus::TIMEOUT ? lgsst::io::LogStatus::Timeout
-                                                                         : static_cast<lgsst::io::LogStatus>(static_cast<int>(
-                                                                               ob::PlannerStatus::StatusType(status)));
+  const lgsst::io::LogStatus st =
+      sat                   ? lgsst::io::LogStatus::ExactSolution
+      : pdef->hasSolution() ? lgsst::io::LogStatus::ApproximateSolution
+      : status == ob::PlannerStatus::TIMEOUT
+          ? lgsst::io::LogStatus::Timeout
+          : static_cast<lgsst::io::LogStatus>(static_cast<int>(ob::PlannerStatus::StatusType(status)));
   const double first = shared.first_solution.load();
   out.rate = planning_time > 0 ? static_cast<double>(shared.iterations.load()) / planning_time : std::nan("");
   at(out.row, C::Time) = planning_time;
@@ -624,7 +656,8 @@ RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::P
   at(out.row, C::Segments) = static_cast<double>(controls.size());
   at(out.row, C::Candidates) = 0;
   at(out.row, C::Tried) = 0;
-  out.progress = lgsst::io::resample_progress(samples, {lgsst::kInf, -lgsst::kInf, 1.0, 0.0}, kProgressPeriod, grid);
+  out.progress =
+      lgsst::io::resample_progress(samples, {lgsst::kInf, -lgsst::kInf, 1.0, 0.0}, kProgressPeriod, grid);
   out.satisfied = sat;
   out.robustness = rho;
   out.first = first;
@@ -632,7 +665,6 @@ RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::P
   out.states = tree;
   return out;
 }
-
 
 std::string now_text() {
   const std::time_t t = std::time(nullptr);
@@ -669,11 +701,13 @@ Stats stats_of(std::vector<double> v) {
 template <lgsst::Dynamics D>
 int run(const D& d, const lgsst::io::Problem& problem, const Args& args) {
   if constexpr (D::kStateDim != 3) {
-    throw lgsst::ProblemError("/robot/model", "ompl-sst-stl supports the models with state (x, y, theta) only, got \"" +
-                                                  problem.robot.model + "\"");
+    throw lgsst::ProblemError("/robot/model",
+                              "ompl-sst-stl supports the models with state (x, y, theta) only, got \"" +
+                                  problem.robot.model + "\"");
   } else {
     using Clock = std::chrono::steady_clock;
-    if (!d.is_angle(2)) throw lgsst::ProblemError("/robot/model", "ompl-sst-stl needs theta as the third state");
+    if (!d.is_angle(2))
+      throw lgsst::ProblemError("/robot/model", "ompl-sst-stl needs theta as the third state");
     const auto x0 = lgsst::io::start_state(d, problem);
     const auto formula = lgsst::io::parse_spec(d, problem);
     lgsst::PlannerOptions o = problem.planner;
@@ -683,7 +717,8 @@ int run(const D& d, const lgsst::io::Problem& problem, const Args& args) {
     if (o.cost != lgsst::CostMode::Paper)
       throw lgsst::ProblemError("/planner/cost", "ompl-sst-stl implements the paper's cost only, got \"" +
                                                      std::string(lgsst::to_string(o.cost)) + "\"");
-    if (!problem.workspace.valid(d.position(x0))) throw lgsst::ProblemError("/start", "the start is not valid");
+    if (!problem.workspace.valid(d.position(x0)))
+      throw lgsst::ProblemError("/start", "the start is not valid");
     const lgsst::stl::Monitor monitor(formula);
     const auto goals = lgsst::stl::extract_fragment(formula, 0, 1).goals;
     const double horizon = planning_horizon(d, o, goals, d.position(x0));
@@ -710,15 +745,18 @@ int run(const D& d, const lgsst::io::Problem& problem, const Args& args) {
       std::ostringstream setup;
       setup << "problem file: " << args.problem << "\nname: " << problem.name << "\nspec: " << problem.spec
             << "\nOMPL control::SST with the paper's STL cost (examples/ompl/ompl-sst-stl.cpp)\n"
-            << "state space: SE2 (weight 1, SO2 weight " << o.angle_weight << ") + time (weight " << o.time_weight
-            << ", [0, " << horizon << "]) + monitor record (" << monitor.record_size() << " doubles, weight 0)\n"
-            << "seeds 1.." << args.runs << ", one thread per run, progress every " << kProgressPeriod << " s\n";
+            << "state space: SE2 (weight 1, SO2 weight " << o.angle_weight << ") + time (weight "
+            << o.time_weight << ", [0, " << horizon << "]) + monitor record (" << monitor.record_size()
+            << " doubles, weight 0)\n"
+            << "seeds 1.." << args.runs << ", one thread per run, progress every " << kProgressPeriod
+            << " s\n";
       log.setup = setup.str();
     }
     log.properties.push_back({"problem_file", "TEXT", args.problem});
     log.properties.push_back({"robot_model", "TEXT", problem.robot.model});
     log.properties.push_back({"obstacles", "INTEGER", std::to_string(problem.workspace.obstacles().size())});
-    if (problem.spec.find(" = ") == std::string::npos && problem.spec.find_first_of("\r\n") == std::string::npos)
+    if (problem.spec.find(" = ") == std::string::npos &&
+        problem.spec.find_first_of("\r\n") == std::string::npos)
       log.properties.push_back({"spec", "TEXT", problem.spec});
 
     lgsst::io::LogPlanner planner;
@@ -749,10 +787,13 @@ int run(const D& d, const lgsst::io::Problem& problem, const Args& args) {
     int solved = 0;
     const auto t_all = Clock::now();
     for (int i = 1; i <= args.runs; ++i) {
-      RunOutput r = run_once(d, problem, o, formula, monitor, goals, horizon, x0, static_cast<std::uint64_t>(i), grid);
-      std::fprintf(stderr, "[%s %d/%d] seed %d: %s, robustness %s, first solution %s s, %zu states, %s it/s, %.2f s\n",
-                   kPlannerName, i, args.runs, i, r.satisfied ? "satisfied" : "NOT satisfied", fmt(r.robustness).c_str(),
-                   r.first >= 0 ? fmt(r.first, 3).c_str() : "-", r.states, fmt(r.rate, 3).c_str(), r.time);
+      RunOutput r =
+          run_once(d, problem, o, formula, monitor, goals, horizon, x0, static_cast<std::uint64_t>(i), grid);
+      std::fprintf(
+          stderr, "[%s %d/%d] seed %d: %s, robustness %s, first solution %s s, %zu states, %s it/s, %.2f s\n",
+          kPlannerName, i, args.runs, i, r.satisfied ? "satisfied" : "NOT satisfied",
+          fmt(r.robustness).c_str(), r.first >= 0 ? fmt(r.first, 3).c_str() : "-", r.states,
+          fmt(r.rate, 3).c_str(), r.time);
       if (r.satisfied) ++solved;
       first.push_back(r.first >= 0 ? r.first : std::nan(""));
       rho.push_back(r.robustness);
@@ -766,17 +807,19 @@ int run(const D& d, const lgsst::io::Problem& problem, const Args& args) {
     const std::string log_path = args.log ? *args.log : log.experiment + "-ompl.log";
     lgsst::io::write_file_atomic(log_path, lgsst::io::benchmark_log_text(log));
 
-    std::printf("%s: %d runs, %.3g s each, log %s\n", log.experiment.c_str(), args.runs, o.time_limit, log_path.c_str());
-    std::printf("%-12s %7s  %-26s %-26s %-26s %-26s\n", "planner", "solved", "first solution (s)", "robustness",
-                "graph states", "iterations/s");
+    std::printf("%s: %d runs, %.3g s each, log %s\n", log.experiment.c_str(), args.runs, o.time_limit,
+                log_path.c_str());
+    std::printf("%-12s %7s  %-26s %-26s %-26s %-26s\n", "planner", "solved", "first solution (s)",
+                "robustness", "graph states", "iterations/s");
     std::printf("%-12s %7s  %-26s %-26s %-26s %-26s\n", "", "", "median [min, max]", "median [min, max]",
                 "median [min, max]", "median [min, max]");
     auto cell = [](const Stats& s, int digits) {
       return fmt(s.median, digits) + " [" + fmt(s.min, digits) + ", " + fmt(s.max, digits) + "]";
     };
     const std::string solved_text = std::to_string(solved) + "/" + std::to_string(args.runs);
-    std::printf("%-12s %7s  %-26s %-26s %-26s %-26s\n", kPlannerName, solved_text.c_str(), cell(stats_of(first), 3).c_str(),
-                cell(stats_of(rho), 3).c_str(), cell(stats_of(states), 3).c_str(), cell(stats_of(rate), 3).c_str());
+    std::printf("%-12s %7s  %-26s %-26s %-26s %-26s\n", kPlannerName, solved_text.c_str(),
+                cell(stats_of(first), 3).c_str(), cell(stats_of(rho), 3).c_str(),
+                cell(stats_of(states), 3).c_str(), cell(stats_of(rate), 3).c_str());
     return 0;
   }
 }
@@ -793,7 +836,8 @@ int main(int argc, char** argv) {
   }
   try {
     const lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
-    return lgsst::io::visit_model(problem.robot, [&](const auto& model) { return run(model, problem, args); });
+    return lgsst::io::visit_model(problem.robot,
+                                  [&](const auto& model) { return run(model, problem, args); });
   } catch (const lgsst::Error& e) {
     std::fprintf(stderr, "ompl-sst-stl: %s: %s\n", args.problem.c_str(), e.what());
     return 2;

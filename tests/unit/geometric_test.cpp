@@ -32,7 +32,8 @@ double dense_min_clearance(const Workspace& ws, const std::vector<Vec2>& path, d
   for (std::size_t i = 1; i < path.size(); ++i) {
     const Vec2 a = path[i - 1], b = path[i];
     const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
-    for (int k = 0; k <= n; ++k) best = std::min(best, ws.clearance(a + (b - a) * (static_cast<double>(k) / n)));
+    for (int k = 0; k <= n; ++k)
+      best = std::min(best, ws.clearance(a + (b - a) * (static_cast<double>(k) / n)));
   }
   return best;
 }
@@ -56,7 +57,7 @@ double over_wall_length(const Vec2& A, const Vec2& B, double x0, double x1, doub
   };
   // A is left of the wall: its tangent touches the left corner circle on the upper-left.
   const Vec2 c0(x0, top), c1(x1, top);
-  const double left = side(A, c0, false);   // alpha + beta would be the lower tangent for A below-left
+  const double left = side(A, c0, false);  // alpha + beta would be the lower tangent for A below-left
   const double right = side(B, c1, true);
   return left + (x1 - x0) + right;
 }
@@ -152,7 +153,8 @@ TEST_CASE("rrt_star: end points nearer than the margin, bad input, no path", "[g
   ws.add(lgsst::world::Circle{Vec2(3, 3), 0.5});
   REQUIRE_THROWS_WITH(lgsst::geometric::rrt_star(ws, Vec2(3, 3), Vec2(1, 1), o, rng),
                       Catch::Contains("from point (3, 3)"));
-  REQUIRE_THROWS_WITH(lgsst::geometric::rrt_star(ws, Vec2(1, 1), Vec2(7, 1), o, rng), Catch::Contains("to point (7, 1)"));
+  REQUIRE_THROWS_WITH(lgsst::geometric::rrt_star(ws, Vec2(1, 1), Vec2(7, 1), o, rng),
+                      Catch::Contains("to point (7, 1)"));
   REQUIRE_THROWS_AS(lgsst::geometric::rrt_star(ws, Vec2(1, 1), Vec2(NAN, 1), o, rng), lgsst::InvalidArgument);
   RrtStarOptions bad = o;
   bad.range = 0;
@@ -186,7 +188,8 @@ namespace {
 
 /// The paper's experiment 3 crossover as straight sub-paths: start -> A -> B -> C -> D -> E -> F.
 LeadPath exp3_straight() {
-  const std::vector<Vec2> w{Vec2(0.1, 4), Vec2(0.5, 4), Vec2(5, 4), Vec2(4, 1), Vec2(1, 1), Vec2(1.25, 3.5), Vec2(4, 6)};
+  const std::vector<Vec2> w{Vec2(0.1, 4), Vec2(0.5, 4),    Vec2(5, 4), Vec2(4, 1),
+                            Vec2(1, 1),   Vec2(1.25, 3.5), Vec2(4, 6)};
   std::vector<std::vector<Vec2>> sub;
   std::vector<Region> regions;
   for (std::size_t i = 1; i < w.size(); ++i) {
@@ -204,7 +207,8 @@ std::pair<int, double> reference(const LeadPath& lp, const Vec2& p) {
   for (std::size_t i = 0; i < sub.size(); ++i) {
     double d = lgsst::kInf;
     if (sub[i].size() == 1) d = (p - sub[i][0]).norm();
-    for (std::size_t k = 1; k < sub[i].size(); ++k) d = std::min(d, lgsst::point_segment_distance(p, sub[i][k - 1], sub[i][k]));
+    for (std::size_t k = 1; k < sub[i].size(); ++k)
+      d = std::min(d, lgsst::point_segment_distance(p, sub[i][k - 1], sub[i][k]));
     best_seg = std::min(best_seg, d);
     if (d < best) {
       best = d;
@@ -226,7 +230,8 @@ std::pair<int, double> reference(const LeadPath& lp, const Vec2& p) {
 TEST_CASE("lead path: layers, lengths, arrival times", "[geometric]") {
   const LeadPath lp = exp3_straight();
   REQUIRE(lp.num_layers() == 11);  // 2n - 1 with n = 6
-  const double ab = 4.5, bc = std::sqrt(10.0), cd = 3.0, de = std::hypot(0.25, 2.5), ef = std::hypot(2.75, 2.5);
+  const double ab = 4.5, bc = std::sqrt(10.0), cd = 3.0, de = std::hypot(0.25, 2.5),
+               ef = std::hypot(2.75, 2.5);
   REQUIRE(lp.length() == Approx(0.4 + ab + bc + cd + de + ef));
   const auto t = lp.arrival_times(2.0);
   REQUIRE(t.size() == 6);
@@ -293,8 +298,9 @@ TEST_CASE("lead path: grid queries equal the exhaustive loop and an independent 
       sp.push_back(goal);
       if (t == 3 && i == 0) sp = {at};  // a single-point sub-path
       sub.push_back(sp);
-      regions.push_back(rng.bernoulli(0.5) ? Region::circle(sp.back(), rng.uniform(0.1, 1.0))
-                                           : Region::box(sp.back() - Vec2(0.4, 0.2), sp.back() + Vec2(0.3, 0.5)));
+      regions.push_back(rng.bernoulli(0.5)
+                            ? Region::circle(sp.back(), rng.uniform(0.1, 1.0))
+                            : Region::box(sp.back() - Vec2(0.4, 0.2), sp.back() + Vec2(0.3, 0.5)));
       at = sp.back();
     }
     paths.emplace_back(std::move(sub), std::move(regions));
@@ -324,9 +330,10 @@ TEST_CASE("lead path: grid queries equal the exhaustive loop and an independent 
 namespace {
 
 /// Two-sample chi-square homogeneity statistic over cells of size h on [lo, hi]; returns (stat, dof).
-std::pair<double, int> chi_square(const std::vector<Vec2>& a, const std::vector<Vec2>& b, const Vec2& lo, const Vec2& hi,
-                                  double h) {
-  const int nx = static_cast<int>(std::ceil((hi.x() - lo.x()) / h)), ny = static_cast<int>(std::ceil((hi.y() - lo.y()) / h));
+std::pair<double, int> chi_square(const std::vector<Vec2>& a, const std::vector<Vec2>& b, const Vec2& lo,
+                                  const Vec2& hi, double h) {
+  const int nx = static_cast<int>(std::ceil((hi.x() - lo.x()) / h)),
+            ny = static_cast<int>(std::ceil((hi.y() - lo.y()) / h));
   std::vector<double> ca(static_cast<std::size_t>(nx * ny), 0), cb(ca.size(), 0);
   auto cell = [&](const Vec2& p) {
     const int ix = std::clamp(static_cast<int>((p.x() - lo.x()) / h), 0, nx - 1);
@@ -439,7 +446,8 @@ TEST_CASE("lead path: plan() on the paper's experiment 2 workspace", "[geometric
   walled.add(lgsst::world::Box{Vec2(7, 0), Vec2(7.5, 8)});
   goals[2].region = Region::circle(Vec2(10, 4), 0.3);
   o.iterations = 300;
-  REQUIRE_THROWS_WITH(LeadPath::plan(walled, Vec2(0.5, 1.0), goals, order, o, rng), Catch::Contains("to goal 2"));
+  REQUIRE_THROWS_WITH(LeadPath::plan(walled, Vec2(0.5, 1.0), goals, order, o, rng),
+                      Catch::Contains("to goal 2"));
   const std::vector<int> bad_order{0, 0};
   REQUIRE_THROWS_AS(LeadPath::plan(ws, Vec2(0.5, 1.0), goals, bad_order, o, rng), lgsst::InvalidArgument);
 }

@@ -37,7 +37,9 @@ BenchmarkLog small_log() {
   LogPlanner p;
   p.name = "lg-sst-stl";
   p.common = {{"step", "0.05"}, {"seeds", "1..2"}};
-  p.run_properties = {{"time", LogType::Real}, {"solved", LogType::Boolean}, {"status", LogType::Enum},
+  p.run_properties = {{"time", LogType::Real},
+                      {"solved", LogType::Boolean},
+                      {"status", LogType::Enum},
                       {"graph states", LogType::Integer}};
   p.runs = {{1.5, 1, 6, 100}, {2.5, 0, 5, 200}};
   p.progress_properties = {{"time", LogType::Real}, {"best cost", LogType::Real}};
@@ -57,51 +59,52 @@ std::vector<std::string> lines_of(const std::string& text) {
 
 TEST_CASE("benchmark log: the text follows OMPL's grammar line by line", "[bench-log]") {
   const auto lines = lines_of(lgsst::io::benchmark_log_text(small_log()));
-  const std::vector<std::string> expected{
-      "lgsst version 0.1.0",
-      "Experiment exp",
-      "1 experiment properties",
-      "problem file TEXT = a.json",
-      "Running on host",
-      "Starting at 2025-01-02 03:04:05",
-      "<<<|",
-      "line one",
-      "line two",
-      "|>>>",
-      "<<<|",
-      "|>>>",
-      "7 is the random seed",
-      "2.5 seconds per run",
-      "0 MB per run",
-      "2 runs per planner",
-      "5.25 seconds spent to collect the data",
-      "1 enum type",
-      "status|Unknown status|Invalid start|Invalid goal|Unrecognized goal type|Timeout|Approximate solution|Exact "
-      "solution|Crash|Abort",
-      "1 planners",  // sic: OMPL's reader looks for the word "planners"
-      "lg-sst-stl",
-      "2 common properties",
-      "step = 0.05",
-      "seeds = 1..2",
-      "4 properties for each run",
-      "time REAL",
-      "solved BOOLEAN",
-      "status ENUM",
-      "graph states INTEGER",
-      "2 runs",
-      "1.5; 1; 6; 100; ",
-      "2.5; 0; 5; 200; ",
-      "2 progress properties for each run",
-      "time REAL",
-      "best cost REAL",
-      "2 runs",
-      "0.05,inf,;0.1,3,;",
-      "0.05,inf,;",
-      "."};
+  const std::vector<std::string> expected{"lgsst version 0.1.0",
+                                          "Experiment exp",
+                                          "1 experiment properties",
+                                          "problem file TEXT = a.json",
+                                          "Running on host",
+                                          "Starting at 2025-01-02 03:04:05",
+                                          "<<<|",
+                                          "line one",
+                                          "line two",
+                                          "|>>>",
+                                          "<<<|",
+                                          "|>>>",
+                                          "7 is the random seed",
+                                          "2.5 seconds per run",
+                                          "0 MB per run",
+                                          "2 runs per planner",
+                                          "5.25 seconds spent to collect the data",
+                                          "1 enum type",
+                                          "status|Unknown status|Invalid start|Invalid goal|Unrecognized "
+                                          "goal type|Timeout|Approximate solution|Exact "
+                                          "solution|Crash|Abort",
+                                          "1 planners",  // sic: OMPL's reader looks for the word "planners"
+                                          "lg-sst-stl",
+                                          "2 common properties",
+                                          "step = 0.05",
+                                          "seeds = 1..2",
+                                          "4 properties for each run",
+                                          "time REAL",
+                                          "solved BOOLEAN",
+                                          "status ENUM",
+                                          "graph states INTEGER",
+                                          "2 runs",
+                                          "1.5; 1; 6; 100; ",
+                                          "2.5; 0; 5; 200; ",
+                                          "2 progress properties for each run",
+                                          "time REAL",
+                                          "best cost REAL",
+                                          "2 runs",
+                                          "0.05,inf,;0.1,3,;",
+                                          "0.05,inf,;",
+                                          "."};
   CHECK(lines == expected);
 }
 
-TEST_CASE("benchmark log: REAL values read back exactly, non-finite ones as the reader's NULL tokens", "[bench-log]") {
+TEST_CASE("benchmark log: REAL values read back exactly, non-finite ones as the reader's NULL tokens",
+          "[bench-log]") {
   lgsst::Rng rng(11);
   BenchmarkLog log = small_log();
   auto& p = log.planners[0];
@@ -109,8 +112,10 @@ TEST_CASE("benchmark log: REAL values read back exactly, non-finite ones as the 
   p.progress_properties.clear();
   p.progress.clear();
   p.runs.clear();
-  std::vector<double> values{kInf, -kInf, kNaN, 0.0, -0.0, 1e-300, 5e-324, 1.7976931348623157e308, 0.1, 1.0 / 3.0};
-  for (int i = 0; i < 2000; ++i) values.push_back(std::ldexp(rng.uniform(-1, 1), static_cast<int>(rng.uniform_int(-60, 60))));
+  std::vector<double> values{kInf, -kInf,    kNaN, 0.0, -0.0, 1e-300, 5e-324, 1.7976931348623157e308,
+                             0.1,  1.0 / 3.0};
+  for (int i = 0; i < 2000; ++i)
+    values.push_back(std::ldexp(rng.uniform(-1, 1), static_cast<int>(rng.uniform_int(-60, 60))));
   for (double v : values) p.runs.push_back({v});
   const auto lines = lines_of(lgsst::io::benchmark_log_text(log));
   std::size_t first = 0;
@@ -179,11 +184,13 @@ TEST_CASE("benchmark log: anything OMPL's reader would misread is rejected", "[b
   rejects([](BenchmarkLog& l) { l.planners[0].progress[0][1][0] = 0.05; }, "increasing");
   rejects([](BenchmarkLog& l) { l.planners[0].progress_properties[0].name = "t"; }, "\"time\" REAL");
   rejects([](BenchmarkLog& l) { l.planners[0].progress[1][0].push_back(1.0); }, "3 values for 2");
-  rejects([](BenchmarkLog& l) {
-    l.planners.push_back(l.planners[0]);
-    l.planners[1].name = "other";
-    l.planners[1].run_properties[3].type = LogType::Real;
-  }, "earlier planner");
+  rejects(
+      [](BenchmarkLog& l) {
+        l.planners.push_back(l.planners[0]);
+        l.planners[1].name = "other";
+        l.planners[1].run_properties[3].type = LogType::Real;
+      },
+      "earlier planner");
   // Missing values: NaN in INTEGER/BOOLEAN/ENUM columns is written as NULL, not rejected.
   BenchmarkLog ok = small_log();
   ok.planners[0].runs[0] = {kNaN, kNaN, kNaN, kNaN};

@@ -52,8 +52,8 @@ json deep_array(std::size_t depth) {
 struct BadCase {
   const char* what;
   std::function<void(json&)> mutate;
-  const char* prefix;     // expected start of the message (the JSON path and colon)
-  const char* contains;   // and a piece of the explanation
+  const char* prefix;    // expected start of the message (the JSON path and colon)
+  const char* contains;  // and a piece of the explanation
 };
 
 }  // namespace
@@ -70,109 +70,216 @@ TEST_CASE("io: bad problem documents name the offending value", "[io]") {
       {"spec not a string", [](json& j) { j["spec"] = json::array(); }, "/spec: ", "expected a string"},
       {"empty spec", [](json& j) { j["spec"] = "  "; }, "/spec: ", "empty"},
       {"workspace not an object", [](json& j) { j["workspace"] = 5; }, "/workspace: ", "expected an object"},
-      {"workspace unknown key", [](json& j) { j["workspace"]["z"] = json::array({0, 1}); }, "/workspace/z: ", "unknown key"},
-      {"workspace x three numbers", [](json& j) { j["workspace"]["x"] = json::array({0, 1, 2}); }, "/workspace/x: ", "got 3"},
-      {"workspace x reversed", [](json& j) { j["workspace"]["x"] = json::array({5, 1}); }, "/workspace/x: ", "min must be < max"},
-      {"workspace y empty", [](json& j) { j["workspace"]["y"] = json::array({1, 1}); }, "/workspace/y: ", "min must be < max"},
-      {"workspace y string element", [](json& j) { j["workspace"]["y"][1] = "8"; }, "/workspace/y/1: ", "expected a number, got string \"8\""},
-      {"obstacles not an array", [](json& j) { j["workspace"]["obstacles"] = json::object(); }, "/workspace/obstacles: ", "expected an array"},
-      {"obstacle missing type", [](json& j) { j["workspace"]["obstacles"][0].erase("type"); }, "/workspace/obstacles/0/type: ", "missing"},
-      {"obstacle unknown type", [](json& j) { j["workspace"]["obstacles"][1]["type"] = "triangle"; }, "/workspace/obstacles/1/type: ", "unknown obstacle type \"triangle\""},
-      {"obstacle unknown key", [](json& j) { j["workspace"]["obstacles"][1]["color"] = "red"; }, "/workspace/obstacles/1/color: ", "unknown key for a circle"},
-      {"circle radius string", [](json& j) { j["workspace"]["obstacles"][1]["radius"] = "a"; }, "/workspace/obstacles/1/radius: ", "expected a number, got string \"a\""},
-      {"circle radius zero", [](json& j) { j["workspace"]["obstacles"][1]["radius"] = 0; }, "/workspace/obstacles/1/radius: ", "must be > 0"},
-      {"circle radius negative", [](json& j) { j["workspace"]["obstacles"][1]["radius"] = -1; }, "/workspace/obstacles/1/radius: ", "must be > 0, got -1"},
-      {"box max below min", [](json& j) { j["workspace"]["obstacles"][0]["max"] = json::array({2.0, 2.5}); }, "/workspace/obstacles/0/max: ", "must be > min"},
-      {"box min missing", [](json& j) { j["workspace"]["obstacles"][0].erase("min"); }, "/workspace/obstacles/0/min: ", "missing"},
-      {"polygon two points", [](json& j) { j["workspace"]["obstacles"][2]["points"] = json::parse("[[0,0],[1,1]]"); }, "/workspace/obstacles/2/points: ", "at least 3 points"},
-      {"polygon bad point", [](json& j) { j["workspace"]["obstacles"][2]["points"][1] = json::array({1}); }, "/workspace/obstacles/2/points/1: ", "got 1"},
-      {"polygon self-intersecting", [](json& j) { j["workspace"]["obstacles"][2]["points"] = json::parse("[[0,5],[1,6],[1,5],[0,6]]"); }, "/workspace/obstacles/2/points: ", "not simple"},
+      {"workspace unknown key",
+       [](json& j) {
+         j["workspace"]["z"] = json::array({0, 1});
+       },
+       "/workspace/z: ", "unknown key"},
+      {"workspace x three numbers",
+       [](json& j) {
+         j["workspace"]["x"] = json::array({0, 1, 2});
+       },
+       "/workspace/x: ", "got 3"},
+      {"workspace x reversed",
+       [](json& j) {
+         j["workspace"]["x"] = json::array({5, 1});
+       },
+       "/workspace/x: ", "min must be < max"},
+      {"workspace y empty",
+       [](json& j) {
+         j["workspace"]["y"] = json::array({1, 1});
+       },
+       "/workspace/y: ", "min must be < max"},
+      {"workspace y string element", [](json& j) { j["workspace"]["y"][1] = "8"; },
+       "/workspace/y/1: ", "expected a number, got string \"8\""},
+      {"obstacles not an array", [](json& j) { j["workspace"]["obstacles"] = json::object(); },
+       "/workspace/obstacles: ", "expected an array"},
+      {"obstacle missing type", [](json& j) { j["workspace"]["obstacles"][0].erase("type"); },
+       "/workspace/obstacles/0/type: ", "missing"},
+      {"obstacle unknown type", [](json& j) { j["workspace"]["obstacles"][1]["type"] = "triangle"; },
+       "/workspace/obstacles/1/type: ", "unknown obstacle type \"triangle\""},
+      {"obstacle unknown key", [](json& j) { j["workspace"]["obstacles"][1]["color"] = "red"; },
+       "/workspace/obstacles/1/color: ", "unknown key for a circle"},
+      {"circle radius string", [](json& j) { j["workspace"]["obstacles"][1]["radius"] = "a"; },
+       "/workspace/obstacles/1/radius: ", "expected a number, got string \"a\""},
+      {"circle radius zero", [](json& j) { j["workspace"]["obstacles"][1]["radius"] = 0; },
+       "/workspace/obstacles/1/radius: ", "must be > 0"},
+      {"circle radius negative", [](json& j) { j["workspace"]["obstacles"][1]["radius"] = -1; },
+       "/workspace/obstacles/1/radius: ", "must be > 0, got -1"},
+      {"box max below min",
+       [](json& j) {
+         j["workspace"]["obstacles"][0]["max"] = json::array({2.0, 2.5});
+       },
+       "/workspace/obstacles/0/max: ", "must be > min"},
+      {"box min missing", [](json& j) { j["workspace"]["obstacles"][0].erase("min"); },
+       "/workspace/obstacles/0/min: ", "missing"},
+      {"polygon two points",
+       [](json& j) { j["workspace"]["obstacles"][2]["points"] = json::parse("[[0,0],[1,1]]"); },
+       "/workspace/obstacles/2/points: ", "at least 3 points"},
+      {"polygon bad point", [](json& j) { j["workspace"]["obstacles"][2]["points"][1] = json::array({1}); },
+       "/workspace/obstacles/2/points/1: ", "got 1"},
+      {"polygon self-intersecting",
+       [](json& j) { j["workspace"]["obstacles"][2]["points"] = json::parse("[[0,5],[1,6],[1,5],[0,6]]"); },
+       "/workspace/obstacles/2/points: ", "not simple"},
       {"robot not an object", [](json& j) { j["robot"] = "car"; }, "/robot: ", "expected an object"},
       {"robot missing model", [](json& j) { j["robot"].erase("model"); }, "/robot/model: ", "missing"},
-      {"unknown robot model", [](json& j) { j["robot"]["model"] = "tank"; }, "/robot/model: ", "unknown robot model \"tank\""},
-      {"robot unknown key", [](json& j) { j["robot"]["mass"] = 3; }, "/robot/mass: ", "unknown key for model ackermann"},
-      {"turn_rate is not an ackermann key", [](json& j) { j["robot"]["turn_rate"] = json::array({-1, 1}); }, "/robot/turn_rate: ", "unknown key"},
-      {"wheelbase zero", [](json& j) { j["robot"]["wheelbase"] = 0; }, "/robot/wheelbase: ", "must be > 0, got 0"},
-      {"wheelbase negative", [](json& j) { j["robot"]["wheelbase"] = -0.4; }, "/robot/wheelbase: ", "must be > 0, got -0.4"},
-      {"wheelbase null", [](json& j) { j["robot"]["wheelbase"] = nullptr; }, "/robot/wheelbase: ", "expected a number, got null"},
-      {"speed reversed", [](json& j) { j["robot"]["speed"] = json::array({1.5, 0}); }, "/robot/speed: ", "min must be <= max"},
-      {"speed zero", [](json& j) { j["robot"]["speed"] = json::array({0, 0}); }, "/robot/speed: ", "cannot move"},
-      {"steering reversed", [](json& j) { j["robot"]["steering"] = json::array({0.5, -0.5}); }, "/robot/steering: ", "min must be <= max"},
-      {"steering beyond 90 degrees", [](json& j) { j["robot"]["steering"] = json::array({-2, 2}); }, "/robot/steering: ", "(-pi/2, pi/2)"},
+      {"unknown robot model", [](json& j) { j["robot"]["model"] = "tank"; },
+       "/robot/model: ", "unknown robot model \"tank\""},
+      {"robot unknown key", [](json& j) { j["robot"]["mass"] = 3; },
+       "/robot/mass: ", "unknown key for model ackermann"},
+      {"turn_rate is not an ackermann key",
+       [](json& j) {
+         j["robot"]["turn_rate"] = json::array({-1, 1});
+       },
+       "/robot/turn_rate: ", "unknown key"},
+      {"wheelbase zero", [](json& j) { j["robot"]["wheelbase"] = 0; },
+       "/robot/wheelbase: ", "must be > 0, got 0"},
+      {"wheelbase negative", [](json& j) { j["robot"]["wheelbase"] = -0.4; },
+       "/robot/wheelbase: ", "must be > 0, got -0.4"},
+      {"wheelbase null", [](json& j) { j["robot"]["wheelbase"] = nullptr; },
+       "/robot/wheelbase: ", "expected a number, got null"},
+      {"speed reversed",
+       [](json& j) {
+         j["robot"]["speed"] = json::array({1.5, 0});
+       },
+       "/robot/speed: ", "min must be <= max"},
+      {"speed zero",
+       [](json& j) {
+         j["robot"]["speed"] = json::array({0, 0});
+       },
+       "/robot/speed: ", "cannot move"},
+      {"steering reversed",
+       [](json& j) {
+         j["robot"]["steering"] = json::array({0.5, -0.5});
+       },
+       "/robot/steering: ", "min must be <= max"},
+      {"steering beyond 90 degrees",
+       [](json& j) {
+         j["robot"]["steering"] = json::array({-2, 2});
+       },
+       "/robot/steering: ", "(-pi/2, pi/2)"},
       {"radius negative", [](json& j) { j["robot"]["radius"] = -0.1; }, "/robot/radius: ", "must be >= 0"},
       {"radius too big", [](json& j) { j["robot"]["radius"] = 5; }, "/robot/radius: ", "does not fit"},
-      {"start too short", [](json& j) { j["start"] = json::array({0.5, 1}); }, "/start: ", "expected 3 numbers for model ackermann, got 2"},
+      {"start too short",
+       [](json& j) {
+         j["start"] = json::array({0.5, 1});
+       },
+       "/start: ", "expected 3 numbers for model ackermann, got 2"},
       {"start not an array", [](json& j) { j["start"] = 1; }, "/start: ", "expected an array"},
       {"start element string", [](json& j) { j["start"][2] = "north"; }, "/start/2: ", "expected a number"},
-      {"start in a box", [](json& j) { j["start"] = json::array({2.3, 1.0, 0}); }, "/start: ", "start (2.3, 1) is in collision with obstacle 0 (box)"},
-      {"start in a circle", [](json& j) { j["start"] = json::array({6, 2.2, 0}); }, "/start: ", "in collision with obstacle 1 (circle)"},
-      {"start in a polygon", [](json& j) { j["start"] = json::array({1.5, 5.2, 0}); }, "/start: ", "in collision with obstacle 2 (polygon)"},
+      {"start in a box",
+       [](json& j) {
+         j["start"] = json::array({2.3, 1.0, 0});
+       },
+       "/start: ", "start (2.3, 1) is in collision with obstacle 0 (box)"},
+      {"start in a circle",
+       [](json& j) {
+         j["start"] = json::array({6, 2.2, 0});
+       },
+       "/start: ", "in collision with obstacle 1 (circle)"},
+      {"start in a polygon",
+       [](json& j) {
+         j["start"] = json::array({1.5, 5.2, 0});
+       },
+       "/start: ", "in collision with obstacle 2 (polygon)"},
       {"start near a box with a robot radius",
        [](json& j) {
          j["robot"]["radius"] = 0.3;
          j["start"] = json::array({1.9, 1.0, 0});
        },
        "/start: ", "in collision with obstacle 0 (box)"},
-      {"start out of bounds", [](json& j) { j["start"] = json::array({13, 1.0, 0}); }, "/start: ", "out of bounds"},
+      {"start out of bounds",
+       [](json& j) {
+         j["start"] = json::array({13, 1.0, 0});
+       },
+       "/start: ", "out of bounds"},
       {"start on the wall with a radius",
        [](json& j) {
          j["robot"]["radius"] = 0.2;
          j["start"] = json::array({0.1, 4.0, 0});
        },
        "/start: ", "out of bounds"},
-      {"planner not an object", [](json& j) { j["planner"] = json::array(); }, "/planner: ", "expected an object"},
+      {"planner not an object", [](json& j) { j["planner"] = json::array(); },
+       "/planner: ", "expected an object"},
       {"planner unknown key", [](json& j) { j["planner"]["foo"] = 1; }, "/planner/foo: ", "unknown key"},
-      {"step negative", [](json& j) { j["planner"]["step"] = -0.1; }, "/planner/step: ", "must be > 0, got -0.1"},
+      {"step negative", [](json& j) { j["planner"]["step"] = -0.1; },
+       "/planner/step: ", "must be > 0, got -0.1"},
       {"step zero", [](json& j) { j["planner"]["step"] = 0; }, "/planner/step: ", "must be > 0"},
-      {"time_limit zero", [](json& j) { j["planner"]["time_limit"] = 0; }, "/planner/time_limit: ", "must be > 0"},
-      {"time_limit too long for the clock", [](json& j) { j["planner"]["time_limit"] = 1e300; }, "/planner/time_limit: ", "must be <= 1e9 (s), got 1e+300"},
+      {"time_limit zero", [](json& j) { j["planner"]["time_limit"] = 0; },
+       "/planner/time_limit: ", "must be > 0"},
+      {"time_limit too long for the clock", [](json& j) { j["planner"]["time_limit"] = 1e300; },
+       "/planner/time_limit: ", "must be <= 1e9 (s), got 1e+300"},
       {"polygon with too many points",
        [](json& j) {
          json pts = json::array();
-         for (int i = 0; i < 10001; ++i) pts.push_back({std::cos(i * 6.283185307179586 / 10001), std::sin(i * 6.283185307179586 / 10001)});
+         for (int i = 0; i < 10001; ++i)
+           pts.push_back({std::cos(i * 6.283185307179586 / 10001), std::sin(i * 6.283185307179586 / 10001)});
          j["workspace"]["obstacles"][2]["points"] = pts;
        },
        "/workspace/obstacles/2/points: ", "at most 10000 points, got 10001"},
-      {"time_limit string", [](json& j) { j["planner"]["time_limit"] = "10"; }, "/planner/time_limit: ", "expected a number"},
-      {"unknown algorithm", [](json& j) { j["planner"]["algorithm"] = "rrt"; }, "/planner/algorithm: ", "unknown algorithm \"rrt\""},
+      {"time_limit string", [](json& j) { j["planner"]["time_limit"] = "10"; },
+       "/planner/time_limit: ", "expected a number"},
+      {"unknown algorithm", [](json& j) { j["planner"]["algorithm"] = "rrt"; },
+       "/planner/algorithm: ", "unknown algorithm \"rrt\""},
       {"unknown cost", [](json& j) { j["planner"]["cost"] = "time"; }, "/planner/cost: ", "unknown cost"},
-      {"unknown integration", [](json& j) { j["planner"]["integration"] = "rk45"; }, "/planner/integration: ", "unknown integration"},
+      {"unknown integration", [](json& j) { j["planner"]["integration"] = "rk45"; },
+       "/planner/integration: ", "unknown integration"},
       {"seed negative", [](json& j) { j["planner"]["seed"] = -1; }, "/planner/seed: ", "must be >= 0"},
-      {"seed fractional", [](json& j) { j["planner"]["seed"] = 1.5; }, "/planner/seed: ", "expected an integer"},
-      {"min_steps zero", [](json& j) { j["planner"]["min_steps"] = 0; }, "/planner/min_steps: ", "must be >= 1"},
+      {"seed fractional", [](json& j) { j["planner"]["seed"] = 1.5; },
+       "/planner/seed: ", "expected an integer"},
+      {"min_steps zero", [](json& j) { j["planner"]["min_steps"] = 0; },
+       "/planner/min_steps: ", "must be >= 1"},
       {"min_steps above max_steps",
        [](json& j) {
          j["planner"]["min_steps"] = 30;
          j["planner"]["max_steps"] = 20;
        },
        "/planner/min_steps: ", "must be <= max_steps (20), got 30"},
-      {"max_steps below default min_steps", [](json& j) { j["planner"]["max_steps"] = 1; }, "/planner/max_steps: ", "must be >= min_steps (2)"},
-      {"selection_radius zero", [](json& j) { j["planner"]["selection_radius"] = 0; }, "/planner/selection_radius: ", "must be > 0"},
-      {"pruning_radius negative", [](json& j) { j["planner"]["pruning_radius"] = -1; }, "/planner/pruning_radius: ", "must be > 0"},
-      {"sampler_radius zero", [](json& j) { j["planner"]["sampler_radius"] = 0; }, "/planner/sampler_radius: ", "must be > 0"},
-      {"propagation_radius negative", [](json& j) { j["planner"]["propagation_radius"] = -0.8; }, "/planner/propagation_radius: ", "must be > 0"},
-      {"goal_bias above one", [](json& j) { j["planner"]["goal_bias"] = 1.5; }, "/planner/goal_bias: ", "must be in [0, 1]"},
+      {"max_steps below default min_steps", [](json& j) { j["planner"]["max_steps"] = 1; },
+       "/planner/max_steps: ", "must be >= min_steps (2)"},
+      {"selection_radius zero", [](json& j) { j["planner"]["selection_radius"] = 0; },
+       "/planner/selection_radius: ", "must be > 0"},
+      {"pruning_radius negative", [](json& j) { j["planner"]["pruning_radius"] = -1; },
+       "/planner/pruning_radius: ", "must be > 0"},
+      {"sampler_radius zero", [](json& j) { j["planner"]["sampler_radius"] = 0; },
+       "/planner/sampler_radius: ", "must be > 0"},
+      {"propagation_radius negative", [](json& j) { j["planner"]["propagation_radius"] = -0.8; },
+       "/planner/propagation_radius: ", "must be > 0"},
+      {"goal_bias above one", [](json& j) { j["planner"]["goal_bias"] = 1.5; },
+       "/planner/goal_bias: ", "must be in [0, 1]"},
       {"threads zero", [](json& j) { j["planner"]["threads"] = 0; }, "/planner/threads: ", "must be >= 1"},
-      {"stop_at_first not a bool", [](json& j) { j["planner"]["stop_at_first"] = 1; }, "/planner/stop_at_first: ", "expected true or false"},
-      {"prune not a bool", [](json& j) { j["planner"]["prune"] = "yes"; }, "/planner/prune: ", "expected true or false"},
-      {"time_weight negative", [](json& j) { j["planner"]["time_weight"] = -1; }, "/planner/time_weight: ", "must be >= 0"},
-      {"lead_iterations zero", [](json& j) { j["planner"]["lead_iterations"] = 0; }, "/planner/lead_iterations: ", "must be >= 1"},
-      {"lead_margin negative", [](json& j) { j["planner"]["lead_margin"] = -0.1; }, "/planner/lead_margin: ", "must be >= 0"},
-      {"horizon negative", [](json& j) { j["planner"]["horizon"] = -5; }, "/planner/horizon: ", "must be >= 0"},
-      {"timed_lead not a bool", [](json& j) { j["planner"]["timed_lead"] = 0; }, "/planner/timed_lead: ", "expected true or false"},
-      {"nominal_speed above one", [](json& j) { j["planner"]["nominal_speed"] = 1.2; }, "/planner/nominal_speed: ", "(0, 1]"},
-      {"nominal_speed zero", [](json& j) { j["planner"]["nominal_speed"] = 0; }, "/planner/nominal_speed: ", "must be > 0"},
-      {"time_spread negative", [](json& j) { j["planner"]["time_spread"] = -1; }, "/planner/time_spread: ", "must be >= 0"},
+      {"stop_at_first not a bool", [](json& j) { j["planner"]["stop_at_first"] = 1; },
+       "/planner/stop_at_first: ", "expected true or false"},
+      {"prune not a bool", [](json& j) { j["planner"]["prune"] = "yes"; },
+       "/planner/prune: ", "expected true or false"},
+      {"time_weight negative", [](json& j) { j["planner"]["time_weight"] = -1; },
+       "/planner/time_weight: ", "must be >= 0"},
+      {"lead_iterations zero", [](json& j) { j["planner"]["lead_iterations"] = 0; },
+       "/planner/lead_iterations: ", "must be >= 1"},
+      {"lead_margin negative", [](json& j) { j["planner"]["lead_margin"] = -0.1; },
+       "/planner/lead_margin: ", "must be >= 0"},
+      {"horizon negative", [](json& j) { j["planner"]["horizon"] = -5; },
+       "/planner/horizon: ", "must be >= 0"},
+      {"timed_lead not a bool", [](json& j) { j["planner"]["timed_lead"] = 0; },
+       "/planner/timed_lead: ", "expected true or false"},
+      {"nominal_speed above one", [](json& j) { j["planner"]["nominal_speed"] = 1.2; },
+       "/planner/nominal_speed: ", "(0, 1]"},
+      {"nominal_speed zero", [](json& j) { j["planner"]["nominal_speed"] = 0; },
+       "/planner/nominal_speed: ", "must be > 0"},
+      {"time_spread negative", [](json& j) { j["planner"]["time_spread"] = -1; },
+       "/planner/time_spread: ", "must be >= 0"},
       {"blossom zero", [](json& j) { j["planner"]["blossom"] = 0; }, "/planner/blossom: ", "must be >= 1"},
-      {"speed_bias above one", [](json& j) { j["planner"]["speed_bias"] = 2; }, "/planner/speed_bias: ", "must be in [0, 1]"},
-      {"max_iterations negative", [](json& j) { j["planner"]["max_iterations"] = -5; }, "/planner/max_iterations: ", "must be >= 0"},
+      {"speed_bias above one", [](json& j) { j["planner"]["speed_bias"] = 2; },
+       "/planner/speed_bias: ", "must be in [0, 1]"},
+      {"max_iterations negative", [](json& j) { j["planner"]["max_iterations"] = -5; },
+       "/planner/max_iterations: ", "must be >= 0"},
       // A caller-built document may be deeper than any parsed one: messages must not recurse into it.
-      {"name a 100000-deep array", [](json& j) { j["name"] = deep_array(100000); }, "/name: ",
-       "expected a string, got array [[[[...]]]]"},
-      {"name a huge array", [](json& j) { j["name"] = json(std::vector<int>(1000000, 7)); }, "/name: ",
-       "expected a string, got array [7,7,7,"},
-      {"model with invalid UTF-8", [](json& j) { j["robot"]["model"] = std::string("tank\xff"); }, "/robot/model: ",
-       "unknown robot model \"tank"},
+      {"name a 100000-deep array", [](json& j) { j["name"] = deep_array(100000); },
+       "/name: ", "expected a string, got array [[[[...]]]]"},
+      {"name a huge array", [](json& j) { j["name"] = json(std::vector<int>(1000000, 7)); },
+       "/name: ", "expected a string, got array [7,7,7,"},
+      {"model with invalid UTF-8", [](json& j) { j["robot"]["model"] = std::string("tank\xff"); },
+       "/robot/model: ", "unknown robot model \"tank"},
   };
   REQUIRE(cases.size() >= 30);
   for (const auto& c : cases) {
@@ -206,13 +313,14 @@ TEST_CASE("io: bad problem text", "[io]") {
   std::string dup = good;
   dup.insert(dup.find("\"wheelbase\""), "\"wheelbase\":0.5,");
   std::string dup_nested = good;
-  dup_nested.insert(dup_nested.find("\"radius\":0.5") , "\"radius\":1,");
+  dup_nested.insert(dup_nested.find("\"radius\":0.5"), "\"radius\":1,");
   std::string huge = good;
   huge.replace(huge.find("\"wheelbase\":0.4"), 15, "\"wheelbase\":1e400");
   const std::vector<TextCase> cases{
       {"empty", "", "/: ", "empty file"},
       {"whitespace only", " \n\t ", "/: ", "empty file"},
-      {"syntax error", "{\n  \"name\": \"x\",\n  \"spec\": ]\n}", "/: ", "not valid JSON: parse error at line 3, column"},
+      {"syntax error", "{\n  \"name\": \"x\",\n  \"spec\": ]\n}",
+       "/: ", "not valid JSON: parse error at line 3, column"},
       {"truncated", good.substr(0, good.size() / 2), "/: ", "not valid JSON"},
       {"trailing garbage", good + " {}", "/: ", "not valid JSON"},
       {"duplicate key", dup, "/robot/wheelbase: ", "duplicate key"},
@@ -223,10 +331,10 @@ TEST_CASE("io: bad problem text", "[io]") {
       {"arrays nested 100000 deep", std::string(100000, '[') + std::string(100000, ']'), "/0/0/0/0/0/",
        "nested more than 256 levels deep"},
       {"objects nested 100000 deep", deep_objects(100000), "/a/a/a/a/", "nested more than 256 levels deep"},
-      {"a deep start array", R"({"start": )" + std::string(300, '[') + std::string(300, ']') + "}", "/start/0/0/0/",
-       "nested more than 256 levels deep"},
-      {"nesting just inside the cap is an ordinary error", std::string(256, '[') + std::string(256, ']'), "/: ",
-       "expected an object, got array [[[[...]]]]"},
+      {"a deep start array", R"({"start": )" + std::string(300, '[') + std::string(300, ']') + "}",
+       "/start/0/0/0/", "nested more than 256 levels deep"},
+      {"nesting just inside the cap is an ordinary error", std::string(256, '[') + std::string(256, ']'),
+       "/: ", "expected an object, got array [[[[...]]]]"},
   };
   for (const auto& c : cases) {
     INFO(c.what);
@@ -291,7 +399,8 @@ TEST_CASE("io: the paper's problems load", "[io]") {
 
 TEST_CASE("io: every planner key and the other models", "[io]") {
   json j = base();
-  j["planner"] = json::parse(R"({"algorithm": "sst-stl", "time_limit": 2.5, "seed": 18446744073709551615, "step": 0.1,
+  j["planner"] =
+      json::parse(R"({"algorithm": "sst-stl", "time_limit": 2.5, "seed": 18446744073709551615, "step": 0.1,
     "min_steps": 3, "max_steps": 7, "selection_radius": 0.2, "pruning_radius": 0.05, "sampler_radius": 0.6,
     "propagation_radius": 0.9, "goal_bias": 0.1, "threads": 4, "stop_at_first": true, "cost": "robustness",
     "prune": false, "time_weight": 0.2, "angle_weight": 0.4, "spatial_bias": false, "propagation_check": false,
@@ -332,18 +441,22 @@ TEST_CASE("io: every planner key and the other models", "[io]") {
   REQUIRE(o.blossom == 4);
 
   json u = base();
-  u["robot"] = json::parse(R"({"model": "unicycle", "speed": [-0.5, 1], "turn_rate": [-2, 2], "radius": 0.1})");
+  u["robot"] =
+      json::parse(R"({"model": "unicycle", "speed": [-0.5, 1], "turn_rate": [-2, 2], "radius": 0.1})");
   const auto pu = lgsst::io::parse_problem(u);
   REQUIRE(pu.robot.model == "unicycle");
   REQUIRE(pu.robot.turn_rate == std::array<double, 2>{-2, 2});
   REQUIRE(pu.workspace.robot_radius() == 0.1);
   u["robot"]["wheelbase"] = 0.3;
-  REQUIRE_THROWS_WITH(lgsst::io::parse_problem(u), Catch::StartsWith("/robot/wheelbase: unknown key for model unicycle"));
+  REQUIRE_THROWS_WITH(lgsst::io::parse_problem(u),
+                      Catch::StartsWith("/robot/wheelbase: unknown key for model unicycle"));
 
   json s = base();
-  s["robot"] = json::parse(R"({"model": "second-order-car", "wheelbase": 0.5, "speed": [0, 2], "steering": [-0.4, 0.4],
+  s["robot"] =
+      json::parse(R"({"model": "second-order-car", "wheelbase": 0.5, "speed": [0, 2], "steering": [-0.4, 0.4],
                                "acceleration": [-2, 1], "steering_rate": [-0.5, 0.5]})");
-  REQUIRE_THROWS_WITH(lgsst::io::parse_problem(s), Catch::StartsWith("/start: expected 5 numbers for model second-order-car, got 3"));
+  REQUIRE_THROWS_WITH(lgsst::io::parse_problem(s),
+                      Catch::StartsWith("/start: expected 5 numbers for model second-order-car, got 3"));
   s["start"] = json::array({0.5, 1.0, 0.0, 0.0, 0.0});
   const auto ps = lgsst::io::parse_problem(s);
   REQUIRE(ps.robot.acceleration == std::array<double, 2>{-2, 1});

@@ -18,7 +18,9 @@ std::size_t count(const std::string& s, const std::string& what) {
   return n;
 }
 
-bool exists(const std::string& path) { return std::ifstream(path).good(); }
+bool exists(const std::string& path) {
+  return std::ifstream(path).good();
+}
 
 }  // namespace
 
@@ -28,7 +30,8 @@ TEST_CASE("io: SVG scene transform, escaping, content", "[io]") {
   ws.add(lgsst::world::Circle{Vec2(6, 2), 0.5});
   ws.add(lgsst::world::Polygon{{Vec2(1, 5), Vec2(2, 5), Vec2(1.5, 6)}});
   lgsst::io::SvgScene scene(ws);
-  // y up: the top of the world is above (smaller pixel y than) its bottom; x grows to the right; 1 m = scale px.
+  // y up: the top of the world is above (smaller pixel y than) its bottom; x grows to the right; 1 m = scale
+  // px.
   REQUIRE(scene.py(8) < scene.py(0));
   REQUIRE(scene.px(12) > scene.px(0));
   REQUIRE(scene.px(1) - scene.px(0) == Approx(scene.scale()));
@@ -70,7 +73,8 @@ TEST_CASE("io: SVG scene transform, escaping, content", "[io]") {
   REQUIRE(count(svg, "<text") == count(svg, "</text>"));
   // The box obstacle [2.1, 2.5] x [0.5, 2.5] is drawn at its pixel rectangle.
   std::ostringstream rect;
-  rect << "<rect x=\"" << lgsst::io::svg_detail::f(scene.px(2.1)) << "\" y=\"" << lgsst::io::svg_detail::f(scene.py(2.5)) << "\"";
+  rect << "<rect x=\"" << lgsst::io::svg_detail::f(scene.px(2.1)) << "\" y=\""
+       << lgsst::io::svg_detail::f(scene.py(2.5)) << "\"";
   REQUIRE(svg.find(rect.str()) != std::string::npos);
 }
 

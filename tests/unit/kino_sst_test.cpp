@@ -42,8 +42,8 @@ std::vector<double> flatten(const std::vector<Car::State>& xs) {
   return f;
 }
 
-void check_tree(const Sst& sst, const World& w, const lgsst::kino::SstOptions& o, const lgsst::geometric::LeadPath* lead,
-                bool expect_pruning) {
+void check_tree(const Sst& sst, const World& w, const lgsst::kino::SstOptions& o,
+                const lgsst::geometric::LeadPath* lead, bool expect_pruning) {
   struct N {
     int parent;
     double time, cost;
@@ -54,7 +54,8 @@ void check_tree(const Sst& sst, const World& w, const lgsst::kino::SstOptions& o
   };
   std::vector<N> nodes;
   sst.for_each_node([&](const Sst::NodeView& n) {
-    nodes.push_back({n.parent, n.time, n.cost, n.layer, n.progress, n.active, n.alive, w.car.position(n.state)});
+    nodes.push_back(
+        {n.parent, n.time, n.cost, n.layer, n.progress, n.active, n.alive, w.car.position(n.state)});
   });
   const auto st = sst.stats();
   std::size_t alive = 0, active = 0, dead = 0;
@@ -72,13 +73,13 @@ void check_tree(const Sst& sst, const World& w, const lgsst::kino::SstOptions& o
     if (n.alive) REQUIRE(par.alive);  // deletion only ever removes leaves
     REQUIRE(n.time > par.time);
     REQUIRE(n.time <= o.horizon + 1e-9);
-    REQUIRE(n.cost >= par.cost);  // the paper's cost only grows along a path
+    REQUIRE(n.cost >= par.cost);                           // the paper's cost only grows along a path
     REQUIRE((n.progress & par.progress) == par.progress);  // goals once met stay met
     REQUIRE(w.ws.valid(n.p));
     if (lead != nullptr) {
-      REQUIRE(std::abs(n.layer - par.layer) <= 1);  // Alg. 4 line 11
+      REQUIRE(std::abs(n.layer - par.layer) <= 1);                  // Alg. 4 line 11
       REQUIRE(lead->distance(n.p) <= o.propagation_radius + 1e-9);  // Alg. 4 line 9
-      REQUIRE(n.layer == lead->assign_layer(n.p));  // Alg. 6
+      REQUIRE(n.layer == lead->assign_layer(n.p));                  // Alg. 6
     }
     if (expect_pruning && n.alive && !n.active) REQUIRE(children[i] > 0);  // inactive leaves are deleted
   }
@@ -98,8 +99,9 @@ void check_tree(const Sst& sst, const World& w, const lgsst::kino::SstOptions& o
     const auto seq = sst.path_to(id);
     std::vector<double> t;
     std::vector<Car::State> xs;
-    lgsst::kino::simulate(w.car, o.integration, o.step, Car::State(0.5, 1.0, M_PI / 2), std::span<const Car::Control>(seq.controls),
-                          std::span<const int>(seq.durations), t, xs);
+    lgsst::kino::simulate(w.car, o.integration, o.step, Car::State(0.5, 1.0, M_PI / 2),
+                          std::span<const Car::Control>(seq.controls), std::span<const int>(seq.durations), t,
+                          xs);
     REQUIRE(t.back() == Approx(nodes[static_cast<std::size_t>(id)].time).margin(1e-9));
     REQUIRE((w.car.position(xs.back()) - nodes[static_cast<std::size_t>(id)].p).norm() < 1e-12);
     const auto f = flatten(xs);
@@ -126,7 +128,8 @@ TEST_CASE("SST tree invariants with pruning, guided (LG-SST-STL)", "[kino]") {
   const auto plans = lgsst::task::candidate_plans(w.goals, Vec2(0.5, 1.0), w.car.max_speed());
   REQUIRE(!plans.orders.empty());
   lgsst::Rng rng(3);
-  const auto lead = lgsst::geometric::LeadPath::plan(w.ws, Vec2(0.5, 1.0), w.goals, plans.orders[0].order, {}, rng);
+  const auto lead =
+      lgsst::geometric::LeadPath::plan(w.ws, Vec2(0.5, 1.0), w.goals, plans.orders[0].order, {}, rng);
   std::vector<lgsst::TimedGoal> ordered;
   for (int g : plans.orders[0].order) ordered.push_back(w.goals[static_cast<std::size_t>(g)]);
   const lgsst::geometric::TimedLead schedule(lead, ordered, 0.9);
@@ -175,5 +178,6 @@ TEST_CASE("bad SST options are rejected with the value named", "[kino]") {
   REQUIRE_THROWS_WITH(Sst(w.car, w.ws, Car::State(0.5, 1, 0), mon, w.goals, nullptr, o, 1),
                       Catch::Matchers::Contains("min_steps"));
   o = {};
-  REQUIRE_THROWS_AS(Sst(w.car, w.ws, Car::State(2.3, 1.5, 0), mon, w.goals, nullptr, o, 1), lgsst::InvalidArgument);
+  REQUIRE_THROWS_AS(Sst(w.car, w.ws, Car::State(2.3, 1.5, 0), mon, w.goals, nullptr, o, 1),
+                    lgsst::InvalidArgument);
 }

@@ -31,7 +31,8 @@ Eigen::Vector3d car_derivative(const Eigen::Vector3d& x, const Eigen::Vector2d& 
   return Eigen::Vector3d(u[0] * std::cos(x[2]), u[0] * std::sin(x[2]), u[0] * std::tan(u[1]) / wheelbase);
 }
 
-std::vector<Eigen::Vector3d> reintegrate(const Eigen::Vector3d& start, const std::vector<Eigen::Vector2d>& controls,
+std::vector<Eigen::Vector3d> reintegrate(const Eigen::Vector3d& start,
+                                         const std::vector<Eigen::Vector2d>& controls,
                                          const std::vector<int>& steps, double h, double wheelbase) {
   std::vector<Eigen::Vector3d> out{start};
   Eigen::Vector3d x = start;
@@ -71,8 +72,8 @@ std::vector<DiscGoal> paper_goals(const std::string& name) {
   if (name == "paper-exp1") return {{5, 4, 0.3, 0, inf}, {10, 4, 0.3, 0, inf}};
   if (name == "paper-exp2")
     return {{0.5, 4, 0.3, 0, 3}, {5, 4, 0.3, 6, 20}, {10, 4, 0.3, 20, 40}, {10, 1, 0.3, 35, 65}};
-  return {{0.5, 4, 0.3, 0, 2},    {5, 4, 0.3, 6, 20},      {4, 1, 0.3, 20, 30},
-          {1, 1, 0.3, 25, 90},    {1.25, 3.5, 0.3, 30, 120}, {4, 6, 0.3, 35, 150}};
+  return {{0.5, 4, 0.3, 0, 2}, {5, 4, 0.3, 6, 20},        {4, 1, 0.3, 20, 30},
+          {1, 1, 0.3, 25, 90}, {1.25, 3.5, 0.3, 30, 120}, {4, 6, 0.3, 35, 150}};
 }
 
 struct Checked {
@@ -81,8 +82,8 @@ struct Checked {
 };
 
 // Plans `name` and checks everything the result claims; returns the verdict.
-Checked plan_and_check(const std::string& name, std::uint64_t seed, lgsst::Algorithm algorithm, double time_limit,
-                       int threads = 1, lgsst::CostMode cost = lgsst::CostMode::Paper) {
+Checked plan_and_check(const std::string& name, std::uint64_t seed, lgsst::Algorithm algorithm,
+                       double time_limit, int threads = 1, lgsst::CostMode cost = lgsst::CostMode::Paper) {
   auto problem = lgsst::io::load_problem(problem_path(name));
   problem.planner.seed = seed;
   problem.planner.algorithm = algorithm;
@@ -203,12 +204,15 @@ TEST_CASE("safety conjuncts outside the fragment are honoured", "[e2e][planner]"
       REQUIRE(lgsst::point_segment_distance(Vec2(3.5, 3), sub[k - 1], sub[k]) > 0.6);
 }
 
-TEST_CASE("parallel orders and the robustness cost also give checked, satisfying trajectories", "[e2e][planner]") {
+TEST_CASE("parallel orders and the robustness cost also give checked, satisfying trajectories",
+          "[e2e][planner]") {
   CHECK(plan_and_check("paper-exp3", 4, lgsst::Algorithm::LgSstStl, 10.0, 2).satisfied);
-  CHECK(plan_and_check("paper-exp2", 4, lgsst::Algorithm::LgSstStl, 10.0, 1, lgsst::CostMode::Robustness).satisfied);
+  CHECK(plan_and_check("paper-exp2", 4, lgsst::Algorithm::LgSstStl, 10.0, 1, lgsst::CostMode::Robustness)
+            .satisfied);
 }
 
-TEST_CASE("anytime: after the first solution the robustness cost keeps improving the margin", "[e2e][planner]") {
+TEST_CASE("anytime: after the first solution the robustness cost keeps improving the margin",
+          "[e2e][planner]") {
   auto problem = lgsst::io::load_problem(problem_path("paper-exp2"));
   problem.planner.cost = lgsst::CostMode::Robustness;
   problem.planner.max_iterations = 150000;

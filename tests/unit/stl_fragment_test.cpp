@@ -57,7 +57,8 @@ TEST_CASE("fragment of the three paper specifications", "[stl]") {
   }
   {
     const std::string exp2 =
-        "F[0,3](dist((x,y),(0.5,4)) <= 0.3) & F[6,20](dist((x,y),(5,4)) <= 0.3) & F[20,40](dist((x,y),(10,4)) <= 0.3) & "
+        "F[0,3](dist((x,y),(0.5,4)) <= 0.3) & F[6,20](dist((x,y),(5,4)) <= 0.3) & "
+        "F[20,40](dist((x,y),(10,4)) <= 0.3) & "
         "F[35,65](dist((x,y),(10,1)) <= 0.3)";
     const auto f = parse(exp2, kXYT);
     const auto fr = extract_fragment(f, 0, 1);
@@ -75,8 +76,10 @@ TEST_CASE("fragment of the three paper specifications", "[stl]") {
   }
   {
     const std::string exp3 =
-        "F[0,2](dist((x,y),(0.5,4)) <= 0.3) & F[6,20](dist((x,y),(5,4)) <= 0.3) & F[20,30](dist((x,y),(4,1)) <= 0.3) & "
-        "F[25,90](dist((x,y),(1,1)) <= 0.3) & F[30,120](dist((x,y),(1.25,3.5)) <= 0.3) & F[35,150](dist((x,y),(4,6)) <= 0.3)";
+        "F[0,2](dist((x,y),(0.5,4)) <= 0.3) & F[6,20](dist((x,y),(5,4)) <= 0.3) & F[20,30](dist((x,y),(4,1)) "
+        "<= 0.3) & "
+        "F[25,90](dist((x,y),(1,1)) <= 0.3) & F[30,120](dist((x,y),(1.25,3.5)) <= 0.3) & "
+        "F[35,150](dist((x,y),(4,6)) <= 0.3)";
     const auto fr = frag(exp3);
     REQUIRE(fr.goals.size() == 6);
     require_circle(fr.goals[4], 1.25, 3.5, 0.3, 30, 120);
@@ -90,7 +93,8 @@ TEST_CASE("disc spellings, boxes and abs() boxes are goals", "[stl]") {
   require_circle(frag("F(0.5 > dist((x, y), (-1, 2 * 1.5)))").goals.at(0), -1, 3, 0.5, 0, lgsst::kInf);
   require_box(frag("F[0,5](x >= 1 & x <= 2 & y >= 3 & y <= 4)").goals.at(0), 1, 3, 2, 4);
   require_box(frag("F((y <= 4 & 1 <= x) & (3 < y & (x < 2)))").goals.at(0), 1, 3, 2, 4);
-  require_box(frag("F(2 >= x & 4 > y & x > 1 & y >= 3 & x <= 5)").goals.at(0), 1, 3, 2, 4);  // tightest bounds
+  require_box(frag("F(2 >= x & 4 > y & x > 1 & y >= 3 & x <= 5)").goals.at(0), 1, 3, 2,
+              4);  // tightest bounds
   require_box(frag("F[0,5](abs(x - 1.5) <= 0.5 & abs(y - 3.5) <= 0.5)").goals.at(0), 1, 3, 2, 4);
   require_box(frag("F(0.5 >= abs(y - 3.5) & abs(x + 1) < 0.25)").goals.at(0), -1.25, 3, -0.75, 4);
   require_box(frag("F(abs(x) <= 1 & y >= 0 & y <= 1)").goals.at(0), -1, 0, 1, 1);
@@ -102,13 +106,13 @@ TEST_CASE("disc spellings, boxes and abs() boxes are goals", "[stl]") {
 TEST_CASE("conjuncts outside the fragment are reported by node id", "[stl]") {
   const std::vector<std::string> others = {
       "G(!(x >= 2.1 & x <= 2.5 & y >= 0.5 & y <= 2.5))",
-      "F(dist((y,x),(1,2)) <= 0.3)",        // point order (y, x)
-      "F(dist((x,y),(1,2)) >= 0.3)",        // outside a disc
-      "F(dist((x,y),(1,y)) <= 0.3)",        // non-constant centre
-      "F(dist((x,y,theta),(1,2,3)) <= 0.3)",  // 3-D
-      "F(dist((x,y),(1,2)) <= -0.3)",       // negative radius
-      "F(x >= 1)",                           // half-plane
-      "F(x >= 1 & x <= 2 & y >= 3)",         // unbounded box
+      "F(dist((y,x),(1,2)) <= 0.3)",           // point order (y, x)
+      "F(dist((x,y),(1,2)) >= 0.3)",           // outside a disc
+      "F(dist((x,y),(1,y)) <= 0.3)",           // non-constant centre
+      "F(dist((x,y,theta),(1,2,3)) <= 0.3)",   // 3-D
+      "F(dist((x,y),(1,2)) <= -0.3)",          // negative radius
+      "F(x >= 1)",                             // half-plane
+      "F(x >= 1 & x <= 2 & y >= 3)",           // unbounded box
       "F(x >= 2 & x <= 1 & y >= 0 & y <= 1)",  // empty box
       "F(x >= 1 & x <= 2 & y >= 0 & y <= 1 & theta <= 1)",
       "F(x >= 1 & x <= 2 & (y >= 0 | y <= 1))",
@@ -127,7 +131,8 @@ TEST_CASE("conjuncts outside the fragment are reported by node id", "[stl]") {
     REQUIRE(fr.other_conjuncts == std::vector<int>{f.root()});
   }
   const auto f = parse(
-      "F[0,3](dist((x,y),(0.5,4)) <= 0.3) & (G(!(x >= 2 & x <= 3 & y >= 0 & y <= 1)) & F(abs(x - 1) <= 0.5 & abs(y - 1) <= 0.5)) & "
+      "F[0,3](dist((x,y),(0.5,4)) <= 0.3) & (G(!(x >= 2 & x <= 3 & y >= 0 & y <= 1)) & F(abs(x - 1) <= 0.5 & "
+      "abs(y - 1) <= 0.5)) & "
       "x >= 0",
       kXYT);
   const auto fr = extract_fragment(f, 0, 1);

@@ -23,11 +23,14 @@ namespace {
 
 const std::vector<std::string> kXY = {"x", "y"};
 
-bool same(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
+bool same(double a, double b) {
+  return (std::isnan(a) && std::isnan(b)) || a == b;
+}
 
 // Offline robustness of the first m samples.
 double offline_prefix(const Formula& f, const stltest::Signal& s, std::size_t m) {
-  return lgsst::stl::robustness(f, SignalView{std::span<const double>(s.t.data(), m), std::span<const double>(s.v.data(), 2 * m), 2});
+  return lgsst::stl::robustness(
+      f, SignalView{std::span<const double>(s.t.data(), m), std::span<const double>(s.v.data(), 2 * m), 2});
 }
 
 // The paper's rho-bar written from its definition (independent of monitor.hpp): skeleton predicates
@@ -43,12 +46,18 @@ double star_oracle(const Formula& f, int id, const stltest::Signal& s, std::size
     return mx ? std::max(a, b) : std::min(a, b);
   };
   switch (n.kind) {
-    case Kind::True: return kInf;
-    case Kind::False: return -kInf;
-    case Kind::Not: return -star_oracle(f, f.child(id, 0), s, m);
-    case Kind::And: return skip(star_oracle(f, f.child(id, 0), s, m), star_oracle(f, f.child(id, 1), s, m), false);
-    case Kind::Or: return skip(star_oracle(f, f.child(id, 0), s, m), star_oracle(f, f.child(id, 1), s, m), true);
-    case Kind::Implies: return skip(-star_oracle(f, f.child(id, 0), s, m), star_oracle(f, f.child(id, 1), s, m), true);
+    case Kind::True:
+      return kInf;
+    case Kind::False:
+      return -kInf;
+    case Kind::Not:
+      return -star_oracle(f, f.child(id, 0), s, m);
+    case Kind::And:
+      return skip(star_oracle(f, f.child(id, 0), s, m), star_oracle(f, f.child(id, 1), s, m), false);
+    case Kind::Or:
+      return skip(star_oracle(f, f.child(id, 0), s, m), star_oracle(f, f.child(id, 1), s, m), true);
+    case Kind::Implies:
+      return skip(-star_oracle(f, f.child(id, 0), s, m), star_oracle(f, f.child(id, 1), s, m), true);
     case Kind::Eventually:
     case Kind::Always:
     case Kind::Until: {
@@ -57,7 +66,8 @@ double star_oracle(const Formula& f, int id, const stltest::Signal& s, std::size
       if (t.back() < n.interval.a) return std::numeric_limits<double>::quiet_NaN();
       return stltest::brute(f, id, t, v, 2)[0];
     }
-    default: return stltest::brute(f, id, t, v, 2)[0];
+    default:
+      return stltest::brute(f, id, t, v, 2)[0];
   }
 }
 
@@ -79,7 +89,8 @@ void check_trace(const Formula& f, const Monitor& mon, const stltest::Signal& s,
     mon.step(rec.data(), s.t[m], &s.v[2 * m]);
     REQUIRE(Monitor::samples(rec.data()) == m + 1);
     const Verdict vd = mon.verdict(rec.data());
-    INFO("prefix of " << m + 1 << " samples, value " << vd.value << " in [" << vd.lo << ", " << vd.hi << "], offline " << off[m]);
+    INFO("prefix of " << m + 1 << " samples, value " << vd.value << " in [" << vd.lo << ", " << vd.hi
+                      << "], offline " << off[m]);
     REQUIRE(vd.exact == mon.exact());
     REQUIRE(vd.lo <= vd.hi);
     if (mon.exact()) {
@@ -116,7 +127,8 @@ TEST_CASE("monitor equals offline robustness on every prefix (exact fragment)", 
     const Formula f = parse(text, kXY);
     const Monitor mon(f);
     REQUIRE(mon.exact());
-    for (int k = 0; k < 2; ++k) check_trace(f, mon, stltest::gen_signal(rng, static_cast<std::size_t>(rng.uniform_int(1, 16))), counts);
+    for (int k = 0; k < 2; ++k)
+      check_trace(f, mon, stltest::gen_signal(rng, static_cast<std::size_t>(rng.uniform_int(1, 16))), counts);
   }
   // The random cases reach every situation.
   REQUIRE(counts.decided > counts.exact_values / 10);
@@ -169,7 +181,8 @@ TEST_CASE("sibling records extend a shared parent independently", "[stl]") {
     mon.step(arena.data(), 0.0, root.v.data());
     nodes.push_back({-1, root, mon.verdict(arena.data())});
     for (int it = 0; it < 60; ++it) {
-      const auto p = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(nodes.size()) - 1));
+      const auto p =
+          static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(nodes.size()) - 1));
       TreeNode child{static_cast<int>(p), nodes[p].path, {}};
       arena.resize(arena.size() + rs);
       double* rec = arena.data() + (arena.size() - rs);
@@ -288,13 +301,17 @@ TEST_CASE("decided: F after its window, U when the prefix-min of phi drops, G at
 TEST_CASE("paper specifications: exact, small records, step validates times", "[stl]") {
   const std::vector<std::string> names = {"x", "y", "theta"};
   const std::string exp3 =
-      "F[0,2](dist((x,y),(0.5,4)) <= 0.3) & F[6,20](dist((x,y),(5,4)) <= 0.3) & F[20,30](dist((x,y),(4,1)) <= 0.3) & "
-      "F[25,90](dist((x,y),(1,1)) <= 0.3) & F[30,120](dist((x,y),(1.25,3.5)) <= 0.3) & F[35,150](dist((x,y),(4,6)) <= 0.3)";
+      "F[0,2](dist((x,y),(0.5,4)) <= 0.3) & F[6,20](dist((x,y),(5,4)) <= 0.3) & F[20,30](dist((x,y),(4,1)) "
+      "<= 0.3) & "
+      "F[25,90](dist((x,y),(1,1)) <= 0.3) & F[30,120](dist((x,y),(1.25,3.5)) <= 0.3) & "
+      "F[35,150](dist((x,y),(4,6)) <= 0.3)";
   const Monitor m3(parse(exp3, names));
   REQUIRE(m3.exact());
   REQUIRE(m3.record_size() == 8);
   REQUIRE(m3.dim() == 3);
-  REQUIRE(Monitor(parse("G(!(x >= 2.1 & x <= 2.5 & y >= 0.5 & y <= 2.5)) & F(dist((x,y),(5,4)) <= 0.3)", names)).exact());
+  REQUIRE(
+      Monitor(parse("G(!(x >= 2.1 & x <= 2.5 & y >= 0.5 & y <= 2.5)) & F(dist((x,y),(5,4)) <= 0.3)", names))
+          .exact());
   REQUIRE_FALSE(Monitor(parse("G(x >= 1 -> F[0,2](y >= 1))", names)).exact());
   std::vector<double> rec(m3.record_size());
   m3.reset(rec.data());
@@ -322,7 +339,8 @@ TEST_CASE("large predicates and long skeletons use the fallback scratch", "[stl]
     b += ", " + std::to_string(i % 3);
   }
   std::string skeleton = "F(dist((" + a + "), (" + b + ")) <= 3)";
-  for (int i = 0; i < 200; ++i) skeleton = "(" + skeleton + " | x >= " + std::to_string(i) + ") & F[0,1](y <= 1)";
+  for (int i = 0; i < 200; ++i)
+    skeleton = "(" + skeleton + " | x >= " + std::to_string(i) + ") & F[0,1](y <= 1)";
   const Formula f = parse(skeleton, kXY);
   const Monitor mon(f);
   REQUIRE(mon.exact());

@@ -17,7 +17,9 @@ namespace {
 
 const std::vector<std::string> kXY = {"x", "y"};
 
-std::string canon(const std::string& text) { return parse(text, kXY).to_string(); }
+std::string canon(const std::string& text) {
+  return parse(text, kXY).to_string();
+}
 
 // what() of the SpecError thrown by parsing `text` ("" when it parses).
 std::string error_of(const std::string& text) {
@@ -203,7 +205,8 @@ TEST_CASE("errors name position, expectation and finding", "[stl]") {
       {"x >= abs(x, y)", "spec:1:6: 'abs' takes exactly 1 argument but found 2"},
       {"sqrt() >= 1", "spec:1:6: expected a number, a signal, a function or '(' but found ')'"},
       {"dist((x,y),(1)) <= 1", "spec:1:1: dist points have different dimensions: 2 and 1"},
-      {"dist(x, y) <= 1", "spec:1:6: expected '(' starting a point of dist, as in dist((x,y),(1,2)), but found 'x'"},
+      {"dist(x, y) <= 1",
+       "spec:1:6: expected '(' starting a point of dist, as in dist((x,y),(1,2)), but found 'x'"},
       {"F[3,1] x >= 0", "spec:1:2: empty interval [3,1]: lower bound 3 is greater than upper bound 1"},
       {"F[-1,2] x >= 0", "spec:1:3: interval bound must not be negative, found -1"},
       {"G[0,-2] x >= 0", "spec:1:5: interval bound must not be negative, found -2"},
@@ -277,8 +280,8 @@ TEST_CASE("prefix chains at the nesting cap print and re-parse (regression)", "[
   // Found by fuzz_spec_parser: 255 '!' + "x >= 1" parsed, printed as 255 '!' + "(x >= 1)" and that
   // failed with "nested too deeply" because the added '(' counted as one more level.
   const std::size_t n = lgsst::stl::kMaxNesting - 1;  // the top-level formula takes one level
-  const std::pair<std::string, std::size_t> ops[] = {{"!", 1},  {"not ", 1}, {"F ", 1},         {"G[1,2] ", 1},
-                                                      {"!F ", 2}, {"G !", 2},   {"F[0,3] !G ", 3}};
+  const std::pair<std::string, std::size_t> ops[] = {
+      {"!", 1}, {"not ", 1}, {"F ", 1}, {"G[1,2] ", 1}, {"!F ", 2}, {"G !", 2}, {"F[0,3] !G ", 3}};
   for (const auto& [op, levels] : ops) {
     std::string text;
     for (std::size_t i = 0; i < n / levels; ++i) text += op;
@@ -358,12 +361,19 @@ TEST_CASE("mutated and garbage input either parses or throws SpecError", "[stl]"
     std::string text = stltest::gen_formula(rng, 2);
     const int edits = static_cast<int>(rng.uniform_int(1, 4));
     for (int e = 0; e < edits && !text.empty(); ++e) {
-      const auto pos = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(text.size()) - 1));
+      const auto pos =
+          static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(text.size()) - 1));
       const char c = alphabet[rng.uniform_int(0, static_cast<std::int64_t>(sizeof alphabet) - 2)];
       switch (rng.uniform_int(0, 2)) {
-        case 0: text.erase(pos, 1); break;
-        case 1: text.insert(pos, 1, c); break;
-        default: text[pos] = c; break;
+        case 0:
+          text.erase(pos, 1);
+          break;
+        case 1:
+          text.insert(pos, 1, c);
+          break;
+        default:
+          text[pos] = c;
+          break;
       }
     }
     INFO(text);

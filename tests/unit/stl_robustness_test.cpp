@@ -35,14 +35,14 @@ TEST_CASE("hand-worked robustness values", "[stl]") {
   const std::vector<double> t = {0, 1, 2, 3, 4};
   const std::vector<double> x = {0, 3, 1, 5, 2};
   REQUIRE(rho1("x >= 1", t, x) == -1);
-  REQUIRE(rho1("x > 1", t, x) == -1);     // no strictness margin
+  REQUIRE(rho1("x > 1", t, x) == -1);  // no strictness margin
   REQUIRE(rho1("x <= 1", t, x) == 1);
   REQUIRE(rho1("!(x <= 1)", t, x) == -1);
   REQUIRE(rho1("F x >= 1", t, x) == 4);
   REQUIRE(rho1("F[1,2] x >= 1", t, x) == 2);  // closed at both ends: samples 1 and 2
   REQUIRE(rho1("F[2,2] x >= 1", t, x) == 0);
   REQUIRE(rho1("F[1.5,1.7] x >= 1", t, x) == -kInf);  // no sample in the window
-  REQUIRE(rho1("F[3,10] x >= 1", t, x) == 4);        // window cut at the last sample
+  REQUIRE(rho1("F[3,10] x >= 1", t, x) == 4);         // window cut at the last sample
   REQUIRE(rho1("F[5,10] x >= 1", t, x) == -kInf);
   REQUIRE(rho1("G[5,10] x >= 1", t, x) == kInf);
   REQUIRE(rho1("G x >= 1", t, x) == -1);
@@ -53,7 +53,8 @@ TEST_CASE("hand-worked robustness values", "[stl]") {
   REQUIRE(rho1("x >= 1 -> x >= 100", t, x) == 1);  // max(-(-1), -100)
   REQUIRE(rho1("F true", t, x) == kInf);
   REQUIRE(rho1("G false", t, x) == -kInf);
-  // U: phi must hold on [t_k, t_j): x >= 0.5 U x >= 4.5 -> j = 3 needs phi at 0..2: min(-0.5, 2.5, 0.5) = -0.5
+  // U: phi must hold on [t_k, t_j): x >= 0.5 U x >= 4.5 -> j = 3 needs phi at 0..2: min(-0.5, 2.5, 0.5) =
+  // -0.5
   REQUIRE(rho1("x >= 0.5 U x >= 4.5", t, x) == -0.5);
   REQUIRE(rho1("x >= -1 U x >= 4.5", t, x) == 0.5);
   REQUIRE(rho1("x >= -1 U[4,4] x >= 4.5", t, x) == -2.5);
@@ -78,7 +79,8 @@ TEST_CASE("hand-worked robustness values", "[stl]") {
   REQUIRE(gt == std::vector<double>{-2, -2, -2, 0, 0});
   // An expression node's trace is its values.
   const auto f = parse("x * 2 >= 1", kXY);
-  REQUIRE(robustness_trace(f, SignalView{tn, v, 2}, f.child(f.root(), 0)) == std::vector<double>{2, 8, -4, 6, 0});
+  REQUIRE(robustness_trace(f, SignalView{tn, v, 2}, f.child(f.root(), 0)) ==
+          std::vector<double>{2, 8, -4, 6, 0});
   REQUIRE(rho1("dist((x, 4), (0, 0)) <= 5", {0}, {3}) == 0);
   REQUIRE(rho1("min(x, 1) + max(x, 1) >= abs(-x) + sqrt(4)", {0}, {3}) == -1);
 }
@@ -111,7 +113,8 @@ TEST_CASE("offline robustness equals the brute-force oracle on random formulas",
 TEST_CASE("long signals: F, G, U[a,b] agree with brute force and run in O(n log n)", "[stl]") {
   lgsst::Rng rng(5);
   const auto f = parse(
-      "(x >= -2 U[0.5,3] y >= 1.5) | G[1,2.5](x <= y + 1) & F[0,0.75] y >= 0 | (x >= -2.5 U y >= 2.9) & (y <= 2 U[0,1] x >= 2)",
+      "(x >= -2 U[0.5,3] y >= 1.5) | G[1,2.5](x <= y + 1) & F[0,0.75] y >= 0 | (x >= -2.5 U y >= 2.9) & (y "
+      "<= 2 U[0,1] x >= 2)",
       kXY);
   const auto sig = stltest::gen_signal(rng, 800);
   const auto got = robustness_trace(f, SignalView{sig.t, sig.v, 2});

@@ -16,7 +16,9 @@ namespace stltest {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
-inline int pick(lgsst::Rng& rng, int n) { return static_cast<int>(rng.uniform_int(0, n - 1)); }
+inline int pick(lgsst::Rng& rng, int n) {
+  return static_cast<int>(rng.uniform_int(0, n - 1));
+}
 template <class T, std::size_t N>
 const T& one_of(lgsst::Rng& rng, const T (&xs)[N]) {
   return xs[static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(N) - 1))];
@@ -28,17 +30,28 @@ inline std::string gen_expr(lgsst::Rng& rng, int depth) {
   if (depth <= 0 || rng.bernoulli(0.3)) return one_of(rng, atoms);
   const std::string a = gen_expr(rng, depth - 1);
   switch (pick(rng, 11)) {
-    case 0: return a + " + " + gen_expr(rng, depth - 1);
-    case 1: return "(" + a + ") - (" + gen_expr(rng, depth - 1) + ")";
-    case 2: return "(" + a + ")*" + gen_expr(rng, 0);
-    case 3: return "(" + a + ") / " + std::string(rng.bernoulli(0.5) ? "2" : "0.25");
-    case 4: return "-(" + a + ")";
-    case 5: return "abs(" + a + ")";
-    case 6: return "sqrt(abs(" + a + "))";
-    case 7: return "min(" + a + ", " + gen_expr(rng, depth - 1) + ")";
-    case 8: return "max(" + a + "," + gen_expr(rng, depth - 1) + ")";
-    case 9: return "dist((" + a + ", y), (1, " + gen_expr(rng, 0) + "))";
-    default: return "(" + a + ")";
+    case 0:
+      return a + " + " + gen_expr(rng, depth - 1);
+    case 1:
+      return "(" + a + ") - (" + gen_expr(rng, depth - 1) + ")";
+    case 2:
+      return "(" + a + ")*" + gen_expr(rng, 0);
+    case 3:
+      return "(" + a + ") / " + std::string(rng.bernoulli(0.5) ? "2" : "0.25");
+    case 4:
+      return "-(" + a + ")";
+    case 5:
+      return "abs(" + a + ")";
+    case 6:
+      return "sqrt(abs(" + a + "))";
+    case 7:
+      return "min(" + a + ", " + gen_expr(rng, depth - 1) + ")";
+    case 8:
+      return "max(" + a + "," + gen_expr(rng, depth - 1) + ")";
+    case 9:
+      return "dist((" + a + ", y), (1, " + gen_expr(rng, 0) + "))";
+    default:
+      return "(" + a + ")";
   }
 }
 
@@ -77,7 +90,8 @@ inline std::string gen_formula(lgsst::Rng& rng, int depth, bool fragment = false
   const int k = pick(rng, temporal_ok ? 7 : 4);
   const bool inner_temporal = temporal_ok && !fragment;
   switch (k) {
-    case 0: return std::string(one_of(rng, nots)) + "(" + gen_formula(rng, depth - 1, fragment, temporal_ok) + ")";
+    case 0:
+      return std::string(one_of(rng, nots)) + "(" + gen_formula(rng, depth - 1, fragment, temporal_ok) + ")";
     case 1:
       return "(" + gen_formula(rng, depth - 1, fragment, temporal_ok) + one_of(rng, ands) +
              gen_formula(rng, depth - 1, fragment, temporal_ok) + ")";
@@ -87,11 +101,15 @@ inline std::string gen_formula(lgsst::Rng& rng, int depth, bool fragment = false
     case 3:
       return "(" + gen_formula(rng, depth - 1, fragment, temporal_ok) + one_of(rng, imps) +
              gen_formula(rng, depth - 1, fragment, temporal_ok) + ")";
-    case 4: return std::string(one_of(rng, evs)) + gen_interval(rng) + "(" + gen_formula(rng, depth - 1, fragment, inner_temporal) + ")";
-    case 5: return std::string(one_of(rng, als)) + gen_interval(rng) + "(" + gen_formula(rng, depth - 1, fragment, inner_temporal) + ")";
-    default:
-      return "(" + gen_formula(rng, depth - 1, fragment, inner_temporal) + ")" + one_of(rng, uns) + gen_interval(rng) + " (" +
+    case 4:
+      return std::string(one_of(rng, evs)) + gen_interval(rng) + "(" +
              gen_formula(rng, depth - 1, fragment, inner_temporal) + ")";
+    case 5:
+      return std::string(one_of(rng, als)) + gen_interval(rng) + "(" +
+             gen_formula(rng, depth - 1, fragment, inner_temporal) + ")";
+    default:
+      return "(" + gen_formula(rng, depth - 1, fragment, inner_temporal) + ")" + one_of(rng, uns) +
+             gen_interval(rng) + " (" + gen_formula(rng, depth - 1, fragment, inner_temporal) + ")";
   }
 }
 
@@ -110,7 +128,8 @@ inline Signal gen_signal(lgsst::Rng& rng, std::size_t n) {
     s.t.push_back(t);
     t += grid ? 0.25 * static_cast<double>(rng.uniform_int(1, 4)) : rng.uniform(0.01, 1.2);
     for (int i = 0; i < 2; ++i)
-      s.v.push_back(ties ? static_cast<double>(rng.uniform_int(-1, 2)) : std::round(rng.uniform(-3, 3) * 64) / 64);
+      s.v.push_back(ties ? static_cast<double>(rng.uniform_int(-1, 2))
+                         : std::round(rng.uniform(-3, 3) * 64) / 64);
   }
   return s;
 }
@@ -127,17 +146,39 @@ inline std::vector<double> brute(const lgsst::stl::Formula& f, int id, const std
   for (std::size_t k = 0; k < len; ++k) {
     double r = 0;
     switch (n.kind) {
-      case Kind::Number: r = n.number; break;
-      case Kind::Signal: r = v[k * dim + n.signal]; break;
-      case Kind::Neg: r = -c[0][k]; break;
-      case Kind::Add: r = c[0][k] + c[1][k]; break;
-      case Kind::Sub: r = c[0][k] - c[1][k]; break;
-      case Kind::Mul: r = c[0][k] * c[1][k]; break;
-      case Kind::Div: r = c[0][k] / c[1][k]; break;
-      case Kind::Abs: r = std::fabs(c[0][k]); break;
-      case Kind::Sqrt: r = std::sqrt(c[0][k]); break;
-      case Kind::Min: r = std::min(c[0][k], c[1][k]); break;
-      case Kind::Max: r = std::max(c[0][k], c[1][k]); break;
+      case Kind::Number:
+        r = n.number;
+        break;
+      case Kind::Signal:
+        r = v[k * dim + n.signal];
+        break;
+      case Kind::Neg:
+        r = -c[0][k];
+        break;
+      case Kind::Add:
+        r = c[0][k] + c[1][k];
+        break;
+      case Kind::Sub:
+        r = c[0][k] - c[1][k];
+        break;
+      case Kind::Mul:
+        r = c[0][k] * c[1][k];
+        break;
+      case Kind::Div:
+        r = c[0][k] / c[1][k];
+        break;
+      case Kind::Abs:
+        r = std::fabs(c[0][k]);
+        break;
+      case Kind::Sqrt:
+        r = std::sqrt(c[0][k]);
+        break;
+      case Kind::Min:
+        r = std::min(c[0][k], c[1][k]);
+        break;
+      case Kind::Max:
+        r = std::max(c[0][k], c[1][k]);
+        break;
       case Kind::Dist: {
         const std::size_t m = c.size() / 2;
         double s = 0.0;
@@ -145,16 +186,32 @@ inline std::vector<double> brute(const lgsst::stl::Formula& f, int id, const std
         r = std::sqrt(s);
         break;
       }
-      case Kind::True: r = kInf; break;
-      case Kind::False: r = -kInf; break;
+      case Kind::True:
+        r = kInf;
+        break;
+      case Kind::False:
+        r = -kInf;
+        break;
       case Kind::Ge:
-      case Kind::Gt: r = c[0][k] - c[1][k]; break;
+      case Kind::Gt:
+        r = c[0][k] - c[1][k];
+        break;
       case Kind::Le:
-      case Kind::Lt: r = c[1][k] - c[0][k]; break;
-      case Kind::Not: r = -c[0][k]; break;
-      case Kind::And: r = std::min(c[0][k], c[1][k]); break;
-      case Kind::Or: r = std::max(c[0][k], c[1][k]); break;
-      case Kind::Implies: r = std::max(-c[0][k], c[1][k]); break;
+      case Kind::Lt:
+        r = c[1][k] - c[0][k];
+        break;
+      case Kind::Not:
+        r = -c[0][k];
+        break;
+      case Kind::And:
+        r = std::min(c[0][k], c[1][k]);
+        break;
+      case Kind::Or:
+        r = std::max(c[0][k], c[1][k]);
+        break;
+      case Kind::Implies:
+        r = std::max(-c[0][k], c[1][k]);
+        break;
       case Kind::Eventually:
       case Kind::Always: {
         const bool ev = n.kind == Kind::Eventually;

@@ -9,10 +9,10 @@
 
 #include "catch.hpp"
 
-using lgsst::task::CandidateOptions;
 using lgsst::Region;
 using lgsst::TimedGoal;
 using lgsst::Vec2;
+using lgsst::task::CandidateOptions;
 
 namespace {
 
@@ -28,8 +28,8 @@ std::vector<TimedGoal> exp2_goals() {
   return {disc(0.5, 4, 0, 3), disc(5, 4, 6, 20), disc(10, 4, 20, 40), disc(10, 1, 35, 65)};
 }
 std::vector<TimedGoal> exp3_goals() {
-  return {disc(0.5, 4, 0, 2),    disc(5, 4, 6, 20),      disc(4, 1, 20, 30),
-          disc(1, 1, 25, 90),    disc(1.25, 3.5, 30, 120), disc(4, 6, 35, 150)};
+  return {disc(0.5, 4, 0, 2), disc(5, 4, 6, 20),        disc(4, 1, 20, 30),
+          disc(1, 1, 25, 90), disc(1.25, 3.5, 30, 120), disc(4, 6, 35, 150)};
 }
 
 std::set<std::vector<int>> order_set(const lgsst::task::CandidatePlans& p) {
@@ -51,7 +51,8 @@ Oracle brute_force(const std::vector<TimedGoal>& goals, const Vec2& start, doubl
   const int n = static_cast<int>(goals.size());
   std::vector<int> perm(static_cast<std::size_t>(n));
   std::iota(perm.begin(), perm.end(), 0);
-  auto gap = [&](int i, int j) {  // region to region, both discs or boxes, by dense sampling of neither: exact
+  auto gap = [&](int i,
+                 int j) {  // region to region, both discs or boxes, by dense sampling of neither: exact
     const Region& p = goals[static_cast<std::size_t>(i)].region;
     const Region& q = goals[static_cast<std::size_t>(j)].region;
     return lgsst::task::detail::region_gap(p, q);
@@ -76,7 +77,8 @@ Oracle brute_force(const std::vector<TimedGoal>& goals, const Vec2& start, doubl
                               : gap(perm[static_cast<std::size_t>(k - 1)], g);
       t = std::max(goals[static_cast<std::size_t>(g)].a, t + d / v);
       len += d;
-      if (deadlines && t > goals[static_cast<std::size_t>(g)].b + 1e-9 * std::max(1.0, goals[static_cast<std::size_t>(g)].b)) {
+      if (deadlines && t > goals[static_cast<std::size_t>(g)].b +
+                               1e-9 * std::max(1.0, goals[static_cast<std::size_t>(g)].b)) {
         ok = false;
         ++o.by_deadline;
       }
@@ -94,7 +96,8 @@ Oracle brute_force(const std::vector<TimedGoal>& goals, const Vec2& start, doubl
 TEST_CASE("candidate_plans: paper experiment 2", "[task]") {
   const auto goals = exp2_goals();
   const auto p = lgsst::task::candidate_plans(goals, Vec2(0.5, 1.0), 1.5);
-  // Precedences: goal 0 [0,3] before all; goal 1 [6,20] before goal 3 [35,65]. [6,20] and [20,40] touch: none.
+  // Precedences: goal 0 [0,3] before all; goal 1 [6,20] before goal 3 [35,65]. [6,20] and [20,40] touch:
+  // none.
   const std::vector<std::pair<int, int>> prec{{0, 1}, {0, 2}, {0, 3}, {1, 3}};
   REQUIRE(p.precedences == prec);
   REQUIRE(p.permutations == 24);

@@ -31,7 +31,9 @@ typename D::State integrate_step(const D& d, IntegrationMethod method, const typ
   if (method == IntegrationMethod::Euler) {
     const State k1 = d.derivative(x, u);
     next = x + h * k1;
-  } else if constexpr (requires { { d.rk4_step(x, u, h) } -> std::convertible_to<State>; }) {
+  } else if constexpr (requires {
+                         { d.rk4_step(x, u, h) } -> std::convertible_to<State>;
+                       }) {
     next = d.rk4_step(x, u, h);  // a model's own RK4 (same method, less redundant work)
   } else {
     const State k1 = d.derivative(x, u);

@@ -122,7 +122,8 @@ struct LeadPrimitive {
 
   /// Largest distance from a point of [lo, hi] to the primitive (convexity: the max is at a corner).
   double box_upper_bound(const Vec2& lo, const Vec2& hi) const noexcept {
-    return std::max({distance(lo), distance(hi), distance(Vec2(lo.x(), hi.y())), distance(Vec2(hi.x(), lo.y()))});
+    return std::max(
+        {distance(lo), distance(hi), distance(Vec2(lo.x(), hi.y())), distance(Vec2(hi.x(), lo.y()))});
   }
 };
 
@@ -160,9 +161,10 @@ class LeadPath {
                     " is out of bounds or in collision");
       auto path = rrt_star(ws, from, to, options, rng);
       if (!path)
-        throw Error("lead path: no collision-free path (clearance " + std::to_string(options.margin) + " m) from " +
-                    detail::point_text(from) + " to goal " + std::to_string(g) + " at " + detail::point_text(to) +
-                    " in " + std::to_string(options.iterations) + " RRT* iterations");
+        throw Error("lead path: no collision-free path (clearance " + std::to_string(options.margin) +
+                    " m) from " + detail::point_text(from) + " to goal " + std::to_string(g) + " at " +
+                    detail::point_text(to) + " in " + std::to_string(options.iterations) +
+                    " RRT* iterations");
       subpaths.push_back(std::move(*path));
       regions.push_back(region);
       from = to;
@@ -179,9 +181,11 @@ class LeadPath {
       throw InvalidArgument("lead path: " + std::to_string(subpaths_.size()) + " sub-paths but " +
                             std::to_string(regions_.size()) + " goal regions");
     for (std::size_t i = 0; i < subpaths_.size(); ++i) {
-      if (subpaths_[i].empty()) throw InvalidArgument("lead path: sub-path " + std::to_string(i) + " is empty");
+      if (subpaths_[i].empty())
+        throw InvalidArgument("lead path: sub-path " + std::to_string(i) + " is empty");
       for (const auto& p : subpaths_[i])
-        if (!p.allFinite()) throw InvalidArgument("lead path: sub-path " + std::to_string(i) + " has a non-finite point");
+        if (!p.allFinite())
+          throw InvalidArgument("lead path: sub-path " + std::to_string(i) + " has a non-finite point");
       if (!regions_[i].center.allFinite() || !(regions_[i].radius >= 0.0))
         throw InvalidArgument("lead path: goal region " + std::to_string(i) + " is invalid");
     }
@@ -267,8 +271,8 @@ class LeadPath {
         const Vec2 nrm(-dir.y(), dir.x());
         out = s.a + rng.uniform01() * s.d + rng.uniform(-s_r, s_r) * nrm;
       } else {
-        // Uniform in a disc of radius s_r; the half facing along the segment goes to its end, the other to its
-        // start: together the two half-discs of the capsule.
+        // Uniform in a disc of radius s_r; the half facing along the segment goes to its end, the other to
+        // its start: together the two half-discs of the capsule.
         Vec2 q;
         do {
           q = Vec2(rng.uniform(-s_r, s_r), rng.uniform(-s_r, s_r));
@@ -411,15 +415,17 @@ class LeadPath {
         }
         for (std::size_t k = 0; k < prims_.size(); ++k) {
           const bool seg = prims_[k].kind == Prim::Kind::Segment;
-          if (lb[k] <= ub_all + eps || (seg && lb[k] <= ub_seg + eps)) cand_.push_back(static_cast<std::uint32_t>(k));
+          if (lb[k] <= ub_all + eps || (seg && lb[k] <= ub_seg + eps))
+            cand_.push_back(static_cast<std::uint32_t>(k));
         }
-        cells_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix) + 1] =
-            static_cast<std::uint32_t>(cand_.size());
+        cells_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix) +
+               1] = static_cast<std::uint32_t>(cand_.size());
       }
     cand_.shrink_to_fit();
   }
 
-  std::pair<int, double> evaluate(const Vec2& p, const std::uint32_t* begin, const std::uint32_t* end) const noexcept {
+  std::pair<int, double> evaluate(const Vec2& p, const std::uint32_t* begin,
+                                  const std::uint32_t* end) const noexcept {
     // Squared distances: the same order as distances, and sqrt(min) == min(sqrt) exactly.
     double best_seg = kInf;
     double best = kInf;
@@ -465,7 +471,7 @@ class LeadPath {
   std::vector<std::vector<Vec2>> subpaths_;
   std::vector<Region> regions_;
   std::vector<Prim> prims_;
-  std::vector<double> seg_len_;                                    // per primitive (0 for regions)
+  std::vector<double> seg_len_;                                       // per primitive (0 for regions)
   std::vector<std::pair<std::uint32_t, std::uint32_t>> layer_prims_;  // [begin, end) per layer
   std::vector<double> layer_length_;
   double total_length_ = 0.0;

@@ -31,11 +31,11 @@ namespace lgsst::geometric {
 
 /// Parameters of rrt_star().
 struct RrtStarOptions {
-  int iterations = 3000;   ///< samples drawn (the tree keeps improving for all of them)
-  double range = 1.0;      ///< longest extension per iteration (m)
-  double goal_bias = 0.05; ///< probability of sampling the target point
-  double margin = 0.1;     ///< clearance the path keeps from obstacles and walls, beyond the robot radius (m)
-  bool simplify = true;    ///< shortcut the raw tree path (greedy, then random partial shortcuts)
+  int iterations = 3000;    ///< samples drawn (the tree keeps improving for all of them)
+  double range = 1.0;       ///< longest extension per iteration (m)
+  double goal_bias = 0.05;  ///< probability of sampling the target point
+  double margin = 0.1;   ///< clearance the path keeps from obstacles and walls, beyond the robot radius (m)
+  bool simplify = true;  ///< shortcut the raw tree path (greedy, then random partial shortcuts)
 };
 
 namespace detail {
@@ -82,7 +82,8 @@ class ClearanceChecker {
     const Vec2& lo = ws_.lo();
     const Vec2& hi = ws_.hi();
     for (const Vec2* p : {&a, &b}) {
-      const double wall = std::min(std::min(p->x() - lo.x(), hi.x() - p->x()), std::min(p->y() - lo.y(), hi.y() - p->y()));
+      const double wall =
+          std::min(std::min(p->x() - lo.x(), hi.x() - p->x()), std::min(p->y() - lo.y(), hi.y() - p->y()));
       if (wall - r < req) return false;
     }
     const double reach = req + r;
@@ -91,7 +92,8 @@ class ClearanceChecker {
     const auto& obs = ws_.obstacles();
     for (std::size_t i = 0; i < obs.size(); ++i) {
       const auto& bb = boxes_[i];
-      if (shi.x() < bb.min.x() || slo.x() > bb.max.x() || shi.y() < bb.min.y() || slo.y() > bb.max.y()) continue;
+      if (shi.x() < bb.min.x() || slo.x() > bb.max.x() || shi.y() < bb.min.y() || slo.y() > bb.max.y())
+        continue;
       if (world::distance(obs[i], a, b) - r < req) return false;
     }
     return true;
@@ -103,7 +105,8 @@ class ClearanceChecker {
     const Vec2& hi = ws_.hi();
     double best = kInf;
     for (const Vec2* p : {&a, &b})
-      best = std::min(best, std::min(std::min(p->x() - lo.x(), hi.x() - p->x()), std::min(p->y() - lo.y(), hi.y() - p->y())));
+      best = std::min(best, std::min(std::min(p->x() - lo.x(), hi.x() - p->x()),
+                                     std::min(p->y() - lo.y(), hi.y() - p->y())));
     for (const auto& s : ws_.obstacles()) best = std::min(best, world::distance(s, a, b));
     return best - ws_.robot_radius();
   }
@@ -123,8 +126,8 @@ inline double polyline_length(const std::vector<Vec2>& path) {
 }
 
 /// Greedy shortcutting: from each kept vertex jump to the farthest later vertex it sees.
-inline void shortcut_greedy(std::vector<Vec2>& path, const ClearanceChecker& cc, double margin, double req_first,
-                            double req_last) {
+inline void shortcut_greedy(std::vector<Vec2>& path, const ClearanceChecker& cc, double margin,
+                            double req_first, double req_last) {
   if (path.size() <= 2) return;
   std::vector<Vec2> out;
   out.reserve(path.size());
@@ -147,8 +150,8 @@ inline void shortcut_greedy(std::vector<Vec2>& path, const ClearanceChecker& cc,
 
 /// Random partial shortcuts (points inside two different segments joined directly when that is collision
 /// free and shorter), then a final greedy pass. Keeps the end points.
-inline void shortcut_random(std::vector<Vec2>& path, const ClearanceChecker& cc, double margin, double req_first,
-                            double req_last, Rng& rng, int rounds) {
+inline void shortcut_random(std::vector<Vec2>& path, const ClearanceChecker& cc, double margin,
+                            double req_first, double req_last, Rng& rng, int rounds) {
   std::vector<Vec2> next;
   for (int round = 0; round < rounds && path.size() > 2; ++round) {
     const auto nseg = static_cast<std::int64_t>(path.size() - 1);
@@ -208,7 +211,8 @@ inline std::optional<std::vector<Vec2>> rrt_star(const world::Workspace& ws, con
   const double req_to = std::min(margin, ws.clearance(to));
 
   if ((to - from).squaredNorm() == 0.0) return std::vector<Vec2>{from, to};
-  if (options.simplify && cc.segment(from, to, std::min(req_from, req_to))) return std::vector<Vec2>{from, to};
+  if (options.simplify && cc.segment(from, to, std::min(req_from, req_to)))
+    return std::vector<Vec2>{from, to};
 
   // Tree storage.
   std::vector<Vec2> pts;
@@ -336,13 +340,15 @@ inline std::optional<std::vector<Vec2>> rrt_star(const world::Workspace& ws, con
   }
 
   std::vector<Vec2> path;
-  for (int v = goal; v >= 0; v = parent[static_cast<std::size_t>(v)]) path.push_back(pts[static_cast<std::size_t>(v)]);
+  for (int v = goal; v >= 0; v = parent[static_cast<std::size_t>(v)])
+    path.push_back(pts[static_cast<std::size_t>(v)]);
   std::reverse(path.begin(), path.end());
   path.front() = from;
   path.back() = to;
   if (options.simplify) {
     detail::shortcut_greedy(path, cc, margin, req_from, req_to);
-    detail::shortcut_random(path, cc, margin, req_from, req_to, rng, 40 * static_cast<int>(path.size()) + 100);
+    detail::shortcut_random(path, cc, margin, req_from, req_to, rng,
+                            40 * static_cast<int>(path.size()) + 100);
   }
   return path;
 }

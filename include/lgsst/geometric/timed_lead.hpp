@@ -35,7 +35,8 @@ class TimedLead {
       depart_[i] = t;
       auto& cum = cumulative_[i];
       cum.assign(1, 0.0);
-      for (std::size_t k = 1; k < subs[i].size(); ++k) cum.push_back(cum.back() + (subs[i][k] - subs[i][k - 1]).norm());
+      for (std::size_t k = 1; k < subs[i].size(); ++k)
+        cum.push_back(cum.back() + (subs[i][k] - subs[i][k - 1]).norm());
       const double earliest = t + cum.back() / std::max(speed, 1e-9);
       double target = earliest;
       if (i < goals_in_order.size()) {

@@ -17,7 +17,8 @@
 ///   stores "", "nan" and "inf" as NULL and everything else as text that SQLite converts by the column
 ///   type: a "-inf" would stay text in a REAL column, so -inf and NaN are both written "nan" (NULL) and
 ///   +inf "inf" (NULL too). Readers of the log text (scripts/plot-benchmark.py) can still tell +inf apart.
-/// - REAL values are written with the fewest of 15-17 significant digits that read back exactly, INTEGER and ENUM values
+/// - REAL values are written with the fewest of 15-17 significant digits that read back exactly, INTEGER and
+/// ENUM values
 ///   must be whole numbers (ENUM: an index into the enum of the same name), BOOLEAN values 0 or 1.
 /// - Progress samples start with the `time REAL` column (the progress table's key with the run id), at
 ///   strictly increasing times (the reader drops duplicates).
@@ -79,10 +80,10 @@ struct LogExperimentProperty {
 
 /// One planner's section: its settings, one row per run and optionally progress samples per run.
 struct LogPlanner {
-  std::string name;                                          ///< planner configuration name (one line)
+  std::string name;                                         ///< planner configuration name (one line)
   std::vector<std::pair<std::string, std::string>> common;  ///< parameters: `name = value` lines
-  std::vector<LogProperty> run_properties;                   ///< columns of every run row
-  std::vector<std::vector<double>> runs;  ///< per run, one value per run property (NaN / -inf = NULL)
+  std::vector<LogProperty> run_properties;                  ///< columns of every run row
+  std::vector<std::vector<double>> runs;         ///< per run, one value per run property (NaN / -inf = NULL)
   std::vector<LogProperty> progress_properties;  ///< empty = no progress data; else the first is "time" REAL
   /// Per run (as many as `runs`), its samples; a sample holds one value per progress property.
   std::vector<std::vector<std::vector<double>>> progress;
@@ -90,7 +91,8 @@ struct LogPlanner {
 
 /// A whole benchmark log: the preamble of an experiment and its planners.
 struct BenchmarkLog {
-  std::string library = "lgsst";  ///< first word of the version line (Planner Arena shows "<library> <version>")
+  std::string library =
+      "lgsst";  ///< first word of the version line (Planner Arena shows "<library> <version>")
   std::string version = "0.1.0";
   std::string experiment;  ///< experiment name (one token)
   std::vector<LogExperimentProperty> properties;
@@ -143,19 +145,20 @@ inline LogEnum ompl_status_enum() {
 /// Columns of the run rows that lgsst-bench and examples/ompl/ompl-sst-stl write, in this order
 /// (docs/benchmarks.md says what each holds); indexes into bench_run_properties().
 enum class BenchColumn : std::size_t {
-  Time,            ///< "time" REAL: planning time (s)
-  Solved,          ///< "solved" BOOLEAN: the returned trajectory satisfies the specification
-  Status,          ///< "status" ENUM: LogStatus
-  GraphStates,     ///< "graph states" INTEGER: tree nodes at the end
-  Iterations,      ///< "iterations" INTEGER
-  BestCost,        ///< "best cost" REAL: the paper's cost J of the returned satisfying trajectory (inf if none)
-  Robustness,      ///< "robustness" REAL: offline robustness of the returned trajectory
+  Time,         ///< "time" REAL: planning time (s)
+  Solved,       ///< "solved" BOOLEAN: the returned trajectory satisfies the specification
+  Status,       ///< "status" ENUM: LogStatus
+  GraphStates,  ///< "graph states" INTEGER: tree nodes at the end
+  Iterations,   ///< "iterations" INTEGER
+  BestCost,     ///< "best cost" REAL: the paper's cost J of the returned satisfying trajectory (inf if none)
+  Robustness,   ///< "robustness" REAL: offline robustness of the returned trajectory
   FirstSolution,   ///< "time to first solution" REAL (s; NaN if none)
   Length,          ///< "solution length" REAL: length of the trajectory in the plane (m)
   Memory,          ///< "memory" REAL: peak growth of the heap in use during the run (MiB)
   Seed,            ///< "seed" INTEGER
   Rate,            ///< "iterations per second" REAL
-  TrajectoryCost,  ///< "trajectory cost" REAL: the planner's cost of the returned trajectory, satisfying or not
+  TrajectoryCost,  ///< "trajectory cost" REAL: the planner's cost of the returned trajectory, satisfying or
+                   ///< not
   Duration,        ///< "solution duration" REAL: time of the last sample (s)
   Segments,        ///< "solution segments" INTEGER: number of controls
   Candidates,      ///< "candidate orders" INTEGER (Alg. 2; 0 without a task layer)
@@ -196,15 +199,20 @@ inline std::vector<LogProperty> bench_progress_properties() {
 
 /// An empty run row (every value NaN, i.e. NULL) of BenchColumn::Count values.
 inline std::vector<double> bench_run_row() {
-  return std::vector<double>(static_cast<std::size_t>(BenchColumn::Count), std::numeric_limits<double>::quiet_NaN());
+  return std::vector<double>(static_cast<std::size_t>(BenchColumn::Count),
+                             std::numeric_limits<double>::quiet_NaN());
 }
 
 /// row[c] for a BenchColumn c.
-inline double& at(std::vector<double>& row, BenchColumn c) { return row.at(static_cast<std::size_t>(c)); }
+inline double& at(std::vector<double>& row, BenchColumn c) {
+  return row.at(static_cast<std::size_t>(c));
+}
 
 namespace detail {
 
-[[noreturn]] inline void log_error(const std::string& what) { throw InvalidArgument("benchmark log: " + what); }
+[[noreturn]] inline void log_error(const std::string& what) {
+  throw InvalidArgument("benchmark log: " + what);
+}
 
 inline bool has_space(std::string_view s) noexcept {
   for (char c : s)
@@ -212,10 +220,16 @@ inline bool has_space(std::string_view s) noexcept {
   return false;
 }
 
-inline bool has_newline(std::string_view s) noexcept { return s.find_first_of("\r\n") != std::string_view::npos; }
+inline bool has_newline(std::string_view s) noexcept {
+  return s.find_first_of("\r\n") != std::string_view::npos;
+}
 
-inline bool is_alpha(char c) noexcept { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); }
-inline bool is_digit(char c) noexcept { return c >= '0' && c <= '9'; }
+inline bool is_alpha(char c) noexcept {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z');
+}
+inline bool is_digit(char c) noexcept {
+  return c >= '0' && c <= '9';
+}
 
 /// Lower-case copy (column names are case-insensitive in SQLite).
 inline std::string lower(std::string s) {
@@ -257,7 +271,8 @@ inline std::string experiment_column(const std::string& name) {
     } else if (is_alpha(c) || is_digit(c) || c == '_') {
       col += c;
     } else {
-      log_error("experiment property name \"" + name + "\" may only hold letters, digits, '_', '-' and spaces");
+      log_error("experiment property name \"" + name +
+                "\" may only hold letters, digits, '_', '-' and spaces");
     }
   }
   return lower(col);
@@ -272,7 +287,9 @@ inline void check_sql_type(const std::string& type, const std::string& where) {
     ok = type[i] == '(' && type.back() == ')' && type.size() > i + 2;
     for (std::size_t j = i + 1; ok && j + 1 < type.size(); ++j) ok = is_digit(type[j]);
   }
-  if (!ok) log_error(where + ": type \"" + type + "\" is not an SQL type word (e.g. REAL, INTEGER, TEXT, VARCHAR(64))");
+  if (!ok)
+    log_error(where + ": type \"" + type +
+              "\" is not an SQL type word (e.g. REAL, INTEGER, TEXT, VARCHAR(64))");
 }
 
 /// A multi-line block: `<<<|`, the text (ending with a line break), `|>>>`.
@@ -304,17 +321,19 @@ inline std::string value(double v, LogType t, std::size_t enum_size, const std::
   }
   if (v != std::floor(v) || std::abs(v) > 9007199254740992.0)
     log_error(where + ": " + to_string(t) + " value must be a whole number, got " + real(v));
-  if (t == LogType::Boolean && v != 0 && v != 1) log_error(where + ": BOOLEAN value must be 0 or 1, got " + real(v));
+  if (t == LogType::Boolean && v != 0 && v != 1)
+    log_error(where + ": BOOLEAN value must be 0 or 1, got " + real(v));
   if (t == LogType::Enum && (v < 0 || v >= static_cast<double>(enum_size)))
-    log_error(where + ": ENUM value " + real(v) + " is not an index of its enum (" + std::to_string(enum_size) +
-              " values)");
+    log_error(where + ": ENUM value " + real(v) + " is not an index of its enum (" +
+              std::to_string(enum_size) + " values)");
   char buf[32];
   std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(v));
   return buf;
 }
 
 inline void token(const std::string& s, const char* what) {
-  if (s.empty() || has_space(s)) log_error(std::string(what) + " \"" + s + "\" must be one word (no whitespace)");
+  if (s.empty() || has_space(s))
+    log_error(std::string(what) + " \"" + s + "\" must be one word (no whitespace)");
 }
 
 }  // namespace detail
@@ -334,15 +353,18 @@ inline std::string benchmark_log_text(const BenchmarkLog& log) {
   out += "Experiment " + log.experiment + "\n";
 
   // Experiment properties become columns of the experiments table: no collision with its own columns.
-  const std::set<std::string> experiment_columns{"id",      "name",     "totaltime", "timelimit", "memorylimit", "runcount",
-                                                 "version", "hostname", "cpuinfo",   "date",      "seed",        "setup"};
+  const std::set<std::string> experiment_columns{"id",          "name",     "totaltime", "timelimit",
+                                                 "memorylimit", "runcount", "version",   "hostname",
+                                                 "cpuinfo",     "date",     "seed",      "setup"};
   std::set<std::string> seen;
   out += std::to_string(log.properties.size()) + " experiment properties\n";
   for (const auto& p : log.properties) {
     const std::string col = detail::experiment_column(p.name);
     if (experiment_columns.count(col) != 0)
-      log_error("experiment property \"" + p.name + "\" would be column \"" + col + "\", which the reader already has");
-    if (!seen.insert(col).second) log_error("experiment property \"" + p.name + "\" given twice (column \"" + col + "\")");
+      log_error("experiment property \"" + p.name + "\" would be column \"" + col +
+                "\", which the reader already has");
+    if (!seen.insert(col).second)
+      log_error("experiment property \"" + p.name + "\" given twice (column \"" + col + "\")");
     detail::check_sql_type(p.type, "experiment property \"" + p.name + "\"");
     if (detail::has_newline(p.value) || p.value.find(" = ") != std::string::npos)
       log_error("experiment property \"" + p.name + "\": value must not hold a line break or \" = \"");
@@ -383,11 +405,12 @@ inline std::string benchmark_log_text(const BenchmarkLog& log) {
 
   // A column's type is fixed by the first planner that adds it (ALTER TABLE is skipped afterwards).
   std::vector<std::pair<std::string, LogType>> run_types, progress_types;
-  auto check_type = [&](std::vector<std::pair<std::string, LogType>>& types, const std::string& col, LogType t,
-                        const std::string& where) {
+  auto check_type = [&](std::vector<std::pair<std::string, LogType>>& types, const std::string& col,
+                        LogType t, const std::string& where) {
     for (const auto& [c, ct] : types) {
       if (c == col) {
-        if (ct != t) log_error(where + ": column \"" + col + "\" has type " + to_string(ct) + " in an earlier planner");
+        if (ct != t)
+          log_error(where + ": column \"" + col + "\" has type " + to_string(ct) + " in an earlier planner");
         return;
       }
     }
@@ -402,7 +425,8 @@ inline std::string benchmark_log_text(const BenchmarkLog& log) {
     out += std::to_string(pl.common.size()) + " common properties\n";
     for (const auto& [k, v] : pl.common) {
       if (k.empty() || detail::has_newline(k) || detail::has_newline(v))
-        log_error(where + ": common property \"" + k + "\" must be a non-empty name and value without line breaks");
+        log_error(where + ": common property \"" + k +
+                  "\" must be a non-empty name and value without line breaks");
       out += k + " = " + v + "\n";
     }
 
@@ -410,7 +434,8 @@ inline std::string benchmark_log_text(const BenchmarkLog& log) {
     out += std::to_string(pl.run_properties.size()) + " properties for each run\n";
     for (const auto& p : pl.run_properties) {
       const std::string col = detail::run_column(p.name, where);
-      if (!cols.insert(col).second) log_error(where + ": run property \"" + p.name + "\" is a duplicate or reserved column");
+      if (!cols.insert(col).second)
+        log_error(where + ": run property \"" + p.name + "\" is a duplicate or reserved column");
       if (p.type == LogType::Enum && enum_size(p.name) == 0)
         log_error(where + ": ENUM property \"" + p.name + "\" has no enum of that name");
       check_type(run_types, col, p.type, where);
@@ -420,18 +445,20 @@ inline std::string benchmark_log_text(const BenchmarkLog& log) {
     for (std::size_t r = 0; r < pl.runs.size(); ++r) {
       const auto& row = pl.runs[r];
       if (row.size() != pl.run_properties.size())
-        log_error(where + ": run " + std::to_string(r) + " has " + std::to_string(row.size()) + " values for " +
-                  std::to_string(pl.run_properties.size()) + " properties");
+        log_error(where + ": run " + std::to_string(r) + " has " + std::to_string(row.size()) +
+                  " values for " + std::to_string(pl.run_properties.size()) + " properties");
       for (std::size_t i = 0; i < row.size(); ++i) {
         const auto& p = pl.run_properties[i];
-        out += detail::value(row[i], p.type, enum_size(p.name), where + " run " + std::to_string(r) + " \"" + p.name + "\"");
+        out += detail::value(row[i], p.type, enum_size(p.name),
+                             where + " run " + std::to_string(r) + " \"" + p.name + "\"");
         out += "; ";
       }
       out += "\n";
     }
 
     if (!pl.progress_properties.empty()) {
-      if (pl.progress_properties.front().name != "time" || pl.progress_properties.front().type != LogType::Real)
+      if (pl.progress_properties.front().name != "time" ||
+          pl.progress_properties.front().type != LogType::Real)
         log_error(where + ": the first progress property must be \"time\" REAL");
       std::set<std::string> pcols{"runid"};
       for (const auto& p : pl.progress_properties) {
@@ -452,11 +479,13 @@ inline std::string benchmark_log_text(const BenchmarkLog& log) {
         double last_time = -std::numeric_limits<double>::infinity();
         for (const auto& sample : pl.progress[r]) {
           if (sample.size() != pl.progress_properties.size())
-            log_error(where + ": a progress sample of run " + std::to_string(r) + " has " + std::to_string(sample.size()) +
-                      " values for " + std::to_string(pl.progress_properties.size()) + " properties");
+            log_error(where + ": a progress sample of run " + std::to_string(r) + " has " +
+                      std::to_string(sample.size()) + " values for " +
+                      std::to_string(pl.progress_properties.size()) + " properties");
           if (!std::isfinite(sample[0]) || !(sample[0] > last_time))
-            log_error(where + ": progress times of run " + std::to_string(r) + " must be finite and increasing, got " +
-                      detail::real(sample[0]) + " after " + detail::real(last_time));
+            log_error(where + ": progress times of run " + std::to_string(r) +
+                      " must be finite and increasing, got " + detail::real(sample[0]) + " after " +
+                      detail::real(last_time));
           last_time = sample[0];
           for (std::size_t i = 0; i < sample.size(); ++i) {
             const auto& p = pl.progress_properties[i];
@@ -488,8 +517,8 @@ inline std::vector<std::vector<double>> resample_progress(const std::vector<std:
     throw InvalidArgument("resample_progress: period must be > 0, got " + std::to_string(period));
   for (const auto& s : samples)
     if (s.size() != initial.size() + 1)
-      throw InvalidArgument("resample_progress: a sample has " + std::to_string(s.size()) + " values, expected time + " +
-                            std::to_string(initial.size()));
+      throw InvalidArgument("resample_progress: a sample has " + std::to_string(s.size()) +
+                            " values, expected time + " + std::to_string(initial.size()));
   std::vector<std::vector<double>> out;
   out.reserve(count);
   std::size_t next = 0;  // first sample later than the current grid time

@@ -35,17 +35,18 @@ auto make_model(Make&& make) {
 template <class F>
 decltype(auto) visit_model(const RobotSpec& robot, F&& f) {
   if (robot.model == "ackermann")
-    return std::forward<F>(f)(
-        detail::make_model([&] { return dynamics::Ackermann(robot.wheelbase, robot.speed, robot.steering); }));
+    return std::forward<F>(f)(detail::make_model(
+        [&] { return dynamics::Ackermann(robot.wheelbase, robot.speed, robot.steering); }));
   if (robot.model == "unicycle")
-    return std::forward<F>(f)(detail::make_model([&] { return dynamics::Unicycle(robot.speed, robot.turn_rate); }));
+    return std::forward<F>(f)(
+        detail::make_model([&] { return dynamics::Unicycle(robot.speed, robot.turn_rate); }));
   if (robot.model == "second-order-car")
     return std::forward<F>(f)(detail::make_model([&] {
       return dynamics::SecondOrderCar(robot.wheelbase, robot.speed, robot.steering, robot.acceleration,
                                       robot.steering_rate);
     }));
-  throw ProblemError("/robot/model",
-                     "unknown model " + detail::quote_text(robot.model) + " (expected ackermann, unicycle or second-order-car)");
+  throw ProblemError("/robot/model", "unknown model " + detail::quote_text(robot.model) +
+                                         " (expected ackermann, unicycle or second-order-car)");
 }
 
 /// The start state of `D` from the problem's `start` array (the loader checked its length).

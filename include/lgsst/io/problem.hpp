@@ -24,7 +24,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <system_error>
 #include <initializer_list>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -33,6 +32,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -41,11 +41,12 @@ namespace lgsst::io {
 
 /// The `robot` object: the model name and every model's parameters (a model reads the ones it needs).
 struct RobotSpec {
-  std::string model = "ackermann";  ///< "ackermann" | "unicycle" | "second-order-car"
-  double wheelbase = 0.4;           ///< ackermann, second-order-car (m)
-  std::array<double, 2> speed{0, 1.5};        ///< [min, max] forward speed (m/s)
-  std::array<double, 2> steering{-0.5, 0.5};  ///< [min, max] steering angle (rad); ackermann, second-order-car
-  double radius = 0;                          ///< robot disc radius: obstacles and walls are inflated by it (m)
+  std::string model = "ackermann";      ///< "ackermann" | "unicycle" | "second-order-car"
+  double wheelbase = 0.4;               ///< ackermann, second-order-car (m)
+  std::array<double, 2> speed{0, 1.5};  ///< [min, max] forward speed (m/s)
+  std::array<double, 2> steering{-0.5,
+                                 0.5};  ///< [min, max] steering angle (rad); ackermann, second-order-car
+  double radius = 0;                    ///< robot disc radius: obstacles and walls are inflated by it (m)
   /* unicycle */
   std::array<double, 2> turn_rate{-1, 1};  ///< [min, max] yaw rate (rad/s)
   /* second-order car */
@@ -55,7 +56,7 @@ struct RobotSpec {
 
 /// A whole problem file.
 struct Problem {
-  std::string name;           ///< "name" (default: the file name without extension, or empty)
+  std::string name;            ///< "name" (default: the file name without extension, or empty)
   world::Workspace workspace;  ///< bounds, obstacles and robot radius
   RobotSpec robot;
   std::vector<double> start;  ///< the start state, one number per state variable of the model
@@ -73,7 +74,7 @@ inline constexpr std::size_t kMaxPolygonPoints = 10000;
 /// Number of state variables of a robot model (the length of `start`), or 0 for an unknown model.
 inline std::size_t model_state_dim(std::string_view model) noexcept {
   if (model == "ackermann" || model == "unicycle") return 3;  // x, y, theta
-  if (model == "second-order-car") return 5;                   // x, y, theta, v, steering
+  if (model == "second-order-car") return 5;                  // x, y, theta, v, steering
   return 0;
 }
 
@@ -95,8 +96,12 @@ inline std::string pointer_token(std::string_view key) {
   return out;
 }
 
-inline std::string child(const std::string& path, std::string_view key) { return path + "/" + pointer_token(key); }
-inline std::string child(const std::string& path, std::size_t index) { return path + "/" + std::to_string(index); }
+inline std::string child(const std::string& path, std::string_view key) {
+  return path + "/" + pointer_token(key);
+}
+inline std::string child(const std::string& path, std::size_t index) {
+  return path + "/" + std::to_string(index);
+}
 
 /// Shortest text that reads back to the same double ("0.5", "1", "1e+30").
 inline std::string num(double v) {
@@ -156,9 +161,13 @@ inline std::string describe(const json& j) {
 }
 
 /// `"text"` for a message, cut to 60 characters.
-inline std::string quote_text(const std::string& s) { return describe(json(s)).substr(7); }
+inline std::string quote_text(const std::string& s) {
+  return describe(json(s)).substr(7);
+}
 
-[[noreturn]] inline void fail(const std::string& path, const std::string& message) { throw ProblemError(path, message); }
+[[noreturn]] inline void fail(const std::string& path, const std::string& message) {
+  throw ProblemError(path, message);
+}
 
 inline const json& as_object(const json& j, const std::string& path) {
   if (!j.is_object()) fail(path, "expected an object, got " + describe(j));
@@ -166,8 +175,8 @@ inline const json& as_object(const json& j, const std::string& path) {
 }
 
 /// Every key of `obj` must be in `allowed`.
-inline void check_keys(const json& obj, const std::string& path, std::initializer_list<std::string_view> allowed,
-                       const std::string& context = "") {
+inline void check_keys(const json& obj, const std::string& path,
+                       std::initializer_list<std::string_view> allowed, const std::string& context = "") {
   for (auto it = obj.begin(); it != obj.end(); ++it) {
     if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
     std::string list;
@@ -212,7 +221,8 @@ inline std::int64_t integer(const json& j, const std::string& path, std::int64_t
   std::int64_t v = 0;
   if (j.is_number_unsigned()) {
     const auto u = j.get<std::uint64_t>();
-    if (u > static_cast<std::uint64_t>(hi)) fail(path, "must be <= " + std::to_string(hi) + ", got " + std::to_string(u));
+    if (u > static_cast<std::uint64_t>(hi))
+      fail(path, "must be <= " + std::to_string(hi) + ", got " + std::to_string(u));
     v = static_cast<std::int64_t>(u);
   } else if (j.is_number_integer()) {
     v = j.get<std::int64_t>();
@@ -253,7 +263,8 @@ inline std::array<double, 2> pair(const json& j, const std::string& path, const 
 inline std::array<double, 2> interval(const json& j, const std::string& path, bool strict) {
   const auto v = pair(j, path, "2 numbers [min, max]");
   if (strict ? !(v[0] < v[1]) : !(v[0] <= v[1]))
-    fail(path, std::string("min must be ") + (strict ? "<" : "<=") + " max, got [" + num(v[0]) + ", " + num(v[1]) + "]");
+    fail(path, std::string("min must be ") + (strict ? "<" : "<=") + " max, got [" + num(v[0]) + ", " +
+                   num(v[1]) + "]");
   return v;
 }
 
@@ -272,15 +283,18 @@ inline RobotSpec parse_robot(const json& j, const std::string& path) {
   } else if (r.model == "unicycle") {
     check_keys(j, path, {"model", "speed", "turn_rate", "radius"}, " for model unicycle");
   } else if (r.model == "second-order-car") {
-    check_keys(j, path, {"model", "wheelbase", "speed", "steering", "acceleration", "steering_rate", "radius"},
+    check_keys(j, path,
+               {"model", "wheelbase", "speed", "steering", "acceleration", "steering_rate", "radius"},
                " for model second-order-car");
   } else {
-    fail(mp, "unknown robot model " + quote_text(r.model) + " (expected ackermann, unicycle or second-order-car)");
+    fail(mp, "unknown robot model " + quote_text(r.model) +
+                 " (expected ackermann, unicycle or second-order-car)");
   }
   if (const json* v = find(j, "wheelbase")) r.wheelbase = positive(*v, child(path, "wheelbase"));
   if (const json* v = find(j, "speed")) {
     r.speed = interval(*v, child(path, "speed"), false);
-    if (r.speed[0] == 0.0 && r.speed[1] == 0.0) fail(child(path, "speed"), "the robot cannot move: speed is [0, 0]");
+    if (r.speed[0] == 0.0 && r.speed[1] == 0.0)
+      fail(child(path, "speed"), "the robot cannot move: speed is [0, 0]");
   }
   if (const json* v = find(j, "steering")) {
     r.steering = interval(*v, child(path, "steering"), false);
@@ -290,13 +304,17 @@ inline RobotSpec parse_robot(const json& j, const std::string& path) {
   }
   if (const json* v = find(j, "radius")) r.radius = non_negative(*v, child(path, "radius"));
   if (const json* v = find(j, "turn_rate")) r.turn_rate = interval(*v, child(path, "turn_rate"), false);
-  if (const json* v = find(j, "acceleration")) r.acceleration = interval(*v, child(path, "acceleration"), false);
-  if (const json* v = find(j, "steering_rate")) r.steering_rate = interval(*v, child(path, "steering_rate"), false);
+  if (const json* v = find(j, "acceleration"))
+    r.acceleration = interval(*v, child(path, "acceleration"), false);
+  if (const json* v = find(j, "steering_rate"))
+    r.steering_rate = interval(*v, child(path, "steering_rate"), false);
   return r;
 }
 
 inline const char* shape_name(const world::Shape& s) {
-  return std::holds_alternative<world::Box>(s) ? "box" : std::holds_alternative<world::Circle>(s) ? "circle" : "polygon";
+  return std::holds_alternative<world::Box>(s)      ? "box"
+         : std::holds_alternative<world::Circle>(s) ? "circle"
+                                                    : "polygon";
 }
 
 inline world::Shape parse_obstacle(const json& j, const std::string& path) {
@@ -307,8 +325,8 @@ inline world::Shape parse_obstacle(const json& j, const std::string& path) {
     const Vec2 lo = point(require(j, path, "min"), child(path, "min"));
     const Vec2 hi = point(require(j, path, "max"), child(path, "max"));
     if (!(lo.x() < hi.x()) || !(lo.y() < hi.y()))
-      fail(child(path, "max"), "must be > min in both axes, got min [" + num(lo.x()) + ", " + num(lo.y()) + "], max [" +
-                                   num(hi.x()) + ", " + num(hi.y()) + "]");
+      fail(child(path, "max"), "must be > min in both axes, got min [" + num(lo.x()) + ", " + num(lo.y()) +
+                                   "], max [" + num(hi.x()) + ", " + num(hi.y()) + "]");
     return world::Box{lo, hi};
   }
   if (type == "circle") {
@@ -324,12 +342,14 @@ inline world::Shape parse_obstacle(const json& j, const std::string& path) {
     if (!pts.is_array()) fail(pp, "expected an array of [x, y] points, got " + describe(pts));
     if (pts.size() < 3) fail(pp, "a polygon needs at least 3 points, got " + std::to_string(pts.size()));
     if (pts.size() > kMaxPolygonPoints)
-      fail(pp, "a polygon may have at most " + std::to_string(kMaxPolygonPoints) + " points, got " + std::to_string(pts.size()));
+      fail(pp, "a polygon may have at most " + std::to_string(kMaxPolygonPoints) + " points, got " +
+                   std::to_string(pts.size()));
     world::Polygon poly;
     for (std::size_t i = 0; i < pts.size(); ++i) poly.points.push_back(point(pts[i], child(pp, i)));
     return poly;
   }
-  fail(child(path, "type"), "unknown obstacle type " + quote_text(type) + " (expected box, circle or polygon)");
+  fail(child(path, "type"),
+       "unknown obstacle type " + quote_text(type) + " (expected box, circle or polygon)");
 }
 
 inline world::Workspace parse_workspace(const json& j, const std::string& path, double robot_radius) {
@@ -364,11 +384,36 @@ inline world::Workspace parse_workspace(const json& j, const std::string& path, 
 inline PlannerOptions parse_planner(const json& j, const std::string& path) {
   as_object(j, path);
   check_keys(j, path,
-             {"algorithm", "time_limit", "seed", "step", "min_steps", "max_steps", "selection_radius", "pruning_radius",
-              "sampler_radius", "propagation_radius", "goal_bias", "threads", "stop_at_first", "cost", "prune",
-              "time_weight", "angle_weight", "spatial_bias", "propagation_check", "layer_check", "integration",
-              "max_iterations", "lead_iterations", "lead_margin", "horizon", "timed_lead", "nominal_speed", "time_spread",
-              "speed_bias", "blossom"});
+             {"algorithm",
+              "time_limit",
+              "seed",
+              "step",
+              "min_steps",
+              "max_steps",
+              "selection_radius",
+              "pruning_radius",
+              "sampler_radius",
+              "propagation_radius",
+              "goal_bias",
+              "threads",
+              "stop_at_first",
+              "cost",
+              "prune",
+              "time_weight",
+              "angle_weight",
+              "spatial_bias",
+              "propagation_check",
+              "layer_check",
+              "integration",
+              "max_iterations",
+              "lead_iterations",
+              "lead_margin",
+              "horizon",
+              "timed_lead",
+              "nominal_speed",
+              "time_spread",
+              "speed_bias",
+              "blossom"});
   PlannerOptions o;
   auto at = [&](std::string_view key) { return child(path, key); };
   if (const json* v = find(j, "algorithm")) {
@@ -387,20 +432,26 @@ inline PlannerOptions parse_planner(const json& j, const std::string& path) {
   if (const json* v = find(j, "seed")) o.seed = unsigned_integer(*v, at("seed"));
   if (const json* v = find(j, "step")) o.step = positive(*v, at("step"));
   constexpr std::int64_t kMaxSteps = 1000000;
-  if (const json* v = find(j, "min_steps")) o.min_steps = static_cast<int>(integer(*v, at("min_steps"), 1, kMaxSteps));
-  if (const json* v = find(j, "max_steps")) o.max_steps = static_cast<int>(integer(*v, at("max_steps"), 1, kMaxSteps));
+  if (const json* v = find(j, "min_steps"))
+    o.min_steps = static_cast<int>(integer(*v, at("min_steps"), 1, kMaxSteps));
+  if (const json* v = find(j, "max_steps"))
+    o.max_steps = static_cast<int>(integer(*v, at("max_steps"), 1, kMaxSteps));
   if (o.min_steps > o.max_steps) {
     if (find(j, "min_steps") != nullptr)
-      fail(at("min_steps"), "must be <= max_steps (" + std::to_string(o.max_steps) + "), got " + std::to_string(o.min_steps));
-    fail(at("max_steps"), "must be >= min_steps (" + std::to_string(o.min_steps) + "), got " + std::to_string(o.max_steps));
+      fail(at("min_steps"),
+           "must be <= max_steps (" + std::to_string(o.max_steps) + "), got " + std::to_string(o.min_steps));
+    fail(at("max_steps"),
+         "must be >= min_steps (" + std::to_string(o.min_steps) + "), got " + std::to_string(o.max_steps));
   }
   if (const json* v = find(j, "selection_radius")) o.selection_radius = positive(*v, at("selection_radius"));
   if (const json* v = find(j, "pruning_radius")) o.pruning_radius = positive(*v, at("pruning_radius"));
   if (const json* v = find(j, "sampler_radius")) o.sampler_radius = positive(*v, at("sampler_radius"));
-  if (const json* v = find(j, "propagation_radius")) o.propagation_radius = positive(*v, at("propagation_radius"));
+  if (const json* v = find(j, "propagation_radius"))
+    o.propagation_radius = positive(*v, at("propagation_radius"));
   if (const json* v = find(j, "goal_bias")) {
     o.goal_bias = number(*v, at("goal_bias"));
-    if (!(o.goal_bias >= 0.0 && o.goal_bias <= 1.0)) fail(at("goal_bias"), "must be in [0, 1], got " + num(o.goal_bias));
+    if (!(o.goal_bias >= 0.0 && o.goal_bias <= 1.0))
+      fail(at("goal_bias"), "must be in [0, 1], got " + num(o.goal_bias));
   }
   if (const json* v = find(j, "threads")) o.threads = static_cast<int>(integer(*v, at("threads"), 1, 1024));
   if (const json* v = find(j, "stop_at_first")) o.stop_at_first = boolean(*v, at("stop_at_first"));
@@ -417,7 +468,8 @@ inline PlannerOptions parse_planner(const json& j, const std::string& path) {
   if (const json* v = find(j, "time_weight")) o.time_weight = non_negative(*v, at("time_weight"));
   if (const json* v = find(j, "angle_weight")) o.angle_weight = non_negative(*v, at("angle_weight"));
   if (const json* v = find(j, "spatial_bias")) o.spatial_bias = boolean(*v, at("spatial_bias"));
-  if (const json* v = find(j, "propagation_check")) o.propagation_check = boolean(*v, at("propagation_check"));
+  if (const json* v = find(j, "propagation_check"))
+    o.propagation_check = boolean(*v, at("propagation_check"));
   if (const json* v = find(j, "layer_check")) o.layer_check = boolean(*v, at("layer_check"));
   if (const json* v = find(j, "integration")) {
     const std::string m = string(*v, at("integration"));
@@ -428,7 +480,8 @@ inline PlannerOptions parse_planner(const json& j, const std::string& path) {
     else
       fail(at("integration"), "unknown integration method " + quote_text(m) + " (expected rk4 or euler)");
   }
-  if (const json* v = find(j, "max_iterations")) o.max_iterations = unsigned_integer(*v, at("max_iterations"));
+  if (const json* v = find(j, "max_iterations"))
+    o.max_iterations = unsigned_integer(*v, at("max_iterations"));
   if (const json* v = find(j, "lead_iterations"))
     o.lead_iterations = static_cast<int>(integer(*v, at("lead_iterations"), 1, 100000000));
   if (const json* v = find(j, "lead_margin")) o.lead_margin = non_negative(*v, at("lead_margin"));
@@ -437,13 +490,15 @@ inline PlannerOptions parse_planner(const json& j, const std::string& path) {
   if (const json* v = find(j, "nominal_speed")) {
     o.nominal_speed = positive(*v, at("nominal_speed"));
     if (o.nominal_speed > 1.0)
-      fail(at("nominal_speed"), "is a fraction of the top speed: must be in (0, 1], got " + num(o.nominal_speed));
+      fail(at("nominal_speed"),
+           "is a fraction of the top speed: must be in (0, 1], got " + num(o.nominal_speed));
   }
   if (const json* v = find(j, "time_spread")) o.time_spread = non_negative(*v, at("time_spread"));
   if (const json* v = find(j, "blossom")) o.blossom = static_cast<int>(integer(*v, at("blossom"), 1, 1000));
   if (const json* v = find(j, "speed_bias")) {
     o.speed_bias = number(*v, at("speed_bias"));
-    if (!(o.speed_bias >= 0.0 && o.speed_bias <= 1.0)) fail(at("speed_bias"), "must be in [0, 1], got " + num(o.speed_bias));
+    if (!(o.speed_bias >= 0.0 && o.speed_bias <= 1.0))
+      fail(at("speed_bias"), "must be in [0, 1], got " + num(o.speed_bias));
   }
   return o;
 }
@@ -451,25 +506,29 @@ inline PlannerOptions parse_planner(const json& j, const std::string& path) {
 inline std::vector<double> parse_start(const json& j, const std::string& path, const RobotSpec& robot,
                                        const world::Workspace& ws) {
   const std::size_t dim = model_state_dim(robot.model);
-  if (!j.is_array()) fail(path, "expected an array of " + std::to_string(dim) + " numbers, got " + describe(j));
+  if (!j.is_array())
+    fail(path, "expected an array of " + std::to_string(dim) + " numbers, got " + describe(j));
   if (j.size() != dim)
-    fail(path, "expected " + std::to_string(dim) + " numbers for model " + robot.model + ", got " + std::to_string(j.size()));
+    fail(path, "expected " + std::to_string(dim) + " numbers for model " + robot.model + ", got " +
+                   std::to_string(j.size()));
   std::vector<double> s;
   for (std::size_t i = 0; i < j.size(); ++i) s.push_back(number(j[i], child(path, i)));
   const Vec2 p(s[0], s[1]);
   const std::string where = "start (" + num(p.x()) + ", " + num(p.y()) + ")";
   if (!ws.in_bounds(p))
-    fail(path, where + " is out of bounds: the workspace is [" + num(ws.lo().x()) + ", " + num(ws.hi().x()) + "] x [" +
-                   num(ws.lo().y()) + ", " + num(ws.hi().y()) + "]" +
-                   (ws.robot_radius() > 0 ? " shrunk by the robot radius " + num(ws.robot_radius()) : std::string()));
+    fail(path, where + " is out of bounds: the workspace is [" + num(ws.lo().x()) + ", " + num(ws.hi().x()) +
+                   "] x [" + num(ws.lo().y()) + ", " + num(ws.hi().y()) + "]" +
+                   (ws.robot_radius() > 0 ? " shrunk by the robot radius " + num(ws.robot_radius())
+                                          : std::string()));
   const auto& obs = ws.obstacles();
   for (std::size_t i = 0; i < obs.size(); ++i)
     if (world::distance(obs[i], p) <= ws.robot_radius())
-      fail(path, where + " is in collision with obstacle " + std::to_string(i) + " (" + shape_name(obs[i]) + ")");
+      fail(path,
+           where + " is in collision with obstacle " + std::to_string(i) + " (" + shape_name(obs[i]) + ")");
   if (robot.model == "second-order-car") {
     if (s[3] < robot.speed[0] || s[3] > robot.speed[1])
-      fail(child(path, std::size_t{3}), "initial speed " + num(s[3]) + " is outside robot speed [" + num(robot.speed[0]) +
-                                            ", " + num(robot.speed[1]) + "]");
+      fail(child(path, std::size_t{3}), "initial speed " + num(s[3]) + " is outside robot speed [" +
+                                            num(robot.speed[0]) + ", " + num(robot.speed[1]) + "]");
     if (s[4] < robot.steering[0] || s[4] > robot.steering[1])
       fail(child(path, std::size_t{4}), "initial steering " + num(s[4]) + " is outside robot steering [" +
                                             num(robot.steering[0]) + ", " + num(robot.steering[1]) + "]");
@@ -544,7 +603,8 @@ inline Problem parse_problem(const nlohmann::json& j) {
   if (spec.find_first_not_of(" \t\r\n") == std::string::npos) fail("/spec", "the specification is empty");
   PlannerOptions planner;
   if (const json* v = find(j, "planner")) planner = parse_planner(*v, "/planner");
-  return Problem{std::move(name), std::move(ws), std::move(robot), std::move(start), std::move(spec), planner};
+  return Problem{std::move(name),  std::move(ws),   std::move(robot),
+                 std::move(start), std::move(spec), planner};
 }
 
 /// Parses problem text (JSON); errors as parse_problem, syntax errors at `/` with line and column.
@@ -569,7 +629,8 @@ inline Problem parse_problem_text(std::string_view text) {
 /// Reads and parses a problem file; `name` defaults to the file name without its extension.
 inline Problem load_problem(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw ProblemError("", "cannot read " + path + ": " + std::strerror(EISDIR));
+  if (std::filesystem::is_directory(path, ec))
+    throw ProblemError("", "cannot read " + path + ": " + std::strerror(EISDIR));
   errno = 0;
   std::ifstream f(path, std::ios::binary);
   if (!f) throw ProblemError("", "cannot read " + path + ": " + std::strerror(errno != 0 ? errno : ENOENT));
@@ -578,7 +639,8 @@ inline Problem load_problem(const std::string& path) {
   if (f.bad()) throw ProblemError("", "cannot read " + path + ": " + std::strerror(errno));
   Problem p = parse_problem_text(ss.str());
   if (p.name.empty()) {
-    std::string stem = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
+    std::string stem =
+        path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
     if (const auto dot = stem.find_last_of('.'); dot != std::string::npos && dot > 0) stem.resize(dot);
     p.name = stem;
   }

@@ -46,7 +46,8 @@ nlohmann::json result_json(const D& dynamics, const PlanResult<D>& r, const std:
   out["satisfied"] = r.satisfied;
   out["robustness"] = number(r.robustness);
   out["cost"] = number(r.cost);
-  out["time_to_first_solution"] = r.time_to_first_solution >= 0 ? json(r.time_to_first_solution) : json(nullptr);
+  out["time_to_first_solution"] =
+      r.time_to_first_solution >= 0 ? json(r.time_to_first_solution) : json(nullptr);
   out["planning_time"] = r.planning_time;
   out["iterations"] = r.iterations;
   out["tree_states"] = r.tree_states;
@@ -56,7 +57,8 @@ nlohmann::json result_json(const D& dynamics, const PlanResult<D>& r, const std:
   for (std::size_t i = 0; i < r.controls.size(); ++i) {
     json u = json::array();
     for (int k = 0; k < D::kControlDim; ++k) u.push_back(r.controls[i][k]);
-    controls.push_back({{"u", u}, {"duration", static_cast<double>(r.durations[i]) * r.step}, {"steps", r.durations[i]}});
+    controls.push_back(
+        {{"u", u}, {"duration", static_cast<double>(r.durations[i]) * r.step}, {"steps", r.durations[i]}});
   }
   out["controls"] = std::move(controls);
   json names = json::array({"t"});

@@ -37,11 +37,21 @@ inline std::string escape(std::string_view s) {
   out.reserve(s.size());
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
       default:
         // Control characters are not allowed in XML 1.0 (except tab, newline, carriage return).
         if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r')
@@ -77,20 +87,23 @@ inline std::string label_num(double v) {
 /// Distinct colours for layers (Tableau 10 without orange, + 3).
 inline const char* layer_colour(int layer) {
   // No orange: that is the goal regions' colour.
-  static constexpr std::array<const char*, 12> kPalette{"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#8c564b", "#e377c2",
-                                                        "#17becf", "#bcbd22", "#393b79", "#7f7f7f", "#00796b", "#e7ba52"};
+  static constexpr std::array<const char*, 12> kPalette{"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                                        "#8c564b", "#e377c2", "#17becf", "#bcbd22",
+                                                        "#393b79", "#7f7f7f", "#00796b", "#e7ba52"};
   return kPalette[static_cast<std::size_t>(std::max(layer, 0)) % kPalette.size()];
 }
 
 /// A perceptually ordered colour map (viridis, 9 stops) at u in [0, 1].
 inline std::string viridis(double u) {
-  static constexpr double kStops[9][3] = {{68, 1, 84},    {71, 44, 122},  {59, 81, 139},  {44, 113, 142}, {33, 144, 141},
-                                          {39, 173, 129}, {92, 200, 99},  {170, 220, 50}, {253, 231, 37}};
+  static constexpr double kStops[9][3] = {{68, 1, 84},    {71, 44, 122},  {59, 81, 139},
+                                          {44, 113, 142}, {33, 144, 141}, {39, 173, 129},
+                                          {92, 200, 99},  {170, 220, 50}, {253, 231, 37}};
   u = std::clamp(std::isfinite(u) ? u : 0.0, 0.0, 1.0) * 8.0;
   const int i = std::min(7, static_cast<int>(u));
   const double t = u - i;
   char buf[16];
-  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(std::lround(kStops[i][0] + t * (kStops[i + 1][0] - kStops[i][0]))),
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x",
+                static_cast<int>(std::lround(kStops[i][0] + t * (kStops[i + 1][0] - kStops[i][0]))),
                 static_cast<int>(std::lround(kStops[i][1] + t * (kStops[i + 1][1] - kStops[i][1]))),
                 static_cast<int>(std::lround(kStops[i][2] + t * (kStops[i + 1][2] - kStops[i][2]))));
   return buf;
@@ -103,7 +116,8 @@ inline std::string viridis(double u) {
 class SvgScene {
  public:
   /// A scene showing the rectangle [lo, hi]; the drawing fits in about max_width x max_height pixels.
-  SvgScene(const Vec2& lo, const Vec2& hi, double max_width = 900, double max_height = 680) : lo_(lo), hi_(hi) {
+  SvgScene(const Vec2& lo, const Vec2& hi, double max_width = 900, double max_height = 680)
+      : lo_(lo), hi_(hi) {
     if (!lo.allFinite() || !hi.allFinite() || !(lo.x() < hi.x()) || !(lo.y() < hi.y()))
       throw InvalidArgument("SvgScene: the shown rectangle must be finite with lo < hi");
     scale_ = std::min(max_width / (hi.x() - lo.x()), max_height / (hi.y() - lo.y()));
@@ -127,20 +141,25 @@ class SvgScene {
   void add_workspace(const world::Workspace& ws) {
     using svg_detail::f;
     std::string& g = layer(Z::Obstacles);
-    for (const auto& s : ws.obstacles()) g += shape_path(s, 0.0, "fill=\"#9e9e9e\" stroke=\"#616161\" stroke-width=\"1\"");
+    for (const auto& s : ws.obstacles())
+      g += shape_path(s, 0.0, "fill=\"#9e9e9e\" stroke=\"#616161\" stroke-width=\"1\"");
     if (ws.robot_radius() > 0) {
       std::string& h = layer(Z::Inflated);
       for (const auto& s : ws.obstacles())
-        h += shape_path(s, ws.robot_radius(), "fill=\"none\" stroke=\"#616161\" stroke-width=\"1\" stroke-dasharray=\"4 3\"");
+        h += shape_path(s, ws.robot_radius(),
+                        "fill=\"none\" stroke=\"#616161\" stroke-width=\"1\" stroke-dasharray=\"4 3\"");
       const double r = ws.robot_radius();
       h += "<rect x=\"" + f(px(ws.lo().x() + r)) + "\" y=\"" + f(py(ws.hi().y() - r)) + "\" width=\"" +
-           f((ws.hi().x() - ws.lo().x() - 2 * r) * scale_) + "\" height=\"" + f((ws.hi().y() - ws.lo().y() - 2 * r) * scale_) +
+           f((ws.hi().x() - ws.lo().x() - 2 * r) * scale_) + "\" height=\"" +
+           f((ws.hi().y() - ws.lo().y() - 2 * r) * scale_) +
            "\" fill=\"none\" stroke=\"#616161\" stroke-width=\"1\" stroke-dasharray=\"4 3\"/>\n";
       legend(Z::Inflated, "<path d=\"M0 0 h22\" stroke=\"#616161\" stroke-dasharray=\"4 3\"/>",
              "inflated by robot radius " + svg_detail::label_num(r) + " m");
     }
     if (!ws.obstacles().empty())
-      legend(Z::Obstacles, "<rect x=\"0\" y=\"-6\" width=\"22\" height=\"12\" fill=\"#9e9e9e\" stroke=\"#616161\"/>", "obstacle");
+      legend(Z::Obstacles,
+             "<rect x=\"0\" y=\"-6\" width=\"22\" height=\"12\" fill=\"#9e9e9e\" stroke=\"#616161\"/>",
+             "obstacle");
   }
 
   /// Goal regions with labels "G<i> [a,b]" (or the given labels), placed where they do not overlap.
@@ -149,22 +168,27 @@ class SvgScene {
     std::string& g = layer(Z::Goals);
     for (std::size_t i = 0; i < goals.size(); ++i) {
       const Region& r = goals[i].region;
-      const std::string style = "fill=\"#fff59d\" fill-opacity=\"0.55\" stroke=\"#f57f17\" stroke-width=\"1.5\"";
+      const std::string style =
+          "fill=\"#fff59d\" fill-opacity=\"0.55\" stroke=\"#f57f17\" stroke-width=\"1.5\"";
       if (r.kind == Region::Kind::Circle)
-        g += "<circle cx=\"" + f(px(r.center.x())) + "\" cy=\"" + f(py(r.center.y())) + "\" r=\"" + f(r.radius * scale_) +
-             "\" " + style + "/>\n";
+        g += "<circle cx=\"" + f(px(r.center.x())) + "\" cy=\"" + f(py(r.center.y())) + "\" r=\"" +
+             f(r.radius * scale_) + "\" " + style + "/>\n";
       else
-        g += "<rect x=\"" + f(px(r.min.x())) + "\" y=\"" + f(py(r.max.y())) + "\" width=\"" + f((r.max.x() - r.min.x()) * scale_) +
-             "\" height=\"" + f((r.max.y() - r.min.y()) * scale_) + "\" " + style + "/>\n";
-      g += "<circle cx=\"" + f(px(r.center.x())) + "\" cy=\"" + f(py(r.center.y())) + "\" r=\"1.8\" fill=\"#f57f17\"/>\n";
-      std::string text = i < labels.size() ? labels[i]
-                                           : "G" + std::to_string(i) + " [" + svg_detail::label_num(goals[i].a) + "," +
-                                                 svg_detail::label_num(goals[i].b) + (goals[i].bounded() ? "]" : ")");
+        g += "<rect x=\"" + f(px(r.min.x())) + "\" y=\"" + f(py(r.max.y())) + "\" width=\"" +
+             f((r.max.x() - r.min.x()) * scale_) + "\" height=\"" + f((r.max.y() - r.min.y()) * scale_) +
+             "\" " + style + "/>\n";
+      g += "<circle cx=\"" + f(px(r.center.x())) + "\" cy=\"" + f(py(r.center.y())) +
+           "\" r=\"1.8\" fill=\"#f57f17\"/>\n";
+      std::string text = i < labels.size()
+                             ? labels[i]
+                             : "G" + std::to_string(i) + " [" + svg_detail::label_num(goals[i].a) + "," +
+                                   svg_detail::label_num(goals[i].b) + (goals[i].bounded() ? "]" : ")");
       const double rad = (r.kind == Region::Kind::Circle ? r.radius : 0.5 * (r.max - r.min).norm()) * scale_;
       place_label(text, px(r.center.x()), py(r.center.y()), rad + 4, 13, "#e65100", true);
     }
     if (!goals.empty())
-      legend(Z::Goals, "<circle cx=\"11\" cy=\"0\" r=\"6\" fill=\"#fff59d\" stroke=\"#f57f17\" stroke-width=\"1.5\"/>",
+      legend(Z::Goals,
+             "<circle cx=\"11\" cy=\"0\" r=\"6\" fill=\"#fff59d\" stroke=\"#f57f17\" stroke-width=\"1.5\"/>",
              "goal region, window [a,b] (s)");
   }
 
@@ -178,9 +202,11 @@ class SvgScene {
     if (propagation_radius > 0) {
       layer(Z::Propagation) += "<path d=\"" + polyline_d(lead.polyline()) +
                                "\" fill=\"none\" stroke=\"#90a4ae\" stroke-opacity=\"0.22\" stroke-width=\"" +
-                               f(2 * propagation_radius * scale_) + "\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>\n";
+                               f(2 * propagation_radius * scale_) +
+                               "\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>\n";
       legend(Z::Propagation,
-             "<path d=\"M0 0 h22\" stroke=\"#90a4ae\" stroke-opacity=\"0.45\" stroke-width=\"10\" stroke-linecap=\"butt\"/>",
+             "<path d=\"M0 0 h22\" stroke=\"#90a4ae\" stroke-opacity=\"0.45\" stroke-width=\"10\" "
+             "stroke-linecap=\"butt\"/>",
              "propagation band r_prop = " + svg_detail::label_num(propagation_radius) + " m");
     }
     std::string& band = layer(Z::Sampler);
@@ -189,8 +215,9 @@ class SvgScene {
       const int L = static_cast<int>(2 * i);
       const char* c = svg_detail::layer_colour(L);
       if (sampler_radius > 0)
-        band += "<path d=\"" + polyline_d(sub[i]) + "\" fill=\"none\" stroke=\"" + c + "\" stroke-opacity=\"0.13\" stroke-width=\"" +
-                f(2 * sampler_radius * scale_) + "\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>\n";
+        band += "<path d=\"" + polyline_d(sub[i]) + "\" fill=\"none\" stroke=\"" + c +
+                "\" stroke-opacity=\"0.13\" stroke-width=\"" + f(2 * sampler_radius * scale_) +
+                "\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>\n";
       path += "<path d=\"" + polyline_d(sub[i]) + "\" fill=\"none\" stroke=\"" + c +
               "\" stroke-width=\"2.5\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>\n";
       // Label at the middle of the sub-path (by length), pushed off the line, and an arrowhead showing the
@@ -199,28 +226,36 @@ class SvgScene {
       {
         const double mx = px(mid.x()), my = py(mid.y());
         const double ux = dir.x(), uy = -dir.y();  // pixel direction (y down)
-        svg_detail::append(path, "<path d=\"M", f(mx + 7 * ux), " ", f(my + 7 * uy), "L", f(mx - 5 * ux - 5 * uy), " ",
-                           f(my - 5 * uy + 5 * ux), "L", f(mx - 5 * ux + 5 * uy), " ", f(my - 5 * uy - 5 * ux), "Z\" fill=\"", c,
-                           "\"/>\n");
+        svg_detail::append(path, "<path d=\"M", f(mx + 7 * ux), " ", f(my + 7 * uy), "L",
+                           f(mx - 5 * ux - 5 * uy), " ", f(my - 5 * uy + 5 * ux), "L",
+                           f(mx - 5 * ux + 5 * uy), " ", f(my - 5 * uy - 5 * ux), "Z\" fill=\"", c, "\"/>\n");
       }
-      place_label("L" + std::to_string(L), px(mid.x()), py(mid.y()), 7, 12, c, false, Vec2(-dir.y(), dir.x()));
+      place_label("L" + std::to_string(L), px(mid.x()), py(mid.y()), 7, 12, c, false,
+                  Vec2(-dir.y(), dir.x()));
       if (i + 1 < sub.size()) {
         const int G = L + 1;
         const char* gc = svg_detail::layer_colour(G);
         const Region& r = regions[i];
-        if (sampler_radius > 0) band += region_shape(r, sampler_radius, std::string("fill=\"") + gc + "\" fill-opacity=\"0.13\"");
-        path += region_shape(r, 0.0, std::string("fill=\"none\" stroke=\"") + gc + "\" stroke-width=\"2.5\" stroke-dasharray=\"5 3\"");
-        const double rad = (r.kind == Region::Kind::Circle ? r.radius : 0.5 * (r.max - r.min).norm()) * scale_;
-        place_label("L" + std::to_string(G), px(r.center.x()), py(r.center.y()), rad + 3, 12, gc, false, Vec2(0, 1));
+        if (sampler_radius > 0)
+          band += region_shape(r, sampler_radius, std::string("fill=\"") + gc + "\" fill-opacity=\"0.13\"");
+        path += region_shape(
+            r, 0.0,
+            std::string("fill=\"none\" stroke=\"") + gc + "\" stroke-width=\"2.5\" stroke-dasharray=\"5 3\"");
+        const double rad =
+            (r.kind == Region::Kind::Circle ? r.radius : 0.5 * (r.max - r.min).norm()) * scale_;
+        place_label("L" + std::to_string(G), px(r.center.x()), py(r.center.y()), rad + 3, 12, gc, false,
+                    Vec2(0, 1));
       }
     }
     legend(Z::Lead,
            std::string("<path d=\"M0 0 h10\" stroke=\"") + svg_detail::layer_colour(0) +
-               "\" stroke-width=\"2.5\"/><path d=\"M12 0 h10\" stroke=\"" + svg_detail::layer_colour(2) + "\" stroke-width=\"2.5\"/>",
+               "\" stroke-width=\"2.5\"/><path d=\"M12 0 h10\" stroke=\"" + svg_detail::layer_colour(2) +
+               "\" stroke-width=\"2.5\"/>",
            "lead path, sub-path layers L0, L2, ...");
     if (sub.size() > 1)
-      legend(Z::Lead, std::string("<circle cx=\"11\" cy=\"0\" r=\"6\" fill=\"none\" stroke=\"") + svg_detail::layer_colour(1) +
-                          "\" stroke-width=\"2\" stroke-dasharray=\"4 2\"/>",
+      legend(Z::Lead,
+             std::string("<circle cx=\"11\" cy=\"0\" r=\"6\" fill=\"none\" stroke=\"") +
+                 svg_detail::layer_colour(1) + "\" stroke-width=\"2\" stroke-dasharray=\"4 2\"/>",
              "goal layers L1, L3, ... (" + std::to_string(lead.num_layers()) + " layers)");
     if (sampler_radius > 0)
       legend(Z::Sampler,
@@ -243,7 +278,8 @@ class SvgScene {
       svg_detail::append(d, "L", f(px(b.x())), " ", f(py(b.y())));
       last = &b;
     }
-    layer(Z::Tree) += "<path d=\"" + d + "\" fill=\"none\" stroke=\"#78909c\" stroke-opacity=\"0.5\" stroke-width=\"0.6\"/>\n";
+    layer(Z::Tree) += "<path d=\"" + d +
+                      "\" fill=\"none\" stroke=\"#78909c\" stroke-opacity=\"0.5\" stroke-width=\"0.6\"/>\n";
     legend(Z::Tree, "<path d=\"M0 0 h22\" stroke=\"#78909c\" stroke-width=\"1\"/>",
            tree_label_.empty() ? "search tree" : tree_label_);
   }
@@ -259,21 +295,25 @@ class SvgScene {
     std::string& g = layer(Z::Trajectory);
     // White casing so the line reads over the tree and bands.
     g += "<path d=\"" + polyline_d(std::vector<Vec2>(points.begin(), points.end())) +
-         "\" fill=\"none\" stroke=\"white\" stroke-width=\"5\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>\n";
+         "\" fill=\"none\" stroke=\"white\" stroke-width=\"5\" stroke-linecap=\"round\" "
+         "stroke-linejoin=\"round\"/>\n";
     // Runs of samples in the same one of 64 colour bins become one polyline.
     constexpr int kBins = 64;
     std::size_t i = 0;
     while (i + 1 < points.size()) {
-      const double u = timed ? (0.5 * (times[i] + times[i + 1]) - t0) / span : static_cast<double>(i) / static_cast<double>(points.size() - 1);
+      const double u = timed ? (0.5 * (times[i] + times[i + 1]) - t0) / span
+                             : static_cast<double>(i) / static_cast<double>(points.size() - 1);
       const int bin = std::clamp(static_cast<int>(u * kBins), 0, kBins - 1);
       std::size_t j = i + 1;
       while (j + 1 < points.size()) {
-        const double v = timed ? (0.5 * (times[j] + times[j + 1]) - t0) / span : static_cast<double>(j) / static_cast<double>(points.size() - 1);
+        const double v = timed ? (0.5 * (times[j] + times[j + 1]) - t0) / span
+                               : static_cast<double>(j) / static_cast<double>(points.size() - 1);
         if (std::clamp(static_cast<int>(v * kBins), 0, kBins - 1) != bin) break;
         ++j;
       }
       std::string d = "M" + f(px(points[i].x())) + " " + f(py(points[i].y()));
-      for (std::size_t k = i + 1; k <= j; ++k) svg_detail::append(d, "L", f(px(points[k].x())), " ", f(py(points[k].y())));
+      for (std::size_t k = i + 1; k <= j; ++k)
+        svg_detail::append(d, "L", f(px(points[k].x())), " ", f(py(points[k].y())));
       g += "<path d=\"" + d + "\" fill=\"none\" stroke=\"" + svg_detail::viridis((bin + 0.5) / kBins) +
            "\" stroke-width=\"3\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>\n";
       i = j;
@@ -292,12 +332,15 @@ class SvgScene {
     std::string& g = layer(Z::Start);
     g += "<line x1=\"" + f(x) + "\" y1=\"" + f(y) + "\" x2=\"" + f(x + 16 * c) + "\" y2=\"" + f(y + 16 * s) +
          "\" stroke=\"#000\" stroke-width=\"2\"/>\n";
-    g += "<path d=\"M" + f(x + 20 * c) + " " + f(y + 20 * s) + "L" + f(x + 12 * c - 5 * s) + " " + f(y + 12 * s + 5 * c) + "L" +
-         f(x + 12 * c + 5 * s) + " " + f(y + 12 * s - 5 * c) + "Z\" fill=\"#000\"/>\n";
-    g += "<circle cx=\"" + f(x) + "\" cy=\"" + f(y) + "\" r=\"5\" fill=\"#fff\" stroke=\"#000\" stroke-width=\"2\"/>\n";
+    g += "<path d=\"M" + f(x + 20 * c) + " " + f(y + 20 * s) + "L" + f(x + 12 * c - 5 * s) + " " +
+         f(y + 12 * s + 5 * c) + "L" + f(x + 12 * c + 5 * s) + " " + f(y + 12 * s - 5 * c) +
+         "Z\" fill=\"#000\"/>\n";
+    g += "<circle cx=\"" + f(x) + "\" cy=\"" + f(y) +
+         "\" r=\"5\" fill=\"#fff\" stroke=\"#000\" stroke-width=\"2\"/>\n";
     place_label("start", x, y, 8, 12, "#000", true, Vec2(-s, c));
-    legend(Z::Start, "<circle cx=\"6\" cy=\"0\" r=\"5\" fill=\"#fff\" stroke=\"#000\" stroke-width=\"2\"/>"
-                     "<path d=\"M11 0 h9\" stroke=\"#000\" stroke-width=\"2\"/>",
+    legend(Z::Start,
+           "<circle cx=\"6\" cy=\"0\" r=\"5\" fill=\"#fff\" stroke=\"#000\" stroke-width=\"2\"/>"
+           "<path d=\"M11 0 h9\" stroke=\"#000\" stroke-width=\"2\"/>",
            "start pose");
   }
 
@@ -312,57 +355,66 @@ class SvgScene {
     const double h = (hi_.y() - lo_.y()) * scale_;
     const double panel_x = kLeft + w + 24;
     const double width = panel_x + kPanel;
-    double legend_h = 30.0 + 22.0 * static_cast<double>(legend_.size()) + 18.0 * static_cast<double>(notes_.size()) +
-                      (colour_bar_ ? 90.0 : 0.0);
+    double legend_h = 30.0 + 22.0 * static_cast<double>(legend_.size()) +
+                      18.0 * static_cast<double>(notes_.size()) + (colour_bar_ ? 90.0 : 0.0);
     const double height = std::max(top() + h + kBottom, top() + legend_h + 20);
     std::string out;
     out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    out += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + f(width) + "\" height=\"" + f(height) + "\" viewBox=\"0 0 " +
-           f(width) + " " + f(height) + "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n";
+    out += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + f(width) + "\" height=\"" + f(height) +
+           "\" viewBox=\"0 0 " + f(width) + " " + f(height) +
+           "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n";
     out += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
     if (!title_.empty())
-      out += "<text x=\"" + f(kLeft) + "\" y=\"26\" font-size=\"17\" font-weight=\"bold\" fill=\"#212121\">" + escape(title_) +
-             "</text>\n";
+      out += "<text x=\"" + f(kLeft) + "\" y=\"26\" font-size=\"17\" font-weight=\"bold\" fill=\"#212121\">" +
+             escape(title_) + "</text>\n";
     // Workspace area, grid and axis ticks.
-    out += "<rect x=\"" + f(px(lo_.x())) + "\" y=\"" + f(py(hi_.y())) + "\" width=\"" + f(w) + "\" height=\"" + f(h) +
-           "\" fill=\"#fafafa\"/>\n";
+    out += "<rect x=\"" + f(px(lo_.x())) + "\" y=\"" + f(py(hi_.y())) + "\" width=\"" + f(w) +
+           "\" height=\"" + f(h) + "\" fill=\"#fafafa\"/>\n";
     out += grid_and_ticks();
-    // Everything drawn in world coordinates is clipped to the shown rectangle (bands and trees may reach past it).
-    out += "<defs><clipPath id=\"lgsst-area\"><rect x=\"" + f(px(lo_.x())) + "\" y=\"" + f(py(hi_.y())) + "\" width=\"" + f(w) +
-           "\" height=\"" + f(h) + "\"/></clipPath></defs>\n<g clip-path=\"url(#lgsst-area)\">\n";
+    // Everything drawn in world coordinates is clipped to the shown rectangle (bands and trees may reach past
+    // it).
+    out += "<defs><clipPath id=\"lgsst-area\"><rect x=\"" + f(px(lo_.x())) + "\" y=\"" + f(py(hi_.y())) +
+           "\" width=\"" + f(w) + "\" height=\"" + f(h) +
+           "\"/></clipPath></defs>\n<g clip-path=\"url(#lgsst-area)\">\n";
     for (int z = 0; z < kLayers; ++z) out += layers_[static_cast<std::size_t>(z)];
     out += "</g>\n";
-    out += "<rect x=\"" + f(px(lo_.x())) + "\" y=\"" + f(py(hi_.y())) + "\" width=\"" + f(w) + "\" height=\"" + f(h) +
-           "\" fill=\"none\" stroke=\"#212121\" stroke-width=\"1.5\"/>\n";
+    out += "<rect x=\"" + f(px(lo_.x())) + "\" y=\"" + f(py(hi_.y())) + "\" width=\"" + f(w) +
+           "\" height=\"" + f(h) + "\" fill=\"none\" stroke=\"#212121\" stroke-width=\"1.5\"/>\n";
     out += labels_;
     // Scale bar: 1 m, under the bottom-left corner.
     const double sy = top() + h + 46;
-    out += "<g stroke=\"#212121\" stroke-width=\"2\"><path d=\"M" + f(kLeft) + " " + f(sy) + "h" + f(scale_) + "M" + f(kLeft) + " " +
-           f(sy - 5) + "v10M" + f(kLeft + scale_) + " " + f(sy - 5) + "v10\"/></g>\n";
-    out += "<text x=\"" + f(kLeft + scale_ + 8) + "\" y=\"" + f(sy + 4) + "\" font-size=\"12\" fill=\"#212121\">1 m</text>\n";
+    out += "<g stroke=\"#212121\" stroke-width=\"2\"><path d=\"M" + f(kLeft) + " " + f(sy) + "h" + f(scale_) +
+           "M" + f(kLeft) + " " + f(sy - 5) + "v10M" + f(kLeft + scale_) + " " + f(sy - 5) + "v10\"/></g>\n";
+    out += "<text x=\"" + f(kLeft + scale_ + 8) + "\" y=\"" + f(sy + 4) +
+           "\" font-size=\"12\" fill=\"#212121\">1 m</text>\n";
     // Legend panel.
     double y = top() + 8;
-    out += "<text x=\"" + f(panel_x) + "\" y=\"" + f(y) + "\" font-size=\"13\" font-weight=\"bold\" fill=\"#212121\">Legend</text>\n";
+    out += "<text x=\"" + f(panel_x) + "\" y=\"" + f(y) +
+           "\" font-size=\"13\" font-weight=\"bold\" fill=\"#212121\">Legend</text>\n";
     y += 22;
     for (const auto& e : sorted_legend()) {
       out += "<g transform=\"translate(" + f(panel_x) + "," + f(y - 4) + ")\">" + e.symbol + "</g>";
-      out += "<text x=\"" + f(panel_x + 30) + "\" y=\"" + f(y) + "\" font-size=\"12\" fill=\"#212121\">" + escape(e.text) + "</text>\n";
+      out += "<text x=\"" + f(panel_x + 30) + "\" y=\"" + f(y) + "\" font-size=\"12\" fill=\"#212121\">" +
+             escape(e.text) + "</text>\n";
       y += 22;
     }
     for (const auto& n : notes_) {
-      out += "<text x=\"" + f(panel_x) + "\" y=\"" + f(y) + "\" font-size=\"12\" fill=\"#424242\">" + escape(n) + "</text>\n";
+      out += "<text x=\"" + f(panel_x) + "\" y=\"" + f(y) + "\" font-size=\"12\" fill=\"#424242\">" +
+             escape(n) + "</text>\n";
       y += 18;
     }
     if (colour_bar_) {
       y += 10;
       const double bw = kPanel - 60;
-      out += "<text x=\"" + f(panel_x) + "\" y=\"" + f(y) + "\" font-size=\"12\" fill=\"#212121\">time along the trajectory (s)</text>\n";
+      out += "<text x=\"" + f(panel_x) + "\" y=\"" + f(y) +
+             "\" font-size=\"12\" fill=\"#212121\">time along the trajectory (s)</text>\n";
       y += 8;
       out += "<defs><linearGradient id=\"lgsst-time\" x1=\"0\" x2=\"1\" y1=\"0\" y2=\"0\">";
       for (int k = 0; k <= 8; ++k)
         out += "<stop offset=\"" + f(k / 8.0) + "\" stop-color=\"" + svg_detail::viridis(k / 8.0) + "\"/>";
       out += "</linearGradient></defs>\n";
-      out += "<rect x=\"" + f(panel_x) + "\" y=\"" + f(y) + "\" width=\"" + f(bw) + "\" height=\"14\" fill=\"url(#lgsst-time)\" stroke=\"#616161\"/>\n";
+      out += "<rect x=\"" + f(panel_x) + "\" y=\"" + f(y) + "\" width=\"" + f(bw) +
+             "\" height=\"14\" fill=\"url(#lgsst-time)\" stroke=\"#616161\"/>\n";
       const auto [t0, t1] = *colour_bar_;
       // Round tick values: a step of 1, 2 or 5 times a power of ten giving at most 6 ticks.
       const double range = t1 > t0 ? t1 - t0 : 1.0;
@@ -377,7 +429,8 @@ class SvgScene {
       for (double t = std::ceil(t0 / step) * step; t <= t1 + 1e-9 * range; t += step) {
         const double x = panel_x + bw * (t - t0) / range;
         out += "<path d=\"M" + f(x) + " " + f(y + 14) + "v4\" stroke=\"#616161\"/>";
-        out += "<text x=\"" + f(x) + "\" y=\"" + f(y + 30) + "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#212121\">" +
+        out += "<text x=\"" + f(x) + "\" y=\"" + f(y + 30) +
+               "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#212121\">" +
                svg_detail::label_num(std::abs(t) < 1e-12 * range ? 0.0 : t) + "</text>\n";
       }
     }
@@ -390,7 +443,18 @@ class SvgScene {
   void write(const std::string& path) const { write_file_atomic(path, str()); }
 
  private:
-  enum class Z : int { Inflated, Obstacles, Propagation, Sampler, Tree, Goals, Lead, Trajectory, Start, Count };
+  enum class Z : int {
+    Inflated,
+    Obstacles,
+    Propagation,
+    Sampler,
+    Tree,
+    Goals,
+    Lead,
+    Trajectory,
+    Start,
+    Count
+  };
   static constexpr int kLayers = static_cast<int>(Z::Count);
   static constexpr double kLeft = 48;
   static constexpr double kBottom = 64;
@@ -438,7 +502,8 @@ class SvgScene {
     double half = 0.5 * total;
     for (std::size_t i = 1; i < pts.size(); ++i) {
       const double l = (pts[i] - pts[i - 1]).norm();
-      if (half <= l && l > 0) return {pts[i - 1] + (pts[i] - pts[i - 1]) * (half / l), (pts[i] - pts[i - 1]) / l};
+      if (half <= l && l > 0)
+        return {pts[i - 1] + (pts[i] - pts[i - 1]) * (half / l), (pts[i] - pts[i - 1]) / l};
       half -= l;
     }
     return {pts.front(), Vec2(1, 0)};
@@ -447,29 +512,32 @@ class SvgScene {
   std::string region_shape(const Region& r, double grow, const std::string& style) const {
     using svg_detail::f;
     if (r.kind == Region::Kind::Circle)
-      return "<circle cx=\"" + f(px(r.center.x())) + "\" cy=\"" + f(py(r.center.y())) + "\" r=\"" + f((r.radius + grow) * scale_) +
-             "\" " + style + "/>\n";
+      return "<circle cx=\"" + f(px(r.center.x())) + "\" cy=\"" + f(py(r.center.y())) + "\" r=\"" +
+             f((r.radius + grow) * scale_) + "\" " + style + "/>\n";
     return "<rect x=\"" + f(px(r.min.x() - grow)) + "\" y=\"" + f(py(r.max.y() + grow)) + "\" width=\"" +
-           f((r.max.x() - r.min.x() + 2 * grow) * scale_) + "\" height=\"" + f((r.max.y() - r.min.y() + 2 * grow) * scale_) +
-           "\" rx=\"" + f(grow * scale_) + "\" " + style + "/>\n";
+           f((r.max.x() - r.min.x() + 2 * grow) * scale_) + "\" height=\"" +
+           f((r.max.y() - r.min.y() + 2 * grow) * scale_) + "\" rx=\"" + f(grow * scale_) + "\" " + style +
+           "/>\n";
   }
 
-  /// An obstacle (grown by `grow`: exact rounded shapes for boxes and circles, a stroked outline for polygons).
+  /// An obstacle (grown by `grow`: exact rounded shapes for boxes and circles, a stroked outline for
+  /// polygons).
   std::string shape_path(const world::Shape& s, double grow, const std::string& style) const {
     using svg_detail::f;
     if (const auto* b = std::get_if<world::Box>(&s))
       return "<rect x=\"" + f(px(b->min.x() - grow)) + "\" y=\"" + f(py(b->max.y() + grow)) + "\" width=\"" +
-             f((b->max.x() - b->min.x() + 2 * grow) * scale_) + "\" height=\"" + f((b->max.y() - b->min.y() + 2 * grow) * scale_) +
-             "\" rx=\"" + f(grow * scale_) + "\" " + style + "/>\n";
+             f((b->max.x() - b->min.x() + 2 * grow) * scale_) + "\" height=\"" +
+             f((b->max.y() - b->min.y() + 2 * grow) * scale_) + "\" rx=\"" + f(grow * scale_) + "\" " +
+             style + "/>\n";
     if (const auto* c = std::get_if<world::Circle>(&s))
-      return "<circle cx=\"" + f(px(c->center.x())) + "\" cy=\"" + f(py(c->center.y())) + "\" r=\"" + f((c->radius + grow) * scale_) +
-             "\" " + style + "/>\n";
+      return "<circle cx=\"" + f(px(c->center.x())) + "\" cy=\"" + f(py(c->center.y())) + "\" r=\"" +
+             f((c->radius + grow) * scale_) + "\" " + style + "/>\n";
     const auto& pts = std::get<world::Polygon>(s).points;
     std::string d = polyline_d(pts) + "Z";
     if (grow <= 0) return "<path d=\"" + d + "\" " + style + "/>\n";
     // The Minkowski sum's outline: the polygon stroked with a round join at twice the radius.
-    return "<path d=\"" + d + "\" fill=\"none\" stroke=\"#616161\" stroke-opacity=\"0.2\" stroke-width=\"" + f(2 * grow * scale_) +
-           "\" stroke-linejoin=\"round\"/>\n";
+    return "<path d=\"" + d + "\" fill=\"none\" stroke=\"#616161\" stroke-opacity=\"0.2\" stroke-width=\"" +
+           f(2 * grow * scale_) + "\" stroke-linejoin=\"round\"/>\n";
   }
 
   /// Light grid lines every `step` metres and tick labels along the bottom and left edges.
@@ -484,13 +552,15 @@ class SvgScene {
     std::string grid, text;
     for (double x = std::ceil(lo_.x() / step) * step; x <= hi_.x() + 1e-9; x += step) {
       svg_detail::append(grid, "M", f(px(x)), " ", f(py(lo_.y())), "V", f(py(hi_.y())));
-      text += "<text x=\"" + f(px(x)) + "\" y=\"" + f(py(lo_.y()) + 16) + "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#616161\">" +
-              svg_detail::label_num(x) + "</text>";
+      text += "<text x=\"" + f(px(x)) + "\" y=\"" + f(py(lo_.y()) + 16) +
+              "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#616161\">" + svg_detail::label_num(x) +
+              "</text>";
     }
     for (double y = std::ceil(lo_.y() / step) * step; y <= hi_.y() + 1e-9; y += step) {
       svg_detail::append(grid, "M", f(px(lo_.x())), " ", f(py(y)), "H", f(px(hi_.x())));
-      text += "<text x=\"" + f(px(lo_.x()) - 6) + "\" y=\"" + f(py(y) + 4) + "\" font-size=\"11\" text-anchor=\"end\" fill=\"#616161\">" +
-              svg_detail::label_num(y) + "</text>";
+      text += "<text x=\"" + f(px(lo_.x()) - 6) + "\" y=\"" + f(py(y) + 4) +
+              "\" font-size=\"11\" text-anchor=\"end\" fill=\"#616161\">" + svg_detail::label_num(y) +
+              "</text>";
     }
     text += "<text x=\"" + f(px(hi_.x())) + "\" y=\"" + f(py(lo_.y()) + 32) +
             "\" font-size=\"11\" text-anchor=\"end\" fill=\"#616161\">x (m)</text>";
@@ -501,8 +571,8 @@ class SvgScene {
 
   /// Places a text label near (x, y) (pixels), at distance `gap`, trying directions (the preferred one
   /// first) until its box overlaps no earlier label; drawn with a white halo.
-  void place_label(const std::string& text, double x, double y, double gap, double size, const char* colour, bool bold,
-                   Vec2 preferred = Vec2(0.7071, -0.7071)) {
+  void place_label(const std::string& text, double x, double y, double gap, double size, const char* colour,
+                   bool bold, Vec2 preferred = Vec2(0.7071, -0.7071)) {
     using svg_detail::f;
     // Rough text extent: 0.6 em per character (UTF-8 continuation bytes do not count).
     std::size_t chars = 0;
@@ -541,10 +611,12 @@ class SvgScene {
       chosen = {cx - tw / 2, cy - th / 2, cx + tw / 2, cy + th / 2};
     }
     placed_.push_back(chosen);
-    labels_ += "<text x=\"" + f(0.5 * (chosen.x0 + chosen.x1)) + "\" y=\"" + f(chosen.y1 - 0.28 * size) + "\" font-size=\"" + f(size) +
-               "\" text-anchor=\"middle\"" + (bold ? " font-weight=\"bold\"" : "") + " fill=\"" + colour +
-               "\" stroke=\"#ffffff\" stroke-width=\"3.5\" stroke-linejoin=\"round\" paint-order=\"stroke\">" +
-               svg_detail::escape(text) + "</text>\n";
+    labels_ +=
+        "<text x=\"" + f(0.5 * (chosen.x0 + chosen.x1)) + "\" y=\"" + f(chosen.y1 - 0.28 * size) +
+        "\" font-size=\"" + f(size) + "\" text-anchor=\"middle\"" + (bold ? " font-weight=\"bold\"" : "") +
+        " fill=\"" + colour +
+        "\" stroke=\"#ffffff\" stroke-width=\"3.5\" stroke-linejoin=\"round\" paint-order=\"stroke\">" +
+        svg_detail::escape(text) + "</text>\n";
   }
 
   Vec2 lo_, hi_;

@@ -47,13 +47,13 @@ namespace lgsst::kino {
 
 /// Parameters of one SST run (the high-level planner fills them from PlannerOptions).
 struct SstOptions {
-  double step = 0.05;              ///< integration step (s)
-  int min_steps = 2;               ///< shortest control duration (steps)
-  int max_steps = 60;              ///< longest control duration (steps)
-  double selection_radius = 0.5;   ///< delta_BN of Li et al.: best-near selection radius
-  double pruning_radius = 0.3;     ///< delta_s of Li et al.: witness (pruning) radius
-  double goal_bias = 0.05;         ///< probability of sampling inside a goal region
-  double horizon = 60.0;           ///< no node later than this (s)
+  double step = 0.05;             ///< integration step (s)
+  int min_steps = 2;              ///< shortest control duration (steps)
+  int max_steps = 60;             ///< longest control duration (steps)
+  double selection_radius = 0.5;  ///< delta_BN of Li et al.: best-near selection radius
+  double pruning_radius = 0.3;    ///< delta_s of Li et al.: witness (pruning) radius
+  double goal_bias = 0.05;        ///< probability of sampling inside a goal region
+  double horizon = 60.0;          ///< no node later than this (s)
   CostMode cost = CostMode::Paper;
   bool prune = true;
   double time_weight = 0.1;   ///< metres per second in the witness metric
@@ -85,9 +85,10 @@ struct SstStats {
   std::size_t witnesses = 0;
   std::size_t created = 0;  ///< nodes ever added (ids handed out)
   bool solved = false;
-  double best_cost = kInf;          ///< cost of the best satisfying trajectory (inf if none)
-  double best_robustness = -kInf;   ///< robustness of the best trajectory so far (satisfying or not)
-  double first_solution_time = -1;  ///< seconds from the start of run() to the first satisfying node, -1 if none
+  double best_cost = kInf;         ///< cost of the best satisfying trajectory (inf if none)
+  double best_robustness = -kInf;  ///< robustness of the best trajectory so far (satisfying or not)
+  double first_solution_time =
+      -1;  ///< seconds from the start of run() to the first satisfying node, -1 if none
   std::uint64_t rejected_collision = 0, rejected_propagation = 0, rejected_layer = 0, rejected_horizon = 0,
                 rejected_dominated = 0;
 };
@@ -153,10 +154,12 @@ class LayeredSst {
         rng_(seed),
         rec_size_(monitor.record_size()) {
     validate_options();
-    if (goals_.size() > 32) throw InvalidArgument("at most 32 goals are supported, got " + std::to_string(goals_.size()));
+    if (goals_.size() > 32)
+      throw InvalidArgument("at most 32 goals are supported, got " + std::to_string(goals_.size()));
     State s = start;
     dyn_.normalize(s);
-    if (!ws_.valid(dyn_.position(s))) throw InvalidArgument("start state is not valid (out of bounds or in collision)");
+    if (!ws_.valid(dyn_.position(s)))
+      throw InvalidArgument("start state is not valid (out of bounds or in collision)");
     // Layer offset: larger than any pruning radius, so different layers/progress never share a witness.
     key_offset_ = 1e3 * (1.0 + opt_.pruning_radius);
     edge_.resize(static_cast<std::size_t>(opt_.max_steps));
@@ -177,8 +180,8 @@ class LayeredSst {
            const std::function<void(const SstStats&)>& progress = {}, double progress_period = 0.05,
            std::uint64_t iteration_budget = 0) {
     const auto started = Clock::now();
-    const std::uint64_t budget_end =
-        iteration_budget == 0 ? std::numeric_limits<std::uint64_t>::max() : stats_.iterations + iteration_budget;
+    const std::uint64_t budget_end = iteration_budget == 0 ? std::numeric_limits<std::uint64_t>::max()
+                                                           : stats_.iterations + iteration_budget;
     if (run_started_ == Clock::time_point{}) run_started_ = started;
     auto next_progress = started;
     // The clock is read once every kCheck iterations (steady_clock is a vDSO call, not a syscall, but
@@ -194,7 +197,8 @@ class LayeredSst {
       const auto now = Clock::now();
       if (progress && now >= next_progress) {
         progress(stats());
-        next_progress = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(progress_period));
+        next_progress =
+            now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(progress_period));
       }
       if (now >= deadline) return finish(progress);
       if (stop != nullptr && stop->load(std::memory_order_relaxed)) return finish(progress);
@@ -231,7 +235,8 @@ class LayeredSst {
         }
       }
       if (opt_.blossom > 1) {
-        selection_point(candidate_[static_cast<std::size_t>(sb - 1)], static_cast<double>(k0 + sb) * opt_.step, cq_);
+        selection_point(candidate_[static_cast<std::size_t>(sb - 1)],
+                        static_cast<double>(k0 + sb) * opt_.step, cq_);
         double d2 = 0;
         for (int i = 0; i < kSelDim; ++i) d2 += (cq_[i] - sq_[i]) * (cq_[i] - sq_[i]);
         if (!(d2 < best_d2)) continue;
@@ -260,7 +265,8 @@ class LayeredSst {
     const double t_end = static_cast<double>(k0 + steps) * opt_.step;
     witness_point(x, t_end, layer, progress, wq_);
     int witness = -1;
-    if (auto w = witnesses_.nearest(wq_); w && w->distance <= opt_.pruning_radius) witness = static_cast<int>(w->id);
+    if (auto w = witnesses_.nearest(wq_); w && w->distance <= opt_.pruning_radius)
+      witness = static_cast<int>(w->id);
     if (witness >= 0) {
       const int rep = rep_[static_cast<std::size_t>(witness)];
       if (rep >= 0 && !(cost < cost_[rep])) {
@@ -300,7 +306,8 @@ class LayeredSst {
 
   /// The edges of every live node as chains of segments (for pictures): each edge re-integrated,
   /// keeping every `stride`-th step and the end.
-  void edges(std::vector<std::pair<Vec2, Vec2>>& out, int stride = 3, std::size_t max_segments = 200000) const {
+  void edges(std::vector<std::pair<Vec2, Vec2>>& out, int stride = 3,
+             std::size_t max_segments = 200000) const {
     out.clear();
     for (std::size_t i = 1; i < parent_.size() && out.size() < max_segments; ++i) {
       if (!alive_[i]) continue;
@@ -334,8 +341,8 @@ class LayeredSst {
   template <class F>
   void for_each_node(F&& f) const {
     for (std::size_t i = 0; i < parent_.size(); ++i)
-      f(NodeView{static_cast<int>(i), parent_[i], state_[i], static_cast<double>(step_index_[i]) * opt_.step, cost_[i],
-                 layer_[i], progress_[i], active_[i] != 0, alive_[i] != 0});
+      f(NodeView{static_cast<int>(i), parent_[i], state_[i], static_cast<double>(step_index_[i]) * opt_.step,
+                 cost_[i], layer_[i], progress_[i], active_[i] != 0, alive_[i] != 0});
   }
 
   const SstOptions& options() const noexcept { return opt_; }
@@ -343,7 +350,8 @@ class LayeredSst {
   /// Bytes held per created node by the tree's arrays (excluding the k-d trees).
   std::size_t bytes_per_node() const noexcept {
     return sizeof(State) + sizeof(Control) + sizeof(std::int64_t) + 3 * sizeof(int) + sizeof(double) +
-           sizeof(int) + sizeof(std::uint32_t) + 2 * sizeof(std::uint8_t) + sizeof(int) + rec_size_ * sizeof(double);
+           sizeof(int) + sizeof(std::uint32_t) + 2 * sizeof(std::uint8_t) + sizeof(int) +
+           rec_size_ * sizeof(double);
   }
 
  private:
@@ -405,15 +413,16 @@ class LayeredSst {
 
   void validate_options() const {
     auto positive = [](double v, const char* name) {
-      if (!(v > 0) || !std::isfinite(v)) throw InvalidArgument(std::string(name) + " must be > 0, got " + std::to_string(v));
+      if (!(v > 0) || !std::isfinite(v))
+        throw InvalidArgument(std::string(name) + " must be > 0, got " + std::to_string(v));
     };
     positive(opt_.step, "step");
     positive(opt_.selection_radius, "selection_radius");
     positive(opt_.pruning_radius, "pruning_radius");
     positive(opt_.horizon, "horizon");
     if (opt_.min_steps < 1 || opt_.max_steps < opt_.min_steps)
-      throw InvalidArgument("need 1 <= min_steps <= max_steps, got " + std::to_string(opt_.min_steps) + " and " +
-                            std::to_string(opt_.max_steps));
+      throw InvalidArgument("need 1 <= min_steps <= max_steps, got " + std::to_string(opt_.min_steps) +
+                            " and " + std::to_string(opt_.max_steps));
     if (lead_ != nullptr) {
       positive(opt_.sampler_radius, "sampler_radius");
       positive(opt_.propagation_radius, "propagation_radius");
@@ -422,7 +431,9 @@ class LayeredSst {
   }
 
   double* record(int id) noexcept { return records_.data() + static_cast<std::size_t>(id) * rec_size_; }
-  const double* record(int id) const noexcept { return records_.data() + static_cast<std::size_t>(id) * rec_size_; }
+  const double* record(int id) const noexcept {
+    return records_.data() + static_cast<std::size_t>(id) * rec_size_;
+  }
 
   void add_root(const State& s) {
     all_goals_ = goals_.size() == 32 ? 0xFFFFFFFFu : ((1u << goals_.size()) - 1u);
@@ -440,8 +451,8 @@ class LayeredSst {
     consider(id, v);
   }
 
-  int add_node(const State& x, std::int64_t k, int parent, const Control& u, int steps, double cost, int layer,
-               std::uint32_t progress, const double* rec) {
+  int add_node(const State& x, std::int64_t k, int parent, const Control& u, int steps, double cost,
+               int layer, std::uint32_t progress, const double* rec) {
     const int id = static_cast<int>(parent_.size());
     state_.push_back(x);
     step_index_.push_back(k);
@@ -521,7 +532,8 @@ class LayeredSst {
         p = sample_in_region(regions[gi]);
         layer = std::min(2 * static_cast<int>(gi) + 1, lead_->num_layers() - 1);
       } else {
-        const auto g = static_cast<std::size_t>(rng_.uniform_int(0, static_cast<std::int64_t>(goals_.size()) - 1));
+        const auto g =
+            static_cast<std::size_t>(rng_.uniform_int(0, static_cast<std::int64_t>(goals_.size()) - 1));
         p = sample_in_region(goals_[g].region);
       }
     }
@@ -558,8 +570,10 @@ class LayeredSst {
                                                   static_cast<double>(step_index_[pi]) * opt_.step);
         const double vlo = std::isinf(v) ? 0.8 * hi[k] : std::max(lo[k], 0.5 * v);
         const double vhi = std::isinf(v) ? hi[k] : std::min(hi[k], 1.5 * v);
-        if (vlo < vhi) u[k] = rng_.uniform(vlo, vhi);
-        else u[k] = std::clamp(v, lo[k], hi[k]);
+        if (vlo < vhi)
+          u[k] = rng_.uniform(vlo, vhi);
+        else
+          u[k] = std::clamp(v, lo[k], hi[k]);
       }
     }
     return u;
@@ -574,7 +588,8 @@ class LayeredSst {
       const double c = cost_[id];
       // Lowest cost; ties (common: the paper's cost is flat between windows) go to the nearest node,
       // then to the lower id, so the choice does not depend on the k-d tree's visiting order.
-      if (c < best_cost || (c == best_cost && (d2 < best_d2 || (d2 == best_d2 && static_cast<int>(id) < best)))) {
+      if (c < best_cost ||
+          (c == best_cost && (d2 < best_d2 || (d2 == best_d2 && static_cast<int>(id) < best)))) {
         best = static_cast<int>(id);
         best_cost = c;
         best_d2 = d2;
@@ -597,15 +612,17 @@ class LayeredSst {
       rho = satisfied ? v.lo : v.star;
     }
     if (satisfied) {
-      const bool better = !stats_.solved ||
-                          (opt_.cost == CostMode::Paper
-                               ? (cost_[id] < stats_.best_cost || (cost_[id] == stats_.best_cost && rho > solution_rho_))
-                               : rho > solution_rho_);
+      const bool better =
+          !stats_.solved ||
+          (opt_.cost == CostMode::Paper
+               ? (cost_[id] < stats_.best_cost || (cost_[id] == stats_.best_cost && rho > solution_rho_))
+               : rho > solution_rho_);
       if (better) {
         if (!stats_.solved)
           stats_.first_solution_time =
-              run_started_ == Clock::time_point{} ? 0.0
-                                                  : std::chrono::duration<double>(Clock::now() - run_started_).count();
+              run_started_ == Clock::time_point{}
+                  ? 0.0
+                  : std::chrono::duration<double>(Clock::now() - run_started_).count();
         stats_.solved = true;
         best_solution_ = id;
         solution_rho_ = rho;
@@ -618,8 +635,9 @@ class LayeredSst {
     // Partial: more goals met first, then higher robustness, then higher star robustness.
     const int met = std::popcount(progress_[id]);
     const double star = std::isnan(v.star) ? -kInf : v.star;
-    const bool better = best_partial_ < 0 || met > partial_met_ ||
-                        (met == partial_met_ && (rho > partial_rho_ || (rho == partial_rho_ && star > partial_star_)));
+    const bool better =
+        best_partial_ < 0 || met > partial_met_ ||
+        (met == partial_met_ && (rho > partial_rho_ || (rho == partial_rho_ && star > partial_star_)));
     if (better) {
       best_partial_ = id;
       partial_met_ = met;

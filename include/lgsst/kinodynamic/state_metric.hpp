@@ -24,7 +24,8 @@ constexpr int angle_slots() {
 }
 }  // namespace detail
 
-/// Maps a state of `D` to a point of dimension `kDim`: angles as weighted (cos, sin), other components weighted.
+/// Maps a state of `D` to a point of dimension `kDim`: angles as weighted (cos, sin), other components
+/// weighted.
 template <Dynamics D>
 class StateMetric {
  public:

@@ -12,7 +12,9 @@ enum class CostMode {
   Robustness,  ///< cost(child) = -rho_bar(child): keeps improving the margin after the first satisfying plan
 };
 
-inline const char* to_string(CostMode c) { return c == CostMode::Paper ? "paper" : "robustness"; }
+inline const char* to_string(CostMode c) {
+  return c == CostMode::Paper ? "paper" : "robustness";
+}
 
 namespace kino {
 

@@ -13,7 +13,9 @@ namespace lgsst {
 /// Which tree planner runs: the paper's LG-SST-STL, or its baseline SST-STL (uniform sampling, no lead path).
 enum class Algorithm { LgSstStl, SstStl };
 
-inline const char* to_string(Algorithm a) { return a == Algorithm::LgSstStl ? "lg-sst-stl" : "sst-stl"; }
+inline const char* to_string(Algorithm a) {
+  return a == Algorithm::LgSstStl ? "lg-sst-stl" : "sst-stl";
+}
 
 /// All planner parameters; defaults are the ones the benchmarks in docs/benchmarks.md use.
 struct PlannerOptions {
@@ -23,32 +25,32 @@ struct PlannerOptions {
   double step = 0.05;                         ///< key "step": integration step (s)
   int min_steps = 2;                          ///< key "min_steps": shortest control duration, in steps
   int max_steps = 60;                         ///< key "max_steps": longest control duration, in steps
-  double selection_radius = 0.5;              ///< key "selection_radius": SST best-near radius (delta_BN in Li et al.)
-  double pruning_radius = 0.3;                ///< key "pruning_radius": SST witness radius (delta_s in Li et al.)
-  double sampler_radius = 0.5;                ///< key "sampler_radius": s_r of Alg. 5
-  double propagation_radius = 0.8;            ///< key "propagation_radius": r_prop of Alg. 4 line 9
-  double goal_bias = 0.05;                    ///< key "goal_bias": probability of sampling inside a goal
-  int threads = 1;                            ///< key "threads": candidate orders planned in parallel
-  bool stop_at_first = false;                 ///< key "stop_at_first": return the first satisfying plan
+  double selection_radius = 0.5;    ///< key "selection_radius": SST best-near radius (delta_BN in Li et al.)
+  double pruning_radius = 0.3;      ///< key "pruning_radius": SST witness radius (delta_s in Li et al.)
+  double sampler_radius = 0.5;      ///< key "sampler_radius": s_r of Alg. 5
+  double propagation_radius = 0.8;  ///< key "propagation_radius": r_prop of Alg. 4 line 9
+  double goal_bias = 0.05;          ///< key "goal_bias": probability of sampling inside a goal
+  int threads = 1;                  ///< key "threads": candidate orders planned in parallel
+  bool stop_at_first = false;       ///< key "stop_at_first": return the first satisfying plan
 
   // Beyond the paper (optional keys; the defaults reproduce the paper's method).
-  CostMode cost = CostMode::Paper;                          ///< key "cost": "paper" | "robustness"
-  bool prune = true;                                        ///< key "prune": false = OMPL's SST (no deactivation)
-  double time_weight = 0.1;                                 ///< key "time_weight": metres per second in the SST metric
-  double angle_weight = 0.3;                                ///< key "angle_weight": metres per radian in the SST metric
-  bool spatial_bias = true;                                 ///< key "spatial_bias": Alg. 5 sampler (LG only)
-  bool propagation_check = true;                            ///< key "propagation_check": r_prop test (LG only)
-  bool layer_check = true;                                  ///< key "layer_check": |L(parent)-L(child)| <= 1 (LG only)
+  CostMode cost = CostMode::Paper;  ///< key "cost": "paper" | "robustness"
+  bool prune = true;                ///< key "prune": false = OMPL's SST (no deactivation)
+  double time_weight = 0.1;         ///< key "time_weight": metres per second in the SST metric
+  double angle_weight = 0.3;        ///< key "angle_weight": metres per radian in the SST metric
+  bool spatial_bias = true;         ///< key "spatial_bias": Alg. 5 sampler (LG only)
+  bool propagation_check = true;    ///< key "propagation_check": r_prop test (LG only)
+  bool layer_check = true;          ///< key "layer_check": |L(parent)-L(child)| <= 1 (LG only)
   IntegrationMethod integration = IntegrationMethod::Rk4;  ///< key "integration": "rk4" | "euler"
-  std::uint64_t max_iterations = 0;                         ///< key "max_iterations": 0 = until time_limit
-  int lead_iterations = 3000;                               ///< key "lead_iterations": RRT* iterations per sub-path
-  double lead_margin = 0.1;                                 ///< key "lead_margin": clearance of the lead path (m)
+  std::uint64_t max_iterations = 0;                        ///< key "max_iterations": 0 = until time_limit
+  int lead_iterations = 3000;  ///< key "lead_iterations": RRT* iterations per sub-path
+  double lead_margin = 0.1;    ///< key "lead_margin": clearance of the lead path (m)
   double horizon = 0.0;  ///< key "horizon": longest trajectory (s); 0 = from the windows and the lead path
   // Time parametrisation of the lead path (beyond the paper, LG only; see geometric/timed_lead.hpp).
-  bool timed_lead = true;       ///< key "timed_lead": sample times from the schedule, pace the speed
-  double nominal_speed = 0.6;   ///< key "nominal_speed": schedule speed as a fraction of the top speed
-  double time_spread = 2.0;     ///< key "time_spread": noise (s) around the scheduled time of a sample
-  double speed_bias = 0.5;      ///< key "speed_bias": probability of pacing the speed control
+  bool timed_lead = true;      ///< key "timed_lead": sample times from the schedule, pace the speed
+  double nominal_speed = 0.6;  ///< key "nominal_speed": schedule speed as a fraction of the top speed
+  double time_spread = 2.0;    ///< key "time_spread": noise (s) around the scheduled time of a sample
+  double speed_bias = 0.5;     ///< key "speed_bias": probability of pacing the speed control
   int blossom = 1;  ///< key "blossom": edges tried per iteration, nearest to the sample kept (1 = SST)
 };
 

@@ -153,8 +153,10 @@ class IdMap {
   }
 
   void erase(std::size_t id) {
-    if (id < dense_.size()) dense_[id] = kAbsent;
-    else sparse_.erase(id);
+    if (id < dense_.size())
+      dense_[id] = kAbsent;
+    else
+      sparse_.erase(id);
   }
 
   void clear() {
@@ -241,9 +243,9 @@ class KdTree {
                               std::to_string(p[d]) + ")");
     auto [slot, fresh] = where_.try_emplace(id, kRemoved);
     if (!fresh)
-      throw InvalidArgument("KdTree::insert: id " + std::to_string(id) +
-                            (*slot == kRemoved ? " was removed before; ids may not be reused"
-                                               : " is already in the tree"));
+      throw InvalidArgument(
+          "KdTree::insert: id " + std::to_string(id) +
+          (*slot == kRemoved ? " was removed before; ids may not be reused" : " is already in the tree"));
     if (impl_->cloud.pts.size() >= kMaxInternal) {
       where_.erase(id);
       throw InvalidArgument("KdTree::insert: more than " + std::to_string(kMaxInternal) + " points");

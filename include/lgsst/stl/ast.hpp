@@ -51,15 +51,25 @@ enum class Kind : std::uint8_t {
 };
 
 /// True for arithmetic expression kinds (Number..Dist).
-constexpr bool is_expression(Kind k) noexcept { return k <= Kind::Dist; }
+constexpr bool is_expression(Kind k) noexcept {
+  return k <= Kind::Dist;
+}
 /// True for formula kinds (True..Until).
-constexpr bool is_formula(Kind k) noexcept { return k >= Kind::True; }
+constexpr bool is_formula(Kind k) noexcept {
+  return k >= Kind::True;
+}
 /// True for the four comparisons (the predicates).
-constexpr bool is_comparison(Kind k) noexcept { return k >= Kind::Ge && k <= Kind::Lt; }
+constexpr bool is_comparison(Kind k) noexcept {
+  return k >= Kind::Ge && k <= Kind::Lt;
+}
 /// True for F, G and U.
-constexpr bool is_temporal(Kind k) noexcept { return k >= Kind::Eventually; }
+constexpr bool is_temporal(Kind k) noexcept {
+  return k >= Kind::Eventually;
+}
 /// True for ! & | ->.
-constexpr bool is_boolean(Kind k) noexcept { return k >= Kind::Not && k <= Kind::Implies; }
+constexpr bool is_boolean(Kind k) noexcept {
+  return k >= Kind::Not && k <= Kind::Implies;
+}
 
 /// Time interval [a, b] of a temporal operator; b may be +inf; [0, inf] when none is written.
 struct Interval {
@@ -111,7 +121,8 @@ class Formula {
   /// The i-th child of node `id`.
   int child(int id, std::size_t i) const {
     const auto c = children(id);
-    if (i >= c.size()) throw InvalidArgument("node " + std::to_string(id) + " has no child " + std::to_string(i));
+    if (i >= c.size())
+      throw InvalidArgument("node " + std::to_string(id) + " has no child " + std::to_string(i));
     return c[i];
   }
   /// Signal names the formula was bound to (index = state index).
@@ -123,7 +134,8 @@ class Formula {
   /// True when the subtree of `id` contains F, G or U.
   bool has_temporal(int id) const {
     bool found = false;
-    for_each_postorder(*this, id, [&](int v) { found = found || is_temporal(node(v).kind); }, [&](int) { return !found; });
+    for_each_postorder(
+        *this, id, [&](int v) { found = found || is_temporal(node(v).kind); }, [&](int) { return !found; });
     return found;
   }
 
@@ -132,7 +144,8 @@ class Formula {
   /// Set the root (a formula node).
   void set_root(int id) {
     check(id);
-    if (!is_formula(nodes_[static_cast<std::size_t>(id)].kind)) throw InvalidArgument("the root must be a formula, not an expression");
+    if (!is_formula(nodes_[static_cast<std::size_t>(id)].kind))
+      throw InvalidArgument("the root must be a formula, not an expression");
     root_ = id;
   }
   /// Set the signal names (index = state index) used by to_string.
@@ -141,7 +154,8 @@ class Formula {
  private:
   void check(int id) const {
     if (id < 0 || static_cast<std::size_t>(id) >= nodes_.size())
-      throw InvalidArgument("no formula node " + std::to_string(id) + " (formula has " + std::to_string(nodes_.size()) + ")");
+      throw InvalidArgument("no formula node " + std::to_string(id) + " (formula has " +
+                            std::to_string(nodes_.size()) + ")");
   }
   std::vector<Node> nodes_;
   std::vector<int> kids_;
@@ -150,9 +164,13 @@ class Formula {
 };
 
 /// Re-parseable text of node `id` of `f` (same as f.to_string(id)).
-inline std::string to_string(const Formula& f, int id) { return f.to_string(id); }
+inline std::string to_string(const Formula& f, int id) {
+  return f.to_string(id);
+}
 /// Re-parseable text of the whole formula.
-inline std::string to_string(const Formula& f) { return f.to_string(); }
+inline std::string to_string(const Formula& f) {
+  return f.to_string();
+}
 
 namespace detail {
 
@@ -168,43 +186,65 @@ inline std::string format_number(double v) {
 /// Spelling of a formula or expression operator in to_string().
 inline std::string_view op_text(Kind k) noexcept {
   switch (k) {
-    case Kind::Add: return " + ";
-    case Kind::Sub: return " - ";
-    case Kind::Mul: return " * ";
-    case Kind::Div: return " / ";
-    case Kind::Ge: return " >= ";
-    case Kind::Gt: return " > ";
-    case Kind::Le: return " <= ";
-    case Kind::Lt: return " < ";
-    case Kind::And: return " & ";
-    case Kind::Or: return " | ";
-    case Kind::Implies: return " -> ";
-    default: return " ? ";
+    case Kind::Add:
+      return " + ";
+    case Kind::Sub:
+      return " - ";
+    case Kind::Mul:
+      return " * ";
+    case Kind::Div:
+      return " / ";
+    case Kind::Ge:
+      return " >= ";
+    case Kind::Gt:
+      return " > ";
+    case Kind::Le:
+      return " <= ";
+    case Kind::Lt:
+      return " < ";
+    case Kind::And:
+      return " & ";
+    case Kind::Or:
+      return " | ";
+    case Kind::Implies:
+      return " -> ";
+    default:
+      return " ? ";
   }
 }
 
 /// Binding strength used for printing: formulas 1 (->) .. 6 (atoms); expressions 1 (+ -) .. 4 (primaries).
 inline int precedence(Kind k) noexcept {
   switch (k) {
-    case Kind::Implies: return 1;
-    case Kind::Or: return 2;
-    case Kind::And: return 3;
-    case Kind::Until: return 4;
+    case Kind::Implies:
+      return 1;
+    case Kind::Or:
+      return 2;
+    case Kind::And:
+      return 3;
+    case Kind::Until:
+      return 4;
     case Kind::Not:
     case Kind::Eventually:
-    case Kind::Always: return 5;
+    case Kind::Always:
+      return 5;
     case Kind::True:
     case Kind::False:
     case Kind::Ge:
     case Kind::Gt:
     case Kind::Le:
-    case Kind::Lt: return 6;
+    case Kind::Lt:
+      return 6;
     case Kind::Add:
-    case Kind::Sub: return 1;
+    case Kind::Sub:
+      return 1;
     case Kind::Mul:
-    case Kind::Div: return 2;
-    case Kind::Neg: return 3;
-    default: return 4;
+    case Kind::Div:
+      return 2;
+    case Kind::Neg:
+      return 3;
+    default:
+      return 4;
   }
 }
 
@@ -356,8 +396,12 @@ inline std::string Formula::to_string(int id) const {
       case Kind::Signal:
         out += n.signal < names_.size() ? names_[n.signal] : "signal" + std::to_string(n.signal);
         break;
-      case Kind::True: out += "true"; break;
-      case Kind::False: out += "false"; break;
+      case Kind::True:
+        out += "true";
+        break;
+      case Kind::False:
+        out += "false";
+        break;
       case Kind::Neg:
         out += '-';
         push_node(kids[0], prec_of(kids[0]) < 3);
@@ -382,8 +426,10 @@ inline std::string Formula::to_string(int id) const {
         push_text("))");
         for (std::size_t i = kids.size(); i-- > 0;) {
           push_node(kids[i], false);
-          if (i == dim) push_text("), (");
-          else if (i > 0) push_text(", ");
+          if (i == dim)
+            push_text("), (");
+          else if (i > 0)
+            push_text(", ");
         }
         break;
       }

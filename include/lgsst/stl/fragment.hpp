@@ -22,7 +22,8 @@ struct Fragment {
 
 namespace detail {
 
-/// Value of an expression subtree without signals (numbers, + - * / abs sqrt min max dist); nullopt otherwise.
+/// Value of an expression subtree without signals (numbers, + - * / abs sqrt min max dist); nullopt
+/// otherwise.
 inline std::optional<double> constant_value(const Formula& f, int id) {
   if (!is_expression(f.node(id).kind)) return std::nullopt;
   std::vector<double> st;
@@ -34,11 +35,17 @@ inline std::optional<double> constant_value(const Formula& f, int id) {
         const Node& n = f.node(v);
         const std::size_t c = n.child_count;
         switch (n.kind) {
-          case Kind::Number: st.push_back(n.number); return;
-          case Kind::Signal: ok = false; return;
+          case Kind::Number:
+            st.push_back(n.number);
+            return;
+          case Kind::Signal:
+            ok = false;
+            return;
           case Kind::Neg:
           case Kind::Abs:
-          case Kind::Sqrt: st.back() = apply_unary(n.kind, st.back()); return;
+          case Kind::Sqrt:
+            st.back() = apply_unary(n.kind, st.back());
+            return;
           case Kind::Dist: {
             const std::size_t m = c / 2, base = st.size() - c;
             double acc = 0.0;
@@ -142,7 +149,8 @@ inline std::optional<Region> region_of(const Formula& f, int id, std::size_t xi,
       [&](int v) { return ok && f.node(v).kind == Kind::And; });
   if (!ok) return std::nullopt;
   for (int ax = 0; ax < 2; ++ax)
-    if (!std::isfinite(box.lo[ax]) || !std::isfinite(box.hi[ax]) || box.lo[ax] > box.hi[ax]) return std::nullopt;
+    if (!std::isfinite(box.lo[ax]) || !std::isfinite(box.hi[ax]) || box.lo[ax] > box.hi[ax])
+      return std::nullopt;
   return Region::box(Vec2(box.lo[0], box.lo[1]), Vec2(box.hi[0], box.hi[1]));
 }
 

@@ -26,10 +26,10 @@ enum class Tok : std::uint8_t {
   RBracket,
   Comma,
   Colon,
-  Bang,    ///< !
-  AndOp,   ///< & &&
-  OrOp,    ///< | ||
-  Arrow,   ///< ->
+  Bang,   ///< !
+  AndOp,  ///< & &&
+  OrOp,   ///< | ||
+  Arrow,  ///< ->
   Plus,
   Minus,
   Star,
@@ -103,7 +103,8 @@ inline std::vector<Token> tokenize(std::string_view text) {
   auto is_ident_start = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
   auto is_ident = [&](char c) { return is_ident_start(c) || is_digit(c); };
   while (true) {
-    while (i < n && (text[i] == ' ' || text[i] == '\t' || text[i] == '\n' || text[i] == '\r' || text[i] == '\f' || text[i] == '\v')) {
+    while (i < n && (text[i] == ' ' || text[i] == '\t' || text[i] == '\n' || text[i] == '\r' ||
+                     text[i] == '\f' || text[i] == '\v')) {
       if (text[i] == '\n') {
         ++line;
         line_start = i + 1;
@@ -151,16 +152,36 @@ inline std::vector<Token> tokenize(std::string_view text) {
     } else {
       ++i;
       switch (c) {
-        case '(': t.kind = Tok::LParen; break;
-        case ')': t.kind = Tok::RParen; break;
-        case '[': t.kind = Tok::LBracket; break;
-        case ']': t.kind = Tok::RBracket; break;
-        case ',': t.kind = Tok::Comma; break;
-        case ':': t.kind = Tok::Colon; break;
-        case '!': t.kind = Tok::Bang; break;
-        case '+': t.kind = Tok::Plus; break;
-        case '*': t.kind = Tok::Star; break;
-        case '/': t.kind = Tok::Slash; break;
+        case '(':
+          t.kind = Tok::LParen;
+          break;
+        case ')':
+          t.kind = Tok::RParen;
+          break;
+        case '[':
+          t.kind = Tok::LBracket;
+          break;
+        case ']':
+          t.kind = Tok::RBracket;
+          break;
+        case ',':
+          t.kind = Tok::Comma;
+          break;
+        case ':':
+          t.kind = Tok::Colon;
+          break;
+        case '!':
+          t.kind = Tok::Bang;
+          break;
+        case '+':
+          t.kind = Tok::Plus;
+          break;
+        case '*':
+          t.kind = Tok::Star;
+          break;
+        case '/':
+          t.kind = Tok::Slash;
+          break;
         case '&':
           t.kind = Tok::AndOp;
           if (i < n && text[i] == '&') ++i;
@@ -193,13 +214,15 @@ inline std::vector<Token> tokenize(std::string_view text) {
           break;
         case '=':
           throw SpecError(t.line, t.column,
-                          i < n && text[i] == '=' ? "unexpected '==': comparisons are '<=', '<', '>=' and '>'"
-                                   : "unexpected '=': comparisons are '<=', '<', '>=' and '>'");
+                          i < n && text[i] == '='
+                              ? "unexpected '==': comparisons are '<=', '<', '>=' and '>'"
+                              : "unexpected '=': comparisons are '<=', '<', '>=' and '>'");
         default: {
           const auto byte = static_cast<unsigned char>(c);
-          std::string shown = byte >= 0x20 && byte < 0x7f ? "'" + std::string(1, c) + "'"
-                                                          : "byte 0x" + std::string(1, "0123456789abcdef"[byte >> 4]) +
-                                                                std::string(1, "0123456789abcdef"[byte & 15]);
+          std::string shown = byte >= 0x20 && byte < 0x7f
+                                  ? "'" + std::string(1, c) + "'"
+                                  : "byte 0x" + std::string(1, "0123456789abcdef"[byte >> 4]) +
+                                        std::string(1, "0123456789abcdef"[byte & 15]);
           throw SpecError(t.line, t.column, "unexpected character " + shown);
         }
       }

@@ -67,14 +67,14 @@ namespace detail {
 
 /// Instructions of the flat stack programs the monitor runs per sample.
 enum class Op : std::uint8_t {
-  Sig,      ///< push state[i0]
-  Const,    ///< push c0
-  Neg,      ///< also !
+  Sig,    ///< push state[i0]
+  Const,  ///< push c0
+  Neg,    ///< also !
   Abs,
   Sqrt,
   Add,
-  Sub,      ///< a - b, also >= and >
-  RSub,     ///< b - a, also <= and <
+  Sub,   ///< a - b, also >= and >
+  RSub,  ///< b - a, also <= and <
   Mul,
   Div,
   Min,      ///< also &
@@ -98,21 +98,59 @@ inline double run_program(const Instr* p, const Instr* end, const double* x, dou
   double* sp = st;
   for (; p != end; ++p) {
     switch (p->op) {
-      case Op::Sig: *sp++ = x[p->i0]; break;
-      case Op::Const: *sp++ = p->c0; break;
-      case Op::Neg: sp[-1] = -sp[-1]; break;
-      case Op::Abs: sp[-1] = std::fabs(sp[-1]); break;
-      case Op::Sqrt: sp[-1] = std::sqrt(sp[-1]); break;
-      case Op::Add: --sp; sp[-1] = sp[-1] + sp[0]; break;
-      case Op::Sub: --sp; sp[-1] = sp[-1] - sp[0]; break;
-      case Op::RSub: --sp; sp[-1] = sp[0] - sp[-1]; break;
-      case Op::Mul: --sp; sp[-1] = sp[-1] * sp[0]; break;
-      case Op::Div: --sp; sp[-1] = sp[-1] / sp[0]; break;
-      case Op::Min: --sp; sp[-1] = dmin(sp[-1], sp[0]); break;
-      case Op::Max: --sp; sp[-1] = dmax(sp[-1], sp[0]); break;
-      case Op::Implies: --sp; sp[-1] = dmax(-sp[-1], sp[0]); break;
-      case Op::SubC: sp[-1] = sp[-1] - p->c0; break;
-      case Op::RSubC: sp[-1] = p->c0 - sp[-1]; break;
+      case Op::Sig:
+        *sp++ = x[p->i0];
+        break;
+      case Op::Const:
+        *sp++ = p->c0;
+        break;
+      case Op::Neg:
+        sp[-1] = -sp[-1];
+        break;
+      case Op::Abs:
+        sp[-1] = std::fabs(sp[-1]);
+        break;
+      case Op::Sqrt:
+        sp[-1] = std::sqrt(sp[-1]);
+        break;
+      case Op::Add:
+        --sp;
+        sp[-1] = sp[-1] + sp[0];
+        break;
+      case Op::Sub:
+        --sp;
+        sp[-1] = sp[-1] - sp[0];
+        break;
+      case Op::RSub:
+        --sp;
+        sp[-1] = sp[0] - sp[-1];
+        break;
+      case Op::Mul:
+        --sp;
+        sp[-1] = sp[-1] * sp[0];
+        break;
+      case Op::Div:
+        --sp;
+        sp[-1] = sp[-1] / sp[0];
+        break;
+      case Op::Min:
+        --sp;
+        sp[-1] = dmin(sp[-1], sp[0]);
+        break;
+      case Op::Max:
+        --sp;
+        sp[-1] = dmax(sp[-1], sp[0]);
+        break;
+      case Op::Implies:
+        --sp;
+        sp[-1] = dmax(-sp[-1], sp[0]);
+        break;
+      case Op::SubC:
+        sp[-1] = sp[-1] - p->c0;
+        break;
+      case Op::RSubC:
+        sp[-1] = p->c0 - sp[-1];
+        break;
       case Op::Dist: {
         const std::size_t m = p->n;
         double* base = sp - 2 * m;
@@ -122,7 +160,9 @@ inline double run_program(const Instr* p, const Instr* end, const double* x, dou
         sp = base + 1;
         break;
       }
-      case Op::Dist2SC: *sp++ = std::sqrt(dist_term(dist_term(0.0, x[p->i0], p->c0), x[p->i1], p->c1)); break;
+      case Op::Dist2SC:
+        *sp++ = std::sqrt(dist_term(dist_term(0.0, x[p->i0], p->c0), x[p->i1], p->c1));
+        break;
     }
   }
   return sp[-1];
@@ -132,7 +172,7 @@ inline double run_program(const Instr* p, const Instr* end, const double* x, dou
 struct Leaf {
   Kind kind = Kind::Eventually;
   double a = 0.0, b = 0.0;
-  std::uint32_t slot = 0;    ///< F/G: running max/min; U: V at slot, P at slot + 1
+  std::uint32_t slot = 0;        ///< F/G: running max/min; U: V at slot, P at slot + 1
   std::uint32_t p0 = 0, p1 = 0;  ///< program of phi (F, G: the operand; U: the left operand)
   std::uint32_t q0 = 0, q1 = 0;  ///< U: program of psi
 };
@@ -155,8 +195,12 @@ struct Quad {
   double v, lo, hi, star;
 };
 
-inline double star_min(double a, double b) noexcept { return std::isnan(a) ? b : std::isnan(b) ? a : dmin(a, b); }
-inline double star_max(double a, double b) noexcept { return std::isnan(a) ? b : std::isnan(b) ? a : dmax(a, b); }
+inline double star_min(double a, double b) noexcept {
+  return std::isnan(a) ? b : std::isnan(b) ? a : dmin(a, b);
+}
+inline double star_max(double a, double b) noexcept {
+  return std::isnan(a) ? b : std::isnan(b) ? a : dmax(a, b);
+}
 
 /// Scratch of `need` doubles: on the C++ stack when small, else one growing buffer per thread.
 template <class T, std::size_t Local>
@@ -203,7 +247,9 @@ class Monitor {
             case Kind::And:
             case Kind::Or:
             case Kind::Implies:
-              op.type = n.kind == Kind::And ? detail::VOp::And : n.kind == Kind::Or ? detail::VOp::Or : detail::VOp::Implies;
+              op.type = n.kind == Kind::And  ? detail::VOp::And
+                        : n.kind == Kind::Or ? detail::VOp::Or
+                                             : detail::VOp::Implies;
               --vdepth;
               break;
             case Kind::Eventually:
@@ -309,7 +355,8 @@ class Monitor {
         default: {  // Until: s[0] = V, s[1] = P (min of phi over the samples before this one)
           if (t > l.b || s[1] <= s[0] || s[0] == detail::kPosInf) break;
           if (t >= l.a)
-            s[0] = detail::dmax(s[0], detail::dmin(detail::run_program(code + l.q0, code + l.q1, state, st), s[1]));
+            s[0] = detail::dmax(s[0],
+                                detail::dmin(detail::run_program(code + l.q0, code + l.q1, state, st), s[1]));
           if (s[1] <= s[0]) break;  // decided: no later term can exceed V
           s[1] = detail::dmin(s[1], detail::run_program(code + l.p0, code + l.p1, state, st));
           break;
@@ -328,13 +375,17 @@ class Monitor {
     detail::Quad* sp = scratch.ptr;
     for (const auto& op : vops_) {
       switch (op.type) {
-        case detail::VOp::Constant: *sp++ = {op.c, op.c, op.c, op.c}; break;
+        case detail::VOp::Constant:
+          *sp++ = {op.c, op.c, op.c, op.c};
+          break;
         case detail::VOp::Predicate: {
           const double v = rec[preds_[op.index].slot];
           *sp++ = {v, v, v, v};
           break;
         }
-        case detail::VOp::LeafInexact: *sp++ = {nan, -inf, inf, nan}; break;
+        case detail::VOp::LeafInexact:
+          *sp++ = {nan, -inf, inf, nan};
+          break;
         case detail::VOp::LeafExact: {
           const auto& l = leaves_[op.index];
           const double* s = rec + l.slot;
@@ -360,19 +411,22 @@ class Monitor {
         case detail::VOp::And: {
           --sp;
           const detail::Quad a = sp[-1], b = sp[0];
-          sp[-1] = {detail::dmin(a.v, b.v), detail::dmin(a.lo, b.lo), detail::dmin(a.hi, b.hi), detail::star_min(a.star, b.star)};
+          sp[-1] = {detail::dmin(a.v, b.v), detail::dmin(a.lo, b.lo), detail::dmin(a.hi, b.hi),
+                    detail::star_min(a.star, b.star)};
           break;
         }
         case detail::VOp::Or: {
           --sp;
           const detail::Quad a = sp[-1], b = sp[0];
-          sp[-1] = {detail::dmax(a.v, b.v), detail::dmax(a.lo, b.lo), detail::dmax(a.hi, b.hi), detail::star_max(a.star, b.star)};
+          sp[-1] = {detail::dmax(a.v, b.v), detail::dmax(a.lo, b.lo), detail::dmax(a.hi, b.hi),
+                    detail::star_max(a.star, b.star)};
           break;
         }
         case detail::VOp::Implies: {  // a -> b = max(-a, b)
           --sp;
           const detail::Quad a = sp[-1], b = sp[0];
-          sp[-1] = {detail::dmax(-a.v, b.v), detail::dmax(-a.hi, b.lo), detail::dmax(-a.lo, b.hi), detail::star_max(-a.star, b.star)};
+          sp[-1] = {detail::dmax(-a.v, b.v), detail::dmax(-a.hi, b.lo), detail::dmax(-a.lo, b.hi),
+                    detail::star_max(-a.star, b.star)};
           break;
         }
       }
@@ -385,9 +439,11 @@ class Monitor {
 
  private:
   [[noreturn]] static void bad_time(const double* rec, double t) {
-    if (rec[0] == 0.0) throw InvalidArgument("Monitor::step: the first sample must be at t = 0, got " + detail::format_number(t));
-    throw InvalidArgument("Monitor::step: sample times must increase strictly: t = " + detail::format_number(t) +
-                          " after t = " + detail::format_number(rec[1]));
+    if (rec[0] == 0.0)
+      throw InvalidArgument("Monitor::step: the first sample must be at t = 0, got " +
+                            detail::format_number(t));
+    throw InvalidArgument("Monitor::step: sample times must increase strictly: t = " +
+                          detail::format_number(t) + " after t = " + detail::format_number(rec[1]));
   }
 
   /// Append the stack program of the non-temporal subtree `id` to code_.
@@ -403,8 +459,8 @@ class Monitor {
       const Node& n = f.node(v);
       if (n.kind != Kind::Dist || n.child_count != 4) return false;
       const auto k = f.children(v);
-      return f.node(k[0]).kind == Kind::Signal && f.node(k[1]).kind == Kind::Signal && f.node(k[2]).kind == Kind::Number &&
-             f.node(k[3]).kind == Kind::Number;
+      return f.node(k[0]).kind == Kind::Signal && f.node(k[1]).kind == Kind::Signal &&
+             f.node(k[2]).kind == Kind::Number && f.node(k[3]).kind == Kind::Number;
     };
     for_each_postorder(
         f, id,
@@ -412,14 +468,39 @@ class Monitor {
           const Node& n = f.node(v);
           detail::Instr in;
           switch (n.kind) {
-            case Kind::Number: in.op = detail::Op::Const; in.c0 = n.number; emit(in, 1); break;
-            case Kind::True: in.op = detail::Op::Const; in.c0 = detail::kPosInf; emit(in, 1); break;
-            case Kind::False: in.op = detail::Op::Const; in.c0 = -detail::kPosInf; emit(in, 1); break;
-            case Kind::Signal: in.op = detail::Op::Sig; in.i0 = n.signal; emit(in, 1); break;
+            case Kind::Number:
+              in.op = detail::Op::Const;
+              in.c0 = n.number;
+              emit(in, 1);
+              break;
+            case Kind::True:
+              in.op = detail::Op::Const;
+              in.c0 = detail::kPosInf;
+              emit(in, 1);
+              break;
+            case Kind::False:
+              in.op = detail::Op::Const;
+              in.c0 = -detail::kPosInf;
+              emit(in, 1);
+              break;
+            case Kind::Signal:
+              in.op = detail::Op::Sig;
+              in.i0 = n.signal;
+              emit(in, 1);
+              break;
             case Kind::Neg:
-            case Kind::Not: in.op = detail::Op::Neg; emit(in, 0); break;
-            case Kind::Abs: in.op = detail::Op::Abs; emit(in, 0); break;
-            case Kind::Sqrt: in.op = detail::Op::Sqrt; emit(in, 0); break;
+            case Kind::Not:
+              in.op = detail::Op::Neg;
+              emit(in, 0);
+              break;
+            case Kind::Abs:
+              in.op = detail::Op::Abs;
+              emit(in, 0);
+              break;
+            case Kind::Sqrt:
+              in.op = detail::Op::Sqrt;
+              emit(in, 0);
+              break;
             case Kind::Dist:
               if (fused_dist(v)) {
                 const auto k = f.children(v);
@@ -451,12 +532,12 @@ class Monitor {
               break;
             }
             default:
-              in.op = n.kind == Kind::Add ? detail::Op::Add
-                      : n.kind == Kind::Sub ? detail::Op::Sub
-                      : n.kind == Kind::Mul ? detail::Op::Mul
-                      : n.kind == Kind::Div ? detail::Op::Div
+              in.op = n.kind == Kind::Add                            ? detail::Op::Add
+                      : n.kind == Kind::Sub                          ? detail::Op::Sub
+                      : n.kind == Kind::Mul                          ? detail::Op::Mul
+                      : n.kind == Kind::Div                          ? detail::Op::Div
                       : (n.kind == Kind::Min || n.kind == Kind::And) ? detail::Op::Min
-                      : (n.kind == Kind::Max || n.kind == Kind::Or) ? detail::Op::Max
+                      : (n.kind == Kind::Max || n.kind == Kind::Or)  ? detail::Op::Max
                                                                      : detail::Op::Implies;
               emit(in, -1);
               break;

@@ -51,7 +51,8 @@ class Parser {
 
   Formula run() {
     const int root = parse_formula();
-    if (peek().kind != Tok::End) fail(peek(), "expected '&', '|', '->', 'U' or end of input but found " + describe(peek()));
+    if (peek().kind != Tok::End)
+      fail(peek(), "expected '&', '|', '->', 'U' or end of input but found " + describe(peek()));
     f_.set_root(root);
     return std::move(f_);
   }
@@ -67,7 +68,9 @@ class Parser {
     if (t.kind != Tok::End) ++pos_;
     return t;
   }
-  [[noreturn]] static void fail(const Token& t, const std::string& msg) { throw SpecError(t.line, t.column, msg); }
+  [[noreturn]] static void fail(const Token& t, const std::string& msg) {
+    throw SpecError(t.line, t.column, msg);
+  }
   static bool is_word(const Token& t, std::string_view w) { return t.kind == Tok::Ident && t.text == w; }
   static bool is_keyword(const Token& t) {
     static constexpr std::string_view kw[] = {"F",   "G",  "U",       "eventually", "always", "until", "not",
@@ -78,10 +81,12 @@ class Parser {
     return false;
   }
   static bool is_function(const Token& t) {
-    return t.kind == Tok::Ident && (t.text == "abs" || t.text == "sqrt" || t.text == "min" || t.text == "max" || t.text == "dist");
+    return t.kind == Tok::Ident &&
+           (t.text == "abs" || t.text == "sqrt" || t.text == "min" || t.text == "max" || t.text == "dist");
   }
   const Token& expect(Tok kind, const char* spelled) {
-    if (peek().kind != kind) fail(peek(), std::string("expected ") + spelled + " but found " + describe(peek()));
+    if (peek().kind != kind)
+      fail(peek(), std::string("expected ") + spelled + " but found " + describe(peek()));
     return take();
   }
   static Node at(Kind k, const Token& t) {
@@ -91,7 +96,9 @@ class Parser {
     n.column = t.column;
     return n;
   }
-  int add(Node n, std::initializer_list<int> kids) { return f_.add_node(n, std::span<const int>(kids.begin(), kids.size())); }
+  int add(Node n, std::initializer_list<int> kids) {
+    return f_.add_node(n, std::span<const int>(kids.begin(), kids.size()));
+  }
 
   // RAII nesting counter: every recursive rule that can nest passes through one.
   struct Nest {
@@ -106,7 +113,9 @@ class Parser {
   };
 
   static bool is_cmp(Tok k) { return k == Tok::Ge || k == Tok::Gt || k == Tok::Le || k == Tok::Lt; }
-  static bool is_arith(Tok k) { return k == Tok::Plus || k == Tok::Minus || k == Tok::Star || k == Tok::Slash; }
+  static bool is_arith(Tok k) {
+    return k == Tok::Plus || k == Tok::Minus || k == Tok::Star || k == Tok::Slash;
+  }
 
   // ---- formulas ---------------------------------------------------------------------------------
   int parse_formula(bool free_level = false) {
@@ -193,8 +202,9 @@ class Parser {
   }
   bool paren_holds_formula(std::size_t lparen) const {
     const std::size_t m = toks_[lparen].match;
-    if (m == static_cast<std::size_t>(-1)) return true;  // unmatched: the formula rule reports the missing ')'
-    const Tok after = toks_[m + 1].kind;                 // m < last index: the End token follows every ')'
+    if (m == static_cast<std::size_t>(-1))
+      return true;                        // unmatched: the formula rule reports the missing ')'
+    const Tok after = toks_[m + 1].kind;  // m < last index: the End token follows every ')'
     return !(is_cmp(after) || is_arith(after));
   }
   int parse_comparison() {
@@ -205,8 +215,12 @@ class Parser {
     take();
     const int rhs = parse_expr();
     if (is_cmp(peek().kind))
-      fail(peek(), "chained comparisons are not allowed (write 'a <= x & x <= b'): found " + describe(peek()));
-    const Kind k = op.kind == Tok::Ge ? Kind::Ge : op.kind == Tok::Gt ? Kind::Gt : op.kind == Tok::Le ? Kind::Le : Kind::Lt;
+      fail(peek(),
+           "chained comparisons are not allowed (write 'a <= x & x <= b'): found " + describe(peek()));
+    const Kind k = op.kind == Tok::Ge   ? Kind::Ge
+                   : op.kind == Tok::Gt ? Kind::Gt
+                   : op.kind == Tok::Le ? Kind::Le
+                                        : Kind::Lt;
     return add(at(k, op), {lhs, rhs});
   }
 
@@ -230,7 +244,8 @@ class Parser {
     const Token& t = peek();
     if (t.kind == Tok::Minus) {
       const Token& num = peek(1);
-      fail(t, "interval bound must not be negative, found -" + std::string(num.kind == Tok::End ? "" : num.text));
+      fail(t, "interval bound must not be negative, found -" +
+                  std::string(num.kind == Tok::End ? "" : num.text));
     }
     if (is_word(t, "inf")) {
       if (lower) fail(t, "interval lower bound must be finite, found 'inf'");
@@ -238,7 +253,8 @@ class Parser {
       return std::numeric_limits<double>::infinity();
     }
     if (t.kind != Tok::Number)
-      fail(t, std::string("expected a number") + (lower ? "" : " or 'inf'") + " in the interval but found " + describe(t));
+      fail(t, std::string("expected a number") + (lower ? "" : " or 'inf'") + " in the interval but found " +
+                  describe(t));
     take();
     return t.number;
   }
@@ -313,7 +329,8 @@ class Parser {
       std::vector<int> b = parse_point();
       expect(Tok::RParen, "')'");
       if (a.size() != b.size())
-        fail(name, "dist points have different dimensions: " + std::to_string(a.size()) + " and " + std::to_string(b.size()));
+        fail(name, "dist points have different dimensions: " + std::to_string(a.size()) + " and " +
+                       std::to_string(b.size()));
       a.insert(a.end(), b.begin(), b.end());
       return f_.add_node(at(Kind::Dist, name), a);
     }
@@ -322,18 +339,23 @@ class Parser {
       take();
       args.push_back(parse_expr());
     }
-    expect(Tok::RParen, args.size() == 1 && (name.text == "min" || name.text == "max") ? "',' or ')'" : "')'");
+    expect(Tok::RParen,
+           args.size() == 1 && (name.text == "min" || name.text == "max") ? "',' or ')'" : "')'");
     const bool binary = name.text == "min" || name.text == "max";
     const std::size_t want = binary ? 2 : 1;
     if (args.size() != want)
       fail(name, "'" + std::string(name.text) + "' takes exactly " + std::to_string(want) +
                      (want == 1 ? " argument" : " arguments") + " but found " + std::to_string(args.size()));
-    const Kind k = name.text == "abs" ? Kind::Abs : name.text == "sqrt" ? Kind::Sqrt : name.text == "min" ? Kind::Min : Kind::Max;
+    const Kind k = name.text == "abs"    ? Kind::Abs
+                   : name.text == "sqrt" ? Kind::Sqrt
+                   : name.text == "min"  ? Kind::Min
+                                         : Kind::Max;
     return f_.add_node(at(k, name), args);
   }
   std::vector<int> parse_point() {
     if (peek().kind != Tok::LParen)
-      fail(peek(), "expected '(' starting a point of dist, as in dist((x,y),(1,2)), but found " + describe(peek()));
+      fail(peek(),
+           "expected '(' starting a point of dist, as in dist((x,y),(1,2)), but found " + describe(peek()));
     const Token& open = take();
     const Nest guard(*this, open);
     std::vector<int> coords{parse_expr()};

@@ -37,9 +37,13 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Scalar semantics shared by the offline evaluator and the monitor, so that both give the same bits.
 /// min that returns one of its arguments (the first on ties).
-inline double dmin(double a, double b) noexcept { return b < a ? b : a; }
+inline double dmin(double a, double b) noexcept {
+  return b < a ? b : a;
+}
 /// max that returns one of its arguments (the first on ties).
-inline double dmax(double a, double b) noexcept { return b > a ? b : a; }
+inline double dmax(double a, double b) noexcept {
+  return b > a ? b : a;
+}
 /// One term of dist(): s + (a - c)^2, summed from s = 0 over the coordinates in order.
 inline double dist_term(double s, double a, double c) noexcept {
   const double d = a - c;
@@ -49,29 +53,43 @@ inline double dist_term(double s, double a, double c) noexcept {
 inline double apply_unary(Kind k, double a) noexcept {
   switch (k) {
     case Kind::Neg:
-    case Kind::Not: return -a;
-    case Kind::Abs: return std::fabs(a);
-    case Kind::Sqrt: return std::sqrt(a);
-    default: return kNaN;
+    case Kind::Not:
+      return -a;
+    case Kind::Abs:
+      return std::fabs(a);
+    case Kind::Sqrt:
+      return std::sqrt(a);
+    default:
+      return kNaN;
   }
 }
 /// Binary arithmetic, comparisons (as robustness) and Boolean operators.
 inline double apply_binary(Kind k, double a, double b) noexcept {
   switch (k) {
-    case Kind::Add: return a + b;
-    case Kind::Sub: return a - b;
-    case Kind::Mul: return a * b;
-    case Kind::Div: return a / b;
+    case Kind::Add:
+      return a + b;
+    case Kind::Sub:
+      return a - b;
+    case Kind::Mul:
+      return a * b;
+    case Kind::Div:
+      return a / b;
     case Kind::Min:
-    case Kind::And: return dmin(a, b);
+    case Kind::And:
+      return dmin(a, b);
     case Kind::Max:
-    case Kind::Or: return dmax(a, b);
+    case Kind::Or:
+      return dmax(a, b);
     case Kind::Ge:
-    case Kind::Gt: return a - b;
+    case Kind::Gt:
+      return a - b;
     case Kind::Le:
-    case Kind::Lt: return b - a;
-    case Kind::Implies: return dmax(-a, b);
-    default: return kNaN;
+    case Kind::Lt:
+      return b - a;
+    case Kind::Implies:
+      return dmax(-a, b);
+    default:
+      return kNaN;
   }
 }
 
@@ -81,24 +99,28 @@ inline void validate(const Formula& f, const SignalView& s) {
   const std::size_t n = s.times.size();
   if (n == 0) throw InvalidArgument("robustness: the signal has no samples");
   if (s.dim < f.signal_names().size())
-    throw InvalidArgument("robustness: the signal has " + std::to_string(s.dim) + " values per sample but the formula is bound to " +
+    throw InvalidArgument("robustness: the signal has " + std::to_string(s.dim) +
+                          " values per sample but the formula is bound to " +
                           std::to_string(f.signal_names().size()) + " signals");
   if (s.values.size() != n * s.dim)
-    throw InvalidArgument("robustness: values has " + std::to_string(s.values.size()) + " entries, expected samples * dim = " +
-                          std::to_string(n) + " * " + std::to_string(s.dim));
-  if (s.times[0] != 0.0) throw InvalidArgument("robustness: the first sample time must be 0, got " + format_number(s.times[0]));
+    throw InvalidArgument("robustness: values has " + std::to_string(s.values.size()) +
+                          " entries, expected samples * dim = " + std::to_string(n) + " * " +
+                          std::to_string(s.dim));
+  if (s.times[0] != 0.0)
+    throw InvalidArgument("robustness: the first sample time must be 0, got " + format_number(s.times[0]));
   for (std::size_t k = 1; k < n; ++k) {
     if (!(s.times[k] > s.times[k - 1]) || !std::isfinite(s.times[k]))
-      throw InvalidArgument("robustness: sample times must be finite and strictly increasing: t[" + std::to_string(k) +
-                            "] = " + format_number(s.times[k]) + " after t[" + std::to_string(k - 1) +
-                            "] = " + format_number(s.times[k - 1]));
+      throw InvalidArgument("robustness: sample times must be finite and strictly increasing: t[" +
+                            std::to_string(k) + "] = " + format_number(s.times[k]) + " after t[" +
+                            std::to_string(k - 1) + "] = " + format_number(s.times[k - 1]));
   }
 }
 
 /// out[k] = max (Max) or min of in[j] over j with t_j - t_k in [a, b]; -inf / +inf when empty.
 /// Both window ends move right as k grows, so a monotone deque gives O(n).
 template <bool Max>
-void window_extreme(std::span<const double> t, std::span<const double> in, double a, double b, std::span<double> out) {
+void window_extreme(std::span<const double> t, std::span<const double> in, double a, double b,
+                    std::span<double> out) {
   const std::size_t n = t.size();
   std::vector<std::size_t> dq(n);  // indices, values monotone (decreasing for max) from head to tail
   std::size_t head = 0, tail = 0, lo = 0, hi = 0;
@@ -135,8 +157,8 @@ inline void until_unbounded(std::span<const double> phi, std::span<const double>
 /// V(l, h) = max_{l<=j<=h} min(psi_j, min_{l<=i<j} phi_i). Segments carry (P = min phi, V) and
 /// combine associatively (not commutatively): (P1,V1)+(P2,V2) = (min(P1,P2), max(V1, min(P1,V2))),
 /// identity (+inf, -inf), leaf j = (phi_j, psi_j). A segment tree answers both range queries in O(log n).
-inline void until_window(std::span<const double> t, std::span<const double> phi, std::span<const double> psi, double a,
-                         double b, std::span<double> out) {
+inline void until_window(std::span<const double> t, std::span<const double> phi, std::span<const double> psi,
+                         double a, double b, std::span<double> out) {
   struct PV {
     double p, v;
   };
@@ -255,6 +277,8 @@ inline std::vector<double> robustness_trace(const Formula& f, const SignalView& 
 }
 
 /// rho(phi, 0): the robustness of the signal; satisfied iff >= 0.
-inline double robustness(const Formula& f, const SignalView& s) { return robustness_trace(f, s).front(); }
+inline double robustness(const Formula& f, const SignalView& s) {
+  return robustness_trace(f, s).front();
+}
 
 }  // namespace lgsst::stl
