@@ -1,4 +1,5 @@
-// lgsst-bench: runs planners on a problem file N times and writes an OMPL benchmark log (FORMATS.md section 5).
+// lgsst-bench: runs planners on a problem file N times and writes an OMPL benchmark log (FORMATS.md section
+// 5).
 //   lgsst-bench PROBLEM.json [--runs N] [--time-limit S] [--algorithms A,B] [--log FILE.log]
 // Runs every chosen algorithm with seeds 1..N, one thread each, the time limit per run; writes the log
 // that OMPL's ompl_benchmark_statistics.py turns into its SQLite database (and Planner Arena into plots),
@@ -108,7 +109,8 @@ Args parse_args(int argc, char** argv) {
       if (a.runs < 1) throw UsageError{"--runs must be >= 1, got " + std::to_string(a.runs)};
     } else if (arg == "--time-limit") {
       const double t = parse_number<double>(arg, value());
-      if (!(t > 0) || !std::isfinite(t)) throw UsageError{"--time-limit must be a number > 0, got " + std::to_string(t)};
+      if (!(t > 0) || !std::isfinite(t))
+        throw UsageError{"--time-limit must be a number > 0, got " + std::to_string(t)};
       a.time_limit = t;
     } else if (arg == "--algorithms") {
       a.algorithms = parse_algorithms(value());
@@ -138,7 +140,9 @@ std::string fmt(double v, int digits = 4) {
   return buf;
 }
 
-std::string num17(double v) { return lgsst::io::round_trip(v); }
+std::string num17(double v) {
+  return lgsst::io::round_trip(v);
+}
 
 /// One word: whitespace replaced by '_' (OMPL's reader keeps only the last token of these lines).
 std::string one_word(std::string s, const std::string& fallback) {
@@ -178,7 +182,9 @@ std::string cpu_info() {
   }
   std::string out;
   if (!model.empty()) out += "model name: " + model + "\n";
-  out += "logical cpus: " + std::to_string(cpus > 0 ? cpus : static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN))) + "\n";
+  out +=
+      "logical cpus: " + std::to_string(cpus > 0 ? cpus : static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN))) +
+      "\n";
   return out;
 }
 
@@ -267,19 +273,22 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
           << "spec: " << problem.spec << "\n"
           << "workspace: x [" << problem.workspace.lo().x() << ", " << problem.workspace.hi().x() << "], y ["
           << problem.workspace.lo().y() << ", " << problem.workspace.hi().y() << "], "
-          << problem.workspace.obstacles().size() << " obstacles, robot radius " << problem.robot.radius << "\n"
+          << problem.workspace.obstacles().size() << " obstacles, robot radius " << problem.robot.radius
+          << "\n"
           << "robot: " << problem.robot.model << ", wheelbase " << problem.robot.wheelbase << ", speed ["
-          << problem.robot.speed[0] << ", " << problem.robot.speed[1] << "], steering [" << problem.robot.steering[0]
-          << ", " << problem.robot.steering[1] << "]\n"
+          << problem.robot.speed[0] << ", " << problem.robot.speed[1] << "], steering ["
+          << problem.robot.steering[0] << ", " << problem.robot.steering[1] << "]\n"
           << "start:";
     for (double v : problem.start) setup << " " << num17(v);
-    setup << "\nseeds 1.." << args.runs << ", one thread per run, progress every " << kProgressPeriod << " s\n";
+    setup << "\nseeds 1.." << args.runs << ", one thread per run, progress every " << kProgressPeriod
+          << " s\n";
     log.setup = setup.str();
   }
   log.properties.push_back({"problem_file", "TEXT", args.problem});
   log.properties.push_back({"robot_model", "TEXT", problem.robot.model});
   log.properties.push_back({"obstacles", "INTEGER", std::to_string(problem.workspace.obstacles().size())});
-  if (problem.spec.find(" = ") == std::string::npos && problem.spec.find_first_of("\r\n") == std::string::npos)
+  if (problem.spec.find(" = ") == std::string::npos &&
+      problem.spec.find_first_of("\r\n") == std::string::npos)
     log.properties.push_back({"spec", "TEXT", problem.spec});
 
   const std::string log_path = args.log ? *args.log : log.experiment + ".log";
@@ -323,15 +332,16 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
       try {
         r = lgsst::plan(dynamics, problem.workspace, start, formula, options, hooks);
       } catch (const lgsst::InvalidArgument& e) {
-        throw lgsst::ProblemError("/planner", e.what());
+        throw lgsst::ProblemError("/" + (e.field().empty() ? std::string("planner") : e.field()), e.what());
       }
       double length = 0;
       for (std::size_t k = 1; k < r.states.size(); ++k)
         length += (dynamics.position(r.states[k]) - dynamics.position(r.states[k - 1])).norm();
-      const double rate = r.planning_time > 0 ? static_cast<double>(r.iterations) / r.planning_time : std::nan("");
+      const double rate =
+          r.planning_time > 0 ? static_cast<double>(r.iterations) / r.planning_time : std::nan("");
       // Time to first solution, as the planner measured it when the satisfying node was found.
       const double first = r.time_to_first_solution >= 0 ? r.time_to_first_solution : lgsst::kInf;
-      const lgsst::io::LogStatus status = r.satisfied            ? lgsst::io::LogStatus::ExactSolution
+      const lgsst::io::LogStatus status = r.satisfied           ? lgsst::io::LogStatus::ExactSolution
                                           : r.states.size() > 1 ? lgsst::io::LogStatus::ApproximateSolution
                                                                 : lgsst::io::LogStatus::Timeout;
       using C = lgsst::io::BenchColumn;
@@ -372,15 +382,17 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
       summary.states.push_back(static_cast<double>(r.tree_states));
       summary.rate.push_back(rate);
 
-      std::fprintf(stderr, "[%s %d/%d] seed %d: %s, robustness %s, first solution %s s, %zu states, %s it/s, %.2f s\n",
-                   planner.name.c_str(), i, args.runs, i, r.satisfied ? "satisfied" : "NOT satisfied",
-                   fmt(r.robustness).c_str(),
-                   std::isfinite(first) ? fmt(first, 3).c_str() : "-", r.tree_states,
-                   fmt(rate, 3).c_str(), r.planning_time);
+      std::fprintf(
+          stderr, "[%s %d/%d] seed %d: %s, robustness %s, first solution %s s, %zu states, %s it/s, %.2f s\n",
+          planner.name.c_str(), i, args.runs, i, r.satisfied ? "satisfied" : "NOT satisfied",
+          fmt(r.robustness).c_str(), std::isfinite(first) ? fmt(first, 3).c_str() : "-", r.tree_states,
+          fmt(rate, 3).c_str(), r.planning_time);
       if (std::isfinite(first) != r.satisfied)
-        std::fprintf(stderr, "  warning: the planner %s a solution but the returned trajectory is %s (robustness %s)\n",
-                     std::isfinite(first) ? "reported" : "did not report",
-                     r.satisfied ? "satisfying" : "not satisfying", num17(r.robustness).c_str());
+        std::fprintf(
+            stderr,
+            "  warning: the planner %s a solution but the returned trajectory is %s (robustness %s)\n",
+            std::isfinite(first) ? "reported" : "did not report",
+            r.satisfied ? "satisfying" : "not satisfying", num17(r.robustness).c_str());
     }
     log.planners.push_back(std::move(planner));
     summaries.push_back(std::move(summary));
@@ -388,8 +400,8 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
   log.total_time = std::chrono::duration<double>(Clock::now() - t_all).count();
   lgsst::io::write_file_atomic(log_path, lgsst::io::benchmark_log_text(log));
 
-  std::printf("%s: %d runs per planner, %.3g s each, log %s\n", log.experiment.c_str(), args.runs, base.time_limit,
-              log_path.c_str());
+  std::printf("%s: %d runs per planner, %.3g s each, log %s\n", log.experiment.c_str(), args.runs,
+              base.time_limit, log_path.c_str());
   std::printf("%-12s %7s  %-26s %-26s %-26s %-26s\n", "planner", "solved", "first solution (s)", "robustness",
               "graph states", "iterations/s");
   std::printf("%-12s %7s  %-26s %-26s %-26s %-26s\n", "", "", "median [min, max]", "median [min, max]",
@@ -399,8 +411,9 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
   };
   for (const auto& s : summaries) {
     const std::string solved = std::to_string(s.solved) + "/" + std::to_string(args.runs);
-    std::printf("%-12s %7s  %-26s %-26s %-26s %-26s\n", s.name.c_str(), solved.c_str(), cell(stats_of(s.first), 3).c_str(),
-                cell(stats_of(s.rho), 3).c_str(), cell(stats_of(s.states), 3).c_str(), cell(stats_of(s.rate), 3).c_str());
+    std::printf("%-12s %7s  %-26s %-26s %-26s %-26s\n", s.name.c_str(), solved.c_str(),
+                cell(stats_of(s.first), 3).c_str(), cell(stats_of(s.rho), 3).c_str(),
+                cell(stats_of(s.states), 3).c_str(), cell(stats_of(s.rate), 3).c_str());
   }
   return 0;
 }
@@ -417,7 +430,8 @@ int main(int argc, char** argv) {
   }
   try {
     const lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
-    return lgsst::io::visit_model(problem.robot, [&](const auto& model) { return run(model, problem, args); });
+    return lgsst::io::visit_model(problem.robot,
+                                  [&](const auto& model) { return run(model, problem, args); });
   } catch (const lgsst::Error& e) {
     std::fprintf(stderr, "lgsst-bench: %s: %s\n", args.problem.c_str(), e.what());
     return 2;

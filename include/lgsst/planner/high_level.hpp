@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <deque>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -51,30 +52,30 @@ struct PlanResult {
   using State = typename D::State;
   using Control = typename D::Control;
 
-  bool satisfied = false;               ///< robustness >= 0
-  double robustness = -kInf;            ///< offline robustness (FORMATS.md section 2) of `states`
-  double monitor_robustness = -kInf;    ///< what the planner's incremental monitor said (equal when exact)
-  double cost = kInf;                   ///< the planner's cost of the returned trajectory
-  double time_to_first_solution = -1;   ///< seconds, -1 if none
-  double planning_time = 0;             ///< seconds
-  std::uint64_t iterations = 0;         ///< over every order tried
-  std::size_t tree_states = 0;          ///< nodes in the trees at the end, over every order tried
-  std::size_t candidates = 0;           ///< candidate orders (after pruning)
-  std::size_t tried = 0;                ///< orders whose tree was grown
-  std::vector<int> chosen;              ///< goal indices of the winning order (empty for sst-stl)
+  bool satisfied = false;              ///< robustness >= 0
+  double robustness = -kInf;           ///< offline robustness (FORMATS.md section 2) of `states`
+  double monitor_robustness = -kInf;   ///< what the planner's incremental monitor said (equal when exact)
+  double cost = kInf;                  ///< the planner's cost of the returned trajectory
+  double time_to_first_solution = -1;  ///< seconds, -1 if none
+  double planning_time = 0;            ///< seconds
+  std::uint64_t iterations = 0;        ///< over every order tried
+  std::size_t tree_states = 0;         ///< nodes in the trees at the end, over every order tried
+  std::size_t candidates = 0;          ///< candidate orders (after pruning)
+  std::size_t tried = 0;               ///< orders whose tree was grown
+  std::vector<int> chosen;             ///< goal indices of the winning order (empty for sst-stl)
   Algorithm algorithm = Algorithm::LgSstStl;
   IntegrationMethod integration = IntegrationMethod::Rk4;
   double step = 0.05;
   std::vector<Control> controls;
-  std::vector<int> durations;  ///< steps of each control
-  std::vector<double> times;   ///< t of every sample (t_k = k step)
-  std::vector<State> states;   ///< state after every integration step, starting with the start
-  std::vector<TimedGoal> goals;              ///< the fragment's goals (for pictures)
-  std::optional<geometric::LeadPath> lead;   ///< the chosen order's lead path
+  std::vector<int> durations;               ///< steps of each control
+  std::vector<double> times;                ///< t of every sample (t_k = k step)
+  std::vector<State> states;                ///< state after every integration step, starting with the start
+  std::vector<TimedGoal> goals;             ///< the fragment's goals (for pictures)
+  std::optional<geometric::LeadPath> lead;  ///< the chosen order's lead path
   std::vector<std::pair<Vec2, Vec2>> tree_edges;  ///< filled when PlanHooks::collect_tree
   std::vector<ProgressSample> progress;           ///< every PlanHooks::progress_period seconds
-  std::string notes;                               ///< why orders were pruned, fallbacks taken
-  task::CandidatePlans plans;                      ///< the task layer's answer
+  std::string notes;                              ///< why orders were pruned, fallbacks taken
+  task::CandidatePlans plans;                     ///< the task layer's answer
   std::size_t bytes_per_node = 0;
 };
 
@@ -123,14 +124,17 @@ inline kino::SstOptions sst_options(const PlannerOptions& o, double horizon) {
 
 inline void validate(const PlannerOptions& o) {
   auto bad = [](const std::string& what) { throw InvalidArgument(what, "planner"); };
-  if (!(o.time_limit > 0) || !std::isfinite(o.time_limit))
-    bad("time_limit must be a finite number > 0, got " + std::to_string(o.time_limit));
+  // 1e9 s (32 years) keeps the deadline representable in steady_clock's nanoseconds.
+  if (!(o.time_limit > 0) || !(o.time_limit <= 1e9))
+    bad("time_limit must be a number in (0, 1e9] s, got " + std::to_string(o.time_limit));
   if (!(o.step > 0) || !std::isfinite(o.step)) bad("step must be > 0, got " + std::to_string(o.step));
   if (o.min_steps < 1 || o.max_steps < o.min_steps)
-    bad("need 1 <= min_steps <= max_steps, got " + std::to_string(o.min_steps) + ", " + std::to_string(o.max_steps));
+    bad("need 1 <= min_steps <= max_steps, got " + std::to_string(o.min_steps) + ", " +
+        std::to_string(o.max_steps));
   if (o.threads < 1) bad("threads must be >= 1, got " + std::to_string(o.threads));
   if (o.blossom < 1) bad("blossom must be >= 1, got " + std::to_string(o.blossom));
-  if (!(o.horizon >= 0) || !std::isfinite(o.horizon)) bad("horizon must be >= 0, got " + std::to_string(o.horizon));
+  if (!(o.horizon >= 0) || !std::isfinite(o.horizon))
+    bad("horizon must be >= 0, got " + std::to_string(o.horizon));
 }
 
 /// Index of a state signal by name, -1 if the model has none.
@@ -187,18 +191,19 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   using Planner = kino::LayeredSst<D>;
   const auto t0 = Clock::now();
   detail::validate(options);
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit));
+  const auto deadline =
+      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit));
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
 
   typename D::State x0 = start;
   dynamics.normalize(x0);
   const Vec2 p0 = dynamics.position(x0);
   if (!workspace.in_bounds(p0))
-    throw InvalidArgument("start (" + std::to_string(p0.x()) + ", " + std::to_string(p0.y()) + ") is out of bounds",
-                          "start");
+    throw InvalidArgument(
+        "start (" + std::to_string(p0.x()) + ", " + std::to_string(p0.y()) + ") is out of bounds", "start");
   if (!workspace.valid(p0))
-    throw InvalidArgument("start (" + std::to_string(p0.x()) + ", " + std::to_string(p0.y()) + ") is in collision",
-                          "start");
+    throw InvalidArgument(
+        "start (" + std::to_string(p0.x()) + ", " + std::to_string(p0.y()) + ") is in collision", "start");
 
   PlanResult<D> result;
   result.algorithm = options.algorithm;
@@ -212,15 +217,19 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   // (beyond the paper): a lead through a forbidden region would guide the tree into it.
   world::Workspace lead_world = workspace;
   if (xi >= 0 && yi >= 0) {
-    const auto fragment = stl::extract_fragment(spec, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
+    const auto fragment =
+        stl::extract_fragment(spec, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
     result.goals = fragment.goals;
-    for (const Region& r : stl::keep_out_regions(spec, fragment, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi))) {
+    for (const Region& r :
+         stl::keep_out_regions(spec, fragment, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi))) {
       bool blocks_task = r.contains(p0);  // the start or a goal inside: leave it to the cost
       for (const auto& g : fragment.goals) blocks_task = blocks_task || r.contains(g.region.center);
       if (blocks_task) continue;
       try {
-        if (r.kind == Region::Kind::Circle) lead_world.add(world::Circle{r.center, r.radius});
-        else lead_world.add(world::Box{r.min, r.max});
+        if (r.kind == Region::Kind::Circle)
+          lead_world.add(world::Circle{r.center, r.radius});
+        else
+          lead_world.add(world::Box{r.min, r.max});
       } catch (const InvalidArgument&) {
         // a degenerate region (zero radius, empty box) blocks nothing
       }
@@ -244,7 +253,8 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
       orders = task::candidate_plans(goals, p0, dynamics.max_speed(), relaxed).orders;
     }
   }
-  const double horizon = options.horizon > 0 ? options.horizon : planning_horizon(goals, orders, dynamics.max_speed());
+  const double horizon =
+      options.horizon > 0 ? options.horizon : planning_horizon(goals, orders, dynamics.max_speed());
   const kino::SstOptions sopt = detail::sst_options(options, horizon);
 
   std::mutex mutex;  // guards published counters, progress samples and hooks when threads > 1
@@ -349,13 +359,15 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
       lead = job.lead.get();
       if (options.timed_lead) {
         std::vector<TimedGoal> in_order;
-        for (int g : orders[static_cast<std::size_t>(job.order)].order) in_order.push_back(goals[static_cast<std::size_t>(g)]);
-        job.schedule = std::make_unique<geometric::TimedLead>(*lead, in_order, options.nominal_speed * dynamics.max_speed());
+        for (int g : orders[static_cast<std::size_t>(job.order)].order)
+          in_order.push_back(goals[static_cast<std::size_t>(g)]);
+        job.schedule = std::make_unique<geometric::TimedLead>(*lead, in_order,
+                                                              options.nominal_speed * dynamics.max_speed());
       }
     }
-    job.planner = std::make_unique<Planner>(dynamics, workspace, x0, monitor, goals, lead, sopt,
-                                            detail::mix_seed(options.seed, static_cast<std::uint64_t>(job.order + 1)),
-                                            job.schedule.get());
+    job.planner = std::make_unique<Planner>(
+        dynamics, workspace, x0, monitor, goals, lead, sopt,
+        detail::mix_seed(options.seed, static_cast<std::uint64_t>(job.order + 1)), job.schedule.get());
     return true;
   };
 
@@ -407,9 +419,23 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   if (nthreads == 1) {
     worker();
   } else {
+    // An exception in a worker (e.g. bad_alloc) must not terminate the program: the first one stops
+    // the other workers and is rethrown here after the join.
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    auto guarded = [&]() {
+      try {
+        worker();
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        solved_flag.store(true);  // stops the others at their next check
+      }
+    };
     std::vector<std::thread> pool;
-    for (int i = 0; i < nthreads; ++i) pool.emplace_back(worker);
+    for (int i = 0; i < nthreads; ++i) pool.emplace_back(guarded);
     for (auto& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
   }
 
   // Choose the trajectory: the winner's, else the best partial one over all jobs.
@@ -439,7 +465,8 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
     // No planner could even start (every lead path failed): return the start alone.
     result.times = {0.0};
     result.states = {x0};
-    result.robustness = stl::robustness(spec, stl::SignalView{result.times, std::span<const double>(x0.data(), D::kStateDim), D::kStateDim});
+    result.robustness = stl::robustness(
+        spec, stl::SignalView{result.times, std::span<const double>(x0.data(), D::kStateDim), D::kStateDim});
     result.satisfied = result.robustness >= 0;
     result.planning_time = elapsed();
     return result;
@@ -457,7 +484,8 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
 
   // The reported trajectory is re-integrated from the controls and its robustness recomputed offline:
   // the result never relies on the tree's bookkeeping.
-  kino::simulate(dynamics, options.integration, options.step, x0, std::span<const typename D::Control>(result.controls),
+  kino::simulate(dynamics, options.integration, options.step, x0,
+                 std::span<const typename D::Control>(result.controls),
                  std::span<const int>(result.durations), result.times, result.states);
   std::vector<double> flat;
   flat.reserve(result.states.size() * D::kStateDim);

@@ -9,8 +9,8 @@
 ///    The earliest time the robot can be inside goal g after goal p is
 ///        t_g >= max(a_g, t_p + gap(p, g) / v_max),
 ///    gap = Euclidean distance between the two regions (0 when they overlap; from the start point for the
-///    first goal). By induction this is a lower bound of any trajectory's visiting time, so "t_g > b_g" proves
-///    the order infeasible;
+///    first goal). By induction this is a lower bound of any trajectory's visiting time, so "t_g > b_g"
+///    proves the order infeasible;
 ///  - survivors are ranked by the sum of those gaps, a lower bound of the path length (ties: lexicographic).
 ///
 /// Counting: a pruned DFS branch removes every complete order below it, so pruned_by_* count complete orders
@@ -44,21 +44,22 @@ struct CandidateOrder {
 
 /// Result of candidate_plans(): the surviving orders, best-ranked first, and why the others were removed.
 struct CandidatePlans {
-  std::vector<CandidateOrder> orders;          ///< best-ranked first (at most CandidateOptions::max_orders)
-  std::uint64_t permutations = 0;              ///< n! (saturating at UINT64_MAX)
-  std::uint64_t pruned_by_precedence = 0;      ///< complete orders removed because they break a precedence
-  std::uint64_t pruned_by_deadline = 0;        ///< complete orders removed because a window cannot be met
-  std::uint64_t feasible = 0;                  ///< orders surviving both tests (>= orders.size())
-  bool complete = true;                        ///< false when CandidateOptions::max_nodes stopped the search
+  std::vector<CandidateOrder> orders;      ///< best-ranked first (at most CandidateOptions::max_orders)
+  std::uint64_t permutations = 0;          ///< n! (saturating at UINT64_MAX)
+  std::uint64_t pruned_by_precedence = 0;  ///< complete orders removed because they break a precedence
+  std::uint64_t pruned_by_deadline = 0;    ///< complete orders removed because a window cannot be met
+  std::uint64_t feasible = 0;              ///< orders surviving both tests (>= orders.size())
+  bool complete = true;                    ///< false when CandidateOptions::max_nodes stopped the search
   std::vector<std::pair<int, int>> precedences;  ///< (i, j): goal i must be visited before goal j
-  std::string explanation;                     ///< human-readable: precedences, deadline failures, summary
+  std::string explanation;                       ///< human-readable: precedences, deadline failures, summary
 };
 
 /// Options of candidate_plans().
 struct CandidateOptions {
-  bool prune_deadlines = true;         ///< apply the straight-line, top-speed deadline test
-  std::size_t max_orders = 100000;     ///< keep at most this many (the best-ranked) orders
-  std::uint64_t max_nodes = 50000000;  ///< DFS node budget: a guard against hanging on huge unconstrained sets
+  bool prune_deadlines = true;      ///< apply the straight-line, top-speed deadline test
+  std::size_t max_orders = 100000;  ///< keep at most this many (the best-ranked) orders
+  std::uint64_t max_nodes =
+      50000000;  ///< DFS node budget: a guard against hanging on huge unconstrained sets
 };
 
 namespace detail {
@@ -79,11 +80,13 @@ inline double region_gap(const Region& p, const Region& q) noexcept {
 }
 
 inline std::uint64_t saturating_mul(std::uint64_t a, std::uint64_t b) noexcept {
-  if (a != 0 && b > std::numeric_limits<std::uint64_t>::max() / a) return std::numeric_limits<std::uint64_t>::max();
+  if (a != 0 && b > std::numeric_limits<std::uint64_t>::max() / a)
+    return std::numeric_limits<std::uint64_t>::max();
   return a * b;
 }
 inline std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) noexcept {
-  return b > std::numeric_limits<std::uint64_t>::max() - a ? std::numeric_limits<std::uint64_t>::max() : a + b;
+  return b > std::numeric_limits<std::uint64_t>::max() - a ? std::numeric_limits<std::uint64_t>::max()
+                                                           : a + b;
 }
 
 /// Shortest round-trip text for a number in messages ("6", "20", "1.25", "inf").
@@ -105,12 +108,12 @@ struct CandidateSearch {
   Vec2 start;
   double inv_speed = 0.0;
   CandidateOptions options;
-  std::vector<std::uint64_t> pred_mask;   // pred_mask[j]: goals that must come before j
-  std::vector<double> start_gap;          // gap start -> goal
-  std::vector<double> gap;                // n x n region gaps
-  std::vector<std::uint64_t> factorial;   // saturating k!
+  std::vector<std::uint64_t> pred_mask;  // pred_mask[j]: goals that must come before j
+  std::vector<double> start_gap;         // gap start -> goal
+  std::vector<double> gap;               // n x n region gaps
+  std::vector<std::uint64_t> factorial;  // saturating k!
   std::vector<int> prefix;
-  std::vector<CandidateOrder> heap;       // max-heap by "worse"
+  std::vector<CandidateOrder> heap;  // max-heap by "worse"
   CandidatePlans* out = nullptr;
   std::uint64_t nodes = 0;
   // Most informative deadline failure: deepest, then least late.
@@ -196,8 +199,9 @@ struct CandidateSearch {
 inline CandidatePlans candidate_plans(std::span<const TimedGoal> goals, const Vec2& start, double max_speed,
                                       CandidateOptions options = {}) {
   const std::size_t n = goals.size();
-  if (n > 64) throw InvalidArgument("candidate_plans: at most 64 goals, got " + std::to_string(n));
-  if (!(max_speed > 0.0)) throw InvalidArgument("candidate_plans: max_speed must be > 0, got " + detail::fmt_num(max_speed));
+  if (n > 64) throw InvalidArgument("candidate_plans: at most 64 goals, got " + std::to_string(n), "spec");
+  if (!(max_speed > 0.0))
+    throw InvalidArgument("candidate_plans: max_speed must be > 0, got " + detail::fmt_num(max_speed));
   if (!start.allFinite()) throw InvalidArgument("candidate_plans: start is not finite");
   for (std::size_t i = 0; i < n; ++i) {
     const TimedGoal& g = goals[i];
@@ -238,7 +242,8 @@ inline CandidatePlans candidate_plans(std::span<const TimedGoal> goals, const Ve
   s.gap.assign(n * n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     s.start_gap[i] = goals[i].region.distance(start);
-    for (std::size_t j = 0; j < n; ++j) s.gap[i * n + j] = detail::region_gap(goals[i].region, goals[j].region);
+    for (std::size_t j = 0; j < n; ++j)
+      s.gap[i * n + j] = detail::region_gap(goals[i].region, goals[j].region);
   }
   s.prefix.reserve(n);
   s.dfs(0, -1, 0.0, 0.0);
@@ -249,17 +254,18 @@ inline CandidatePlans candidate_plans(std::span<const TimedGoal> goals, const Ve
   if (s.fail_goal >= 0) {
     std::string after = "start";
     for (int k : s.fail_prefix) after += " -> " + std::to_string(k);
-    const std::string why = detail::goal_text(goals, s.fail_goal) + " cannot be reached before t=" +
-                            detail::fmt_num(s.fail_time) + " (after " + after + ", straight lines at " +
-                            detail::fmt_num(max_speed) + " m/s)";
+    const std::string why = detail::goal_text(goals, s.fail_goal) +
+                            " cannot be reached before t=" + detail::fmt_num(s.fail_time) + " (after " +
+                            after + ", straight lines at " + detail::fmt_num(max_speed) + " m/s)";
     text += out.feasible == 0 ? "no order meets the deadlines: " + why + "\n"
                               : "deadline pruning example: " + why + "\n";
   }
-  text += std::to_string(out.feasible) + " of " + std::to_string(out.permutations) + " orders survive: " +
-          std::to_string(out.pruned_by_precedence) + " removed by precedence, " +
+  text += std::to_string(out.feasible) + " of " + std::to_string(out.permutations) +
+          " orders survive: " + std::to_string(out.pruned_by_precedence) + " removed by precedence, " +
           std::to_string(out.pruned_by_deadline) + " by deadlines";
   if (out.orders.size() < out.feasible) text += ", best " + std::to_string(out.orders.size()) + " kept";
-  if (!out.complete) text += "; search stopped after " + std::to_string(options.max_nodes) + " nodes (incomplete)";
+  if (!out.complete)
+    text += "; search stopped after " + std::to_string(options.max_nodes) + " nodes (incomplete)";
   out.explanation = std::move(text);
   return out;
 }
