@@ -41,6 +41,8 @@
 #include <string>
 #include <vector>
 
+#include "cli.hpp"
+
 namespace {
 
 constexpr const char* kUsage =
@@ -61,18 +63,9 @@ struct Args {
   std::optional<std::string> log;
 };
 
-struct UsageError {
-  std::string message;
-};
+using lgsst::cli::UsageError;
 
-template <class T>
-T parse_number(const std::string& flag, const std::string& text) {
-  T value{};
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end) throw UsageError{flag + ": not a valid number: \"" + text + "\""};
-  return value;
-}
+using lgsst::cli::parse_number;
 
 std::vector<lgsst::Algorithm> parse_algorithms(const std::string& text) {
   std::vector<lgsst::Algorithm> out;
@@ -132,13 +125,7 @@ Args parse_args(int argc, char** argv) {
   return a;
 }
 
-std::string fmt(double v, int digits = 4) {
-  if (std::isnan(v)) return "-";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
+using lgsst::cli::fmt;
 
 std::string num17(double v) {
   return lgsst::io::round_trip(v);
@@ -421,22 +408,11 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
 }  // namespace
 
 int main(int argc, char** argv) {
-  Args args;
-  try {
-    args = parse_args(argc, argv);
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "lgsst-bench: %s\n%s", e.message.c_str(), kUsage);
-    return 2;
-  }
-  try {
-    const lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
-    return lgsst::io::visit_model(problem.robot,
-                                  [&](const auto& model) { return run(model, problem, args); });
-  } catch (const lgsst::Error& e) {
-    std::fprintf(stderr, "lgsst-bench: %s: %s\n", args.problem.c_str(), e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "lgsst-bench: %s: internal error: %s\n", args.problem.c_str(), e.what());
-    return 2;
-  }
+  return lgsst::cli::guarded_main(
+      "lgsst-bench", kUsage, [&] { return parse_args(argc, argv); },
+      [&](const Args& args) {
+        const lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
+        return lgsst::io::visit_model(problem.robot,
+                                      [&](const auto& model) { return run(model, problem, args); });
+      });
 }

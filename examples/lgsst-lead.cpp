@@ -24,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "cli.hpp"
+
 namespace {
 
 constexpr const char* kUsage =
@@ -38,9 +40,7 @@ struct Args {
   bool bench = false;
 };
 
-struct UsageError {
-  std::string message;
-};
+using lgsst::cli::UsageError;
 
 Args parse_args(int argc, char** argv) {
   Args a;
@@ -284,28 +284,11 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
 }  // namespace
 
 int main(int argc, char** argv) {
-  Args args;
-  try {
-    args = parse_args(argc, argv);
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "lgsst-lead: %s\n%s", e.message.c_str(), kUsage);
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "lgsst-lead: %s\n", e.what());
-    return 2;
-  }
-  try {
-    const lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
-    return lgsst::io::visit_model(problem.robot,
-                                  [&](const auto& model) { return run(model, problem, args); });
-  } catch (const lgsst::Error& e) {
-    std::fprintf(stderr, "lgsst-lead: %s: %s\n", args.problem.c_str(), e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "lgsst-lead: %s: internal error: %s\n", args.problem.c_str(), e.what());
-    return 2;
-  } catch (...) {
-    std::fprintf(stderr, "lgsst-lead: %s: internal error\n", args.problem.c_str());
-    return 2;
-  }
+  return lgsst::cli::guarded_main(
+      "lgsst-lead", kUsage, [&] { return parse_args(argc, argv); },
+      [&](const Args& args) {
+        const lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
+        return lgsst::io::visit_model(problem.robot,
+                                      [&](const auto& model) { return run(model, problem, args); });
+      });
 }

@@ -23,6 +23,8 @@
 #include <system_error>
 #include <vector>
 
+#include "cli.hpp"
+
 namespace {
 
 constexpr const char* kUsage =
@@ -39,18 +41,9 @@ struct Args {
   bool quiet = false;
 };
 
-struct UsageError {
-  std::string message;
-};
+using lgsst::cli::UsageError;
 
-template <class T>
-T parse_number(const std::string& flag, const std::string& text) {
-  T value{};
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end) throw UsageError{flag + ": not a valid number: \"" + text + "\""};
-  return value;
-}
+using lgsst::cli::parse_number;
 
 Args parse_args(int argc, char** argv) {
   Args a;
@@ -129,12 +122,7 @@ std::string format_order(const std::vector<int>& order) {
   return s + "]";
 }
 
-std::string fmt(double v, int digits = 4) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
+using lgsst::cli::fmt;
 
 template <lgsst::Dynamics D>
 int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) {
@@ -211,36 +199,19 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
 }  // namespace
 
 int main(int argc, char** argv) {
-  Args args;
-  try {
-    args = parse_args(argc, argv);
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "lgsst-plan: %s\n%s", e.message.c_str(), kUsage);
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "lgsst-plan: %s\n", e.what());
-    return 2;
-  }
-  try {
-    lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
-    if (args.seed) problem.planner.seed = *args.seed;
-    if (args.time_limit) problem.planner.time_limit = *args.time_limit;
-    if (args.algorithm)
-      problem.planner.algorithm =
-          *args.algorithm == "sst-stl" ? lgsst::Algorithm::SstStl : lgsst::Algorithm::LgSstStl;
-    if (args.threads) problem.planner.threads = *args.threads;
-    if (args.out) check_writable("--out", *args.out);
-    if (args.svg) check_writable("--svg", *args.svg);
-    return lgsst::io::visit_model(problem.robot,
-                                  [&](const auto& model) { return run(model, problem, args); });
-  } catch (const lgsst::Error& e) {
-    std::fprintf(stderr, "lgsst-plan: %s: %s\n", args.problem.c_str(), e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "lgsst-plan: %s: internal error: %s\n", args.problem.c_str(), e.what());
-    return 2;
-  } catch (...) {
-    std::fprintf(stderr, "lgsst-plan: %s: internal error\n", args.problem.c_str());
-    return 2;
-  }
+  return lgsst::cli::guarded_main(
+      "lgsst-plan", kUsage, [&] { return parse_args(argc, argv); },
+      [&](const Args& args) {
+        lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
+        if (args.seed) problem.planner.seed = *args.seed;
+        if (args.time_limit) problem.planner.time_limit = *args.time_limit;
+        if (args.algorithm)
+          problem.planner.algorithm =
+              *args.algorithm == "sst-stl" ? lgsst::Algorithm::SstStl : lgsst::Algorithm::LgSstStl;
+        if (args.threads) problem.planner.threads = *args.threads;
+        if (args.out) check_writable("--out", *args.out);
+        if (args.svg) check_writable("--svg", *args.svg);
+        return lgsst::io::visit_model(problem.robot,
+                                      [&](const auto& model) { return run(model, problem, args); });
+      });
 }

@@ -99,6 +99,8 @@
 namespace ob = ompl::base;
 namespace oc = ompl::control;
 
+#include "../cli.hpp"
+
 namespace {
 
 constexpr const char* kUsage =
@@ -119,18 +121,9 @@ struct Args {
   std::optional<std::string> log;
 };
 
-struct UsageError {
-  std::string message;
-};
+using lgsst::cli::UsageError;
 
-template <class T>
-T parse_number(const std::string& flag, const std::string& text) {
-  T value{};
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end) throw UsageError{flag + ": not a valid number: \"" + text + "\""};
-  return value;
-}
+using lgsst::cli::parse_number;
 
 Args parse_args(int argc, char** argv) {
   Args a;
@@ -166,13 +159,7 @@ Args parse_args(int argc, char** argv) {
   return a;
 }
 
-std::string fmt(double v, int digits = 4) {
-  if (std::isnan(v)) return "-";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
+using lgsst::cli::fmt;
 
 std::string one_word(std::string s, const std::string& fallback) {
   for (char& c : s)
@@ -827,22 +814,11 @@ int run(const D& d, const lgsst::io::Problem& problem, const Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  Args args;
-  try {
-    args = parse_args(argc, argv);
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "ompl-sst-stl: %s\n%s", e.message.c_str(), kUsage);
-    return 2;
-  }
-  try {
-    const lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
-    return lgsst::io::visit_model(problem.robot,
-                                  [&](const auto& model) { return run(model, problem, args); });
-  } catch (const lgsst::Error& e) {
-    std::fprintf(stderr, "ompl-sst-stl: %s: %s\n", args.problem.c_str(), e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ompl-sst-stl: %s: internal error: %s\n", args.problem.c_str(), e.what());
-    return 2;
-  }
+  return lgsst::cli::guarded_main(
+      "ompl-sst-stl", kUsage, [&] { return parse_args(argc, argv); },
+      [&](const Args& args) {
+        const lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
+        return lgsst::io::visit_model(problem.robot,
+                                      [&](const auto& model) { return run(model, problem, args); });
+      });
 }
