@@ -2,12 +2,15 @@
 // independent RK4, checked sample by sample for bounds and collisions, and its robustness is
 // recomputed both by the offline evaluator and by a hand-written evaluator of the paper's fragment.
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <lgsst/io/models.hpp>
 #include <lgsst/io/problem.hpp>
 #include <lgsst/io/result.hpp>
 #include <lgsst/planner.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "catch.hpp"
@@ -184,6 +187,33 @@ TEST_CASE("an impossible deadline ends at the time limit with the best trajector
   REQUIRE(r.planning_time < o.time_limit * 1.5 + 0.5);
   REQUIRE(!r.states.empty());
   REQUIRE(r.notes.find("deadline") != std::string::npos);
+}
+
+TEST_CASE("the cancellation hook stops planning early and keeps the best trajectory", "[e2e][planner]") {
+  // Experiment 2 with a 60 s limit: cancelled from another thread after 0.5 s, plan() must return
+  // within about a second with a trajectory as complete as at a time limit.
+  auto problem = lgsst::io::load_problem(problem_path("paper-exp2"));
+  const lgsst::dynamics::Ackermann car(problem.robot.wheelbase, problem.robot.speed, problem.robot.steering);
+  const auto start = lgsst::io::start_state(car, problem);
+  const auto formula = lgsst::io::parse_spec(car, problem);
+  std::atomic<bool> cancel{false};
+  problem.planner.time_limit = 60;
+  problem.planner.cancel = &cancel;
+  std::thread canceller([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    cancel.store(true);
+  });
+  const auto r = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
+  canceller.join();
+  REQUIRE(r.planning_time >= 0.45);
+  REQUIRE(r.planning_time < 0.5 + 1.0 * kSlowdown);
+  REQUIRE(!r.states.empty());
+  REQUIRE(r.iterations > 0);
+  // Cancelled before planning starts: returns at once with the start alone or a short trajectory.
+  cancel.store(true);
+  const auto early = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
+  REQUIRE(early.planning_time < 0.5 * kSlowdown);
+  REQUIRE(!early.states.empty());
 }
 
 TEST_CASE("safety conjuncts outside the fragment are honoured", "[e2e][planner]") {

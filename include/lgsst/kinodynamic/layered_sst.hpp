@@ -85,6 +85,8 @@ struct SstOptions {
   bool sst_star = false;
   std::uint64_t sst_star_iterations = 100000;
   double sst_star_factor = 0.8;
+  /// Polled with the clock; true = return from run() as at the deadline (PlannerOptions::cancel).
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 /// Counters of a run, for progress lines and benchmark logs.
@@ -222,6 +224,7 @@ class LayeredSst {
       }
       if (now >= deadline) return finish(progress);
       if (stop != nullptr && stop->load(std::memory_order_relaxed)) return finish(progress);
+      if (opt_.cancel != nullptr && opt_.cancel->load(std::memory_order_relaxed)) return finish(progress);
     }
   }
 

@@ -123,6 +123,7 @@ inline kino::SstOptions sst_options(const PlannerOptions& o, double horizon) {
   s.sst_star = o.sst_star;
   s.sst_star_iterations = o.sst_star_iterations;
   s.sst_star_factor = o.sst_star_factor;
+  s.cancel = o.cancel;
   return s;
 }
 
@@ -203,6 +204,9 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   const auto deadline =
       t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit));
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  auto cancelled = [&] {
+    return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed);
+  };
 
   typename D::State x0 = start;
   dynamics.normalize(x0);
@@ -398,7 +402,7 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
         round = queue.front().second;
         queue.pop_front();
       }
-      if (Clock::now() >= deadline) return;
+      if (Clock::now() >= deadline || cancelled()) return;
       Job& job = jobs[ji];
       if (!ensure_planner(job)) continue;  // a job is owned by one worker at a time
       std::uint64_t budget = jobs.size() == 1 ? 0 : (kSlice << std::min(round, 20));
@@ -426,7 +430,7 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
         }
         return;
       }
-      if (Clock::now() >= deadline) return;
+      if (Clock::now() >= deadline || cancelled()) return;
       std::lock_guard<std::mutex> lock(queue_mutex);
       queue.emplace_back(ji, round + 1);
     }

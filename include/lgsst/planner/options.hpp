@@ -2,6 +2,7 @@
 /// \file Options of the high-level planner (Alg. 1) and of the SST planners it runs (Alg. 4).
 /// Every field has a problem-file key of the same name under "planner" (FORMATS.md section 3).
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -56,6 +57,11 @@ struct PlannerOptions {
   bool sst_star = false;                       ///< key "sst_star"
   std::uint64_t sst_star_iterations = 100000;  ///< key "sst_star_iterations": K, the first phase
   double sst_star_factor = 0.8;                ///< key "sst_star_factor": xi in (0, 1)
+
+  /// Cancellation hook (no problem-file key): while planning, `*cancel` is polled about every 32
+  /// iterations; once it is true, plan() stops as at the time limit and returns the best trajectory
+  /// found so far. Setting it from a signal handler is safe (a lock-free atomic). nullptr = none.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 }  // namespace lgsst
