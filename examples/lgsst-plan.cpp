@@ -13,7 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <lgsst/io/models.hpp>
+#include <lgsst/io/plan_problem.hpp>
 #include <lgsst/io/problem.hpp>
 #include <lgsst/io/result.hpp>
 #include <lgsst/io/svg.hpp>
@@ -106,39 +106,16 @@ std::string format_order(const std::vector<int>& order) {
 
 using lgsst::cli::fmt;
 
+/// Reports a result planned by lgsst::io::plan_problem: writes --out and --svg, prints the summary line.
 template <lgsst::Dynamics D>
-int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) {
-  const auto start = lgsst::io::start_state(dynamics, problem);
-  const auto formula = lgsst::io::parse_spec(dynamics, problem);
+int report(const D& dynamics, const typename D::State& start, const lgsst::PlanResult<D>& result,
+           const lgsst::io::Problem& problem, const Args& args, bool progress) {
   const lgsst::PlannerOptions& options = problem.planner;
-
-  lgsst::PlanHooks hooks;
-  hooks.collect_tree = args.svg.has_value();
-  const bool progress = !args.quiet && isatty(STDERR_FILENO) != 0;
-  double next_line = 0.0;
-  if (progress) {
-    hooks.on_progress = [&](const lgsst::ProgressSample& s) {
-      if (s.time < next_line) return;
-      next_line = s.time + 0.25;
-      std::fprintf(stderr, "\r%6.2f s  %10llu iterations  %8zu states  best robustness %-10s %s", s.time,
-                   static_cast<unsigned long long>(s.iterations), s.tree_states,
-                   fmt(s.best_robustness).c_str(), s.solved ? "satisfied" : "");
-      std::fflush(stderr);
-    };
-  }
-  lgsst::PlanResult<D> result;
-  try {
-    result = lgsst::plan(dynamics, problem.workspace, start, formula, options, hooks);
-  } catch (const lgsst::InvalidArgument& e) {
-    throw lgsst::ProblemError("/" + (e.field().empty() ? std::string("planner") : e.field()), e.what());
-  }
   if (progress) std::fputc('\n', stderr);
 
   if (args.out) {
-    const auto doc = lgsst::io::result_json(dynamics, result, problem.name, options.seed);
-    // replace: a name taken from a file name need not be UTF-8, and dump() would throw on it.
-    lgsst::io::write_file_atomic(*args.out,
-                                 doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    lgsst::io::write_file_atomic(*args.out, lgsst::io::result_text(lgsst::io::result_json(
+                                                dynamics, result, problem.name, options.seed)));
   }
   if (args.svg) {
     lgsst::io::SvgScene scene(problem.workspace.lo(), problem.workspace.hi());
@@ -179,6 +156,27 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
   return result.satisfied ? 0 : 1;
 }
 
+int run(const lgsst::io::Problem& problem, const Args& args) {
+  lgsst::PlanHooks hooks;
+  hooks.collect_tree = args.svg.has_value();
+  const bool progress = !args.quiet && isatty(STDERR_FILENO) != 0;
+  double next_line = 0.0;
+  if (progress) {
+    hooks.on_progress = [&](const lgsst::ProgressSample& s) {
+      if (s.time < next_line) return;
+      next_line = s.time + 0.25;
+      std::fprintf(stderr, "\r%6.2f s  %10llu iterations  %8zu states  best robustness %-10s %s", s.time,
+                   static_cast<unsigned long long>(s.iterations), s.tree_states,
+                   fmt(s.best_robustness).c_str(), s.solved ? "satisfied" : "");
+      std::fflush(stderr);
+    };
+  }
+  return lgsst::io::plan_problem(problem, hooks,
+                                 [&](const auto& dynamics, const auto& start, const auto& result) {
+                                   return report(dynamics, start, result, problem, args, progress);
+                                 });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -194,7 +192,6 @@ int main(int argc, char** argv) {
         if (args.threads) problem.planner.threads = *args.threads;
         if (args.out) check_writable("--out", *args.out);
         if (args.svg) check_writable("--svg", *args.svg);
-        return lgsst::io::visit_model(problem.robot,
-                                      [&](const auto& model) { return run(model, problem, args); });
+        return run(problem, args);
       });
 }

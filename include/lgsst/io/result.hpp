@@ -78,4 +78,10 @@ nlohmann::json result_json(const D& dynamics, const PlanResult<D>& r, const std:
   return out;
 }
 
+/// The text of a result file as lgsst-plan writes it: one-space indentation, a final newline, and
+/// invalid UTF-8 replaced (a name taken from a file name need not be UTF-8, and dump() would throw).
+inline std::string result_text(const nlohmann::json& doc) {
+  return doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
 }  // namespace lgsst::io
