@@ -186,7 +186,8 @@ lgsst::io::Problem load(py::handle problem, const py::kwargs& overrides) {
         "lgsst.plan: problem must be a dict (the problem-file schema) or a path (str or "
         "os.PathLike), got " +
         type_name(problem).cast<std::string>());
-  const std::string path = py::module_::import("os").attr("fsdecode")(problem).cast<std::string>();
+  // fsencode: the file name's bytes, as the program gets them from argv (need not be UTF-8).
+  const std::string path = py::module_::import("os").attr("fsencode")(problem).cast<std::string>();
   // The program's loader first: every error (unreadable file, bad JSON, bad value) exactly as lgsst-plan's.
   lgsst::io::Problem loaded = lgsst::io::load_problem(path);
   if (overrides.empty()) return loaded;
@@ -367,7 +368,12 @@ std::vector<std::string> names_of(const py::object& names, const char* what) {
   if (names.is_none()) throw py::type_error(std::string(what) + ": names= is required");
   if (py::isinstance<py::str>(names))
     throw py::type_error(std::string(what) + ": names must be a sequence of strings, not one string");
-  return names.cast<std::vector<std::string>>();
+  try {
+    return names.cast<std::vector<std::string>>();
+  } catch (const py::cast_error&) {
+    throw py::type_error(std::string(what) + ": names must be a sequence of strings, got " +
+                         py::repr(names).cast<std::string>());
+  }
 }
 
 lgsst::stl::Formula parse_formula(const std::string& spec, const std::vector<std::string>& names) {

@@ -4,6 +4,7 @@
 import copy
 import json
 import math
+import os
 
 import numpy as np
 import pytest
@@ -58,7 +59,7 @@ PLAN_ROWS = [r for r in CASES if r["program"] == "lgsst-plan" and r.get("exit", 
 def program_message(lgsst_plan, path):
     p = run([lgsst_plan, str(path), "--quiet"])
     assert p.returncode == 2, p.stdout + p.stderr
-    prefix = f"lgsst-plan: {path}: "
+    prefix = f"lgsst-plan: {os.fsencode(path).decode('utf-8', 'backslashreplace')}: "
     assert p.stderr.startswith(prefix), p.stderr
     return p.stderr[len(prefix):].rstrip("\n")
 
@@ -89,7 +90,8 @@ def test_bad_problem_raises_the_programs_message(row, lgsst_plan, tmp_path):
 
 
 def test_unreadable_files(lgsst_plan, tmp_path):
-    for path in (tmp_path / "missing.json", tmp_path, BAD / "files" / "invalid-utf8.json"):
+    not_utf8_name = tmp_path / "caf\udce9.json"  # a file name whose bytes are not UTF-8
+    for path in (tmp_path / "missing.json", tmp_path, BAD / "files" / "invalid-utf8.json", not_utf8_name):
         expected = program_message(lgsst_plan, path)
         with pytest.raises(lgsst.ProblemError) as e:
             lgsst.plan(str(path))
@@ -193,6 +195,8 @@ def test_spec_errors():
         lgsst.Monitor("", ["x"])
     with pytest.raises(TypeError):
         lgsst.parse("x >= 1", "x")  # names is a sequence, not one string
+    with pytest.raises(TypeError, match="names must be a sequence of strings"):
+        lgsst.parse("x >= 1", [1, 2])
 
 
 def test_bad_signals():
