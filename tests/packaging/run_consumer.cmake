@@ -53,7 +53,7 @@ if(MODE STREQUAL "find-package")
   set(prefix "${WORK_DIR}/prefix")
   run("${CMAKE_COMMAND}" -S "${LGSST_SOURCE_DIR}" -B "${WORK_DIR}/lgsst-build" ${toolchain_args}
       -DLGSST_BUILD_TESTS=OFF -DLGSST_BUILD_EXAMPLES=OFF -DLGSST_BUILD_FUZZERS=OFF -DLGSST_INSTALL=ON
-      "-DCMAKE_INSTALL_PREFIX=${prefix}")
+      -DLGSST_BUILD_PYTHON=OFF "-DCMAKE_INSTALL_PREFIX=${prefix}")  # the Python module: ctest python:install
   run("${CMAKE_COMMAND}" --build "${WORK_DIR}/lgsst-build")
   run("${CMAKE_COMMAND}" --install "${WORK_DIR}/lgsst-build")
 
