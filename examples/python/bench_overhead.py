@@ -8,7 +8,8 @@ Plans the problem with stop_at_first (seed 1) `runs` times each way, interleaved
 program, ...) so that a machine busy with other work slows both alike, and prints the medians of the
 wall time and of the planning_time each reports: for the program, the process's wall time (start-up,
 loading, planning, writing --out) and its result file's planning_time; for the module, the wall time of
-the plan() call (loading, planning, building the arrays and the result JSON) and result.planning_time.
+the plan() call (loading, planning, building the arrays and the result JSON) and result.planning_time;
+then the module alone, `runs` calls back to back.
 """
 
 import argparse
@@ -51,14 +52,23 @@ def main():
             mod_wall.append(time.perf_counter() - start)
             mod_plan.append(r.planning_time)
             same += r.to_dict()["trajectory"] == program["trajectory"]
+        # The module alone, calls back to back (warm caches, no process in between).
+        warm_wall, warm_plan = [], []
+        for _ in range(args.runs):
+            start = time.perf_counter()
+            r = lgsst.plan(problem)
+            warm_wall.append(time.perf_counter() - start)
+            warm_plan.append(r.planning_time)
 
     ms = lambda xs: f"{1000 * statistics.median(xs):8.3f} ms"  # noqa: E731
     print(f"{doc.get('name', problem.stem)}, stop_at_first, seed {doc['planner'].get('seed', 1)}, "
           f"{args.runs} runs each, interleaved; medians:")
     print(f"  lgsst-plan process   wall {ms(prog_wall)}   planning_time {ms(prog_plan)}")
     print(f"  lgsst.plan() call    wall {ms(mod_wall)}   planning_time {ms(mod_plan)}")
+    print(f"  plan() back to back  wall {ms(warm_wall)}   planning_time {ms(warm_plan)}")
     print(f"  wall - planning_time: program {ms([w - p for w, p in zip(prog_wall, prog_plan)])}, "
-          f"plan() {ms([w - p for w, p in zip(mod_wall, mod_plan)])}")
+          f"plan() {ms([w - p for w, p in zip(mod_wall, mod_plan)])}, "
+          f"back to back {ms([w - p for w, p in zip(warm_wall, warm_plan)])}")
     print(f"  same trajectory in {same} of {args.runs} pairs")
 
 
