@@ -353,3 +353,38 @@ TEST_CASE("large predicates and long skeletons use the fallback scratch", "[stl]
   const Formula g = parse(right, kXY);
   check_trace(g, Monitor(g), stltest::gen_signal(rng, 6), counts);
 }
+
+TEST_CASE("monitor equals offline robustness with NaN-producing predicates", "[stl][nan]") {
+  lgsst::Rng rng(4242);
+  Counts counts;
+  for (int i = 0; i < 2000; ++i) {
+    // Exact fragment (values compared to the bit) and nested formulas (bounds and star checked).
+    const bool fragment = i % 2 == 0;
+    const std::string text =
+        stltest::gen_formula(rng, static_cast<int>(rng.uniform_int(1, 4)), fragment, true, /*nan*/ true);
+    INFO(text);
+    const Formula f = parse(text, kXY);
+    const Monitor mon(f);
+    if (fragment) REQUIRE(mon.exact());
+    check_trace(f, mon, stltest::gen_signal(rng, static_cast<std::size_t>(rng.uniform_int(1, 14))), counts);
+  }
+  REQUIRE(counts.exact_values > 5000);
+}
+
+TEST_CASE("monitor: a NaN predicate is -inf in either operand order", "[stl][nan]") {
+  const std::vector<std::string> names{"x"};
+  for (const char* text : {"F[0,2](x >= 4) & sqrt(x - 5) >= 0", "sqrt(x - 5) >= 0 & F[0,2](x >= 4)",
+                           "F[0,2](x >= 4) | sqrt(x - 5) >= 0", "sqrt(x - 5) >= 0 | F[0,2](x >= 4)"}) {
+    INFO(text);
+    const Formula f = parse(text, names);
+    const Monitor mon(f);
+    std::vector<double> rec(mon.record_size());
+    mon.reset(rec.data());
+    const double xs[] = {3.0, 3.0, 6.0};
+    for (int k = 0; k < 3; ++k) mon.step(rec.data(), k, &xs[k]);
+    const Verdict v = mon.verdict(rec.data());
+    const bool is_and = std::string(text).find('&') != std::string::npos;
+    CHECK(v.value == (is_and ? -kInf : 2.0));
+    CHECK_FALSE(std::isnan(v.star));
+  }
+}

@@ -156,3 +156,60 @@ TEST_CASE("bad signals are rejected with InvalidArgument", "[stl]") {
   const std::vector<double> v3 = {0, 0, 9, 2, 0, 9};
   REQUIRE(robustness(f, SignalView{t, v3, 3}) == 1);
 }
+
+TEST_CASE("a NaN predicate is -inf, its negation +inf, whatever the evaluation order", "[stl][nan]") {
+  // One signal x: 3 left of 5 (sqrt(x - 5) is NaN there), then 6.
+  const std::vector<double> t{0.0, 1.0, 2.0};
+  const std::vector<double> v{3.0, 3.0, 6.0};
+  const std::vector<std::string> names{"x"};
+  auto rho = [&](const std::string& text) { return robustness(parse(text, names), SignalView{t, v, 1}); };
+  CHECK(rho("sqrt(x - 5) >= 0") == -kInf);
+  CHECK(rho("!(sqrt(x - 5) >= 0)") == kInf);
+  CHECK(rho("sqrt(x - 5) <= 1") == -kInf);
+  CHECK(rho("x / 0 >= 1") == kInf);                          // 3 / 0 = inf: defined, not NaN
+  CHECK(rho("(x - 3) / 0 >= 1") == -kInf);                   // 0 / 0
+  CHECK(rho("F[2,2](sqrt(x - 5) >= 0)") == std::sqrt(1.0));  // defined at t = 2
+  // Order independence: & and | with a NaN operand give the same value both ways.
+  CHECK(rho("F[0,2](x >= 4) & sqrt(x - 5) >= 0") == -kInf);
+  CHECK(rho("sqrt(x - 5) >= 0 & F[0,2](x >= 4)") == -kInf);
+  CHECK(rho("F[0,2](x >= 4) | sqrt(x - 5) >= 0") == 2.0);
+  CHECK(rho("sqrt(x - 5) >= 0 | F[0,2](x >= 4)") == 2.0);
+  CHECK(rho("(sqrt(x - 5) >= 0) -> (x >= 4)") == kInf);
+  CHECK(rho("G(sqrt(x - 5) >= 0)") == -kInf);
+  // psi at t = 2 needs phi on [0, 2), which is -inf there: only j = 0 counts (psi = 3 - 6).
+  CHECK(rho("(sqrt(x - 5) >= 0) U[0,2] (x >= 6)") == -3.0);
+  CHECK(rho("(x >= 0) U[0,2] (sqrt(x - 5) >= 1)") == std::sqrt(1.0) - 1.0);
+  // A NaN state value is a NaN predicate too.
+  const std::vector<double> vn{std::nan(""), 1.0, 2.0};
+  CHECK(robustness(parse("x >= 0", names), SignalView{t, vn, 1}) == -kInf);
+  CHECK(robustness(parse("F(x >= 0)", names), SignalView{t, vn, 1}) == 2.0);
+}
+
+TEST_CASE("offline robustness equals the brute-force oracle with NaN-producing predicates", "[stl][nan]") {
+  lgsst::Rng rng(77);
+  int nan_cases = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const std::string text =
+        stltest::gen_formula(rng, static_cast<int>(rng.uniform_int(1, 4)), false, true, /*nan*/ true);
+    const auto f = parse(text, kXY);
+    const auto sig = stltest::gen_signal(rng, static_cast<std::size_t>(rng.uniform_int(1, 18)));
+    const auto got = robustness_trace(f, SignalView{sig.t, sig.v, 2});
+    const auto want = stltest::brute(f, f.root(), sig.t, sig.v, 2);
+    INFO(text);
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      REQUIRE_FALSE(std::isnan(got[k]));
+      REQUIRE(got[k] == want[k]);
+    }
+    // Count the cases where some predicate really was NaN: the unprotected oracle differs or is NaN.
+    bool any_nan = false;
+    for (std::size_t n = 0; n < f.size() && !any_nan; ++n) {
+      const int id = static_cast<int>(n);
+      if (!lgsst::stl::is_comparison(f.node(id).kind)) continue;
+      const auto c = f.children(id);
+      const auto a = stltest::brute(f, c[0], sig.t, sig.v, 2), b = stltest::brute(f, c[1], sig.t, sig.v, 2);
+      for (std::size_t k = 0; k < a.size(); ++k) any_nan = any_nan || std::isnan(a[k] - b[k]);
+    }
+    nan_cases += any_nan;
+  }
+  REQUIRE(nan_cases > 300);
+}

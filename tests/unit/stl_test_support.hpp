@@ -67,18 +67,31 @@ inline std::string gen_interval(lgsst::Rng& rng) {
   return "[" + a + sep + b + "]";
 }
 
-inline std::string gen_pred(lgsst::Rng& rng) {
+/// An expression that is NaN on part of the plane (sqrt of a negative, 0/0, inf - inf).
+inline std::string gen_nan_expr(lgsst::Rng& rng) {
+  static const char* const nans[] = {"sqrt(x - 1)", "sqrt(y)",       "x / 0",         "(x - y) / (x - y)",
+                                     "y / x",       "x / 0 - y / 0", "sqrt(-abs(x))", "0 * (1 / y)"};
+  return one_of(rng, nans);
+}
+
+/// A random predicate; with `nan`, half of them compare an expression that is NaN somewhere.
+inline std::string gen_pred(lgsst::Rng& rng, bool nan = false) {
   static const char* const cmps[] = {" >= ", " > ", " <= ", " < "};
+  if (nan && rng.bernoulli(0.5))
+    return rng.bernoulli(0.5) ? gen_nan_expr(rng) + one_of(rng, cmps) + gen_expr(rng, 0)
+                              : gen_expr(rng, 1) + one_of(rng, cmps) + gen_nan_expr(rng);
   return gen_expr(rng, 2) + one_of(rng, cmps) + gen_expr(rng, 1);
 }
 
-/// Random formula of depth <= depth; temporal operands are non-temporal when `fragment`.
-inline std::string gen_formula(lgsst::Rng& rng, int depth, bool fragment = false, bool temporal_ok = true) {
+/// Random formula of depth <= depth; temporal operands are non-temporal when `fragment`; with `nan`
+/// many predicates are NaN on part of the plane.
+inline std::string gen_formula(lgsst::Rng& rng, int depth, bool fragment = false, bool temporal_ok = true,
+                               bool nan = false) {
   if (depth <= 0 || rng.bernoulli(0.15)) {
     const int k = pick(rng, 12);
     if (k == 0) return "true";
     if (k == 1) return "false";
-    return "(" + gen_pred(rng) + ")";
+    return "(" + gen_pred(rng, nan) + ")";
   }
   static const char* const nots[] = {"!", "not "};
   static const char* const ands[] = {" & ", " && ", " and "};
@@ -91,25 +104,26 @@ inline std::string gen_formula(lgsst::Rng& rng, int depth, bool fragment = false
   const bool inner_temporal = temporal_ok && !fragment;
   switch (k) {
     case 0:
-      return std::string(one_of(rng, nots)) + "(" + gen_formula(rng, depth - 1, fragment, temporal_ok) + ")";
+      return std::string(one_of(rng, nots)) + "(" + gen_formula(rng, depth - 1, fragment, temporal_ok, nan) +
+             ")";
     case 1:
-      return "(" + gen_formula(rng, depth - 1, fragment, temporal_ok) + one_of(rng, ands) +
-             gen_formula(rng, depth - 1, fragment, temporal_ok) + ")";
+      return "(" + gen_formula(rng, depth - 1, fragment, temporal_ok, nan) + one_of(rng, ands) +
+             gen_formula(rng, depth - 1, fragment, temporal_ok, nan) + ")";
     case 2:
-      return "(" + gen_formula(rng, depth - 1, fragment, temporal_ok) + one_of(rng, ors) +
-             gen_formula(rng, depth - 1, fragment, temporal_ok) + ")";
+      return "(" + gen_formula(rng, depth - 1, fragment, temporal_ok, nan) + one_of(rng, ors) +
+             gen_formula(rng, depth - 1, fragment, temporal_ok, nan) + ")";
     case 3:
-      return "(" + gen_formula(rng, depth - 1, fragment, temporal_ok) + one_of(rng, imps) +
-             gen_formula(rng, depth - 1, fragment, temporal_ok) + ")";
+      return "(" + gen_formula(rng, depth - 1, fragment, temporal_ok, nan) + one_of(rng, imps) +
+             gen_formula(rng, depth - 1, fragment, temporal_ok, nan) + ")";
     case 4:
       return std::string(one_of(rng, evs)) + gen_interval(rng) + "(" +
-             gen_formula(rng, depth - 1, fragment, inner_temporal) + ")";
+             gen_formula(rng, depth - 1, fragment, inner_temporal, nan) + ")";
     case 5:
       return std::string(one_of(rng, als)) + gen_interval(rng) + "(" +
-             gen_formula(rng, depth - 1, fragment, inner_temporal) + ")";
+             gen_formula(rng, depth - 1, fragment, inner_temporal, nan) + ")";
     default:
-      return "(" + gen_formula(rng, depth - 1, fragment, inner_temporal) + ")" + one_of(rng, uns) +
-             gen_interval(rng) + " (" + gen_formula(rng, depth - 1, fragment, inner_temporal) + ")";
+      return "(" + gen_formula(rng, depth - 1, fragment, inner_temporal, nan) + ")" + one_of(rng, uns) +
+             gen_interval(rng) + " (" + gen_formula(rng, depth - 1, fragment, inner_temporal, nan) + ")";
   }
 }
 
@@ -195,10 +209,12 @@ inline std::vector<double> brute(const lgsst::stl::Formula& f, int id, const std
       case Kind::Ge:
       case Kind::Gt:
         r = c[0][k] - c[1][k];
+        if (std::isnan(r)) r = -kInf;  // docs/formats.md section 2: a NaN predicate is -inf
         break;
       case Kind::Le:
       case Kind::Lt:
         r = c[1][k] - c[0][k];
+        if (std::isnan(r)) r = -kInf;
         break;
       case Kind::Not:
         r = -c[0][k];

@@ -73,15 +73,16 @@ enum class Op : std::uint8_t {
   Abs,
   Sqrt,
   Add,
-  Sub,   ///< a - b, also >= and >
-  RSub,  ///< b - a, also <= and <
+  Sub,  ///< a - b
   Mul,
   Div,
   Min,      ///< also &
   Max,      ///< also |
   Implies,  ///< max(-a, b)
-  SubC,     ///< top - c0 (e >= c)
-  RSubC,    ///< c0 - top (e <= c)
+  Cmp,      ///< a - b as a predicate (>= and >): NaN becomes -inf (predicate_value)
+  RCmp,     ///< b - a as a predicate (<= and <)
+  SubC,     ///< top - c0 as a predicate (e >= c)
+  RSubC,    ///< c0 - top as a predicate (e <= c)
   Dist,     ///< pop 2n, push dist
   Dist2SC,  ///< push dist((state[i0], state[i1]), (c0, c1))
 };
@@ -121,10 +122,6 @@ inline double run_program(const Instr* p, const Instr* end, const double* x, dou
         --sp;
         sp[-1] = sp[-1] - sp[0];
         break;
-      case Op::RSub:
-        --sp;
-        sp[-1] = sp[0] - sp[-1];
-        break;
       case Op::Mul:
         --sp;
         sp[-1] = sp[-1] * sp[0];
@@ -145,11 +142,19 @@ inline double run_program(const Instr* p, const Instr* end, const double* x, dou
         --sp;
         sp[-1] = dmax(-sp[-1], sp[0]);
         break;
+      case Op::Cmp:
+        --sp;
+        sp[-1] = predicate_value(sp[-1] - sp[0]);
+        break;
+      case Op::RCmp:
+        --sp;
+        sp[-1] = predicate_value(sp[0] - sp[-1]);
+        break;
       case Op::SubC:
-        sp[-1] = sp[-1] - p->c0;
+        sp[-1] = predicate_value(sp[-1] - p->c0);
         break;
       case Op::RSubC:
-        sp[-1] = p->c0 - sp[-1];
+        sp[-1] = predicate_value(p->c0 - sp[-1]);
         break;
       case Op::Dist: {
         const std::size_t m = p->n;
@@ -526,7 +531,7 @@ class Monitor {
                 code_.back().op = ge ? detail::Op::SubC : detail::Op::RSubC;
                 depth -= 1;
               } else {
-                in.op = ge ? detail::Op::Sub : detail::Op::RSub;
+                in.op = ge ? detail::Op::Cmp : detail::Op::RCmp;
                 emit(in, -1);
               }
               break;

@@ -44,6 +44,14 @@ inline double dmin(double a, double b) noexcept {
 inline double dmax(double a, double b) noexcept {
   return b > a ? b : a;
 }
+/// The robustness of a predicate whose comparison gave `r`: r itself, or -inf for NaN (FORMATS.md
+/// section 2 as docs/formats.md defines it: a predicate whose value is undefined, e.g. sqrt(x - 5) >= 0
+/// left of x = 5 or x/0 >= 1 at x = 0, is violated as badly as possible, so its negation holds as well
+/// as possible). Above the predicates no NaN remains, so min/max never see one and the result does not
+/// depend on the order of evaluation.
+inline double predicate_value(double r) noexcept {
+  return r == r ? r : -kPosInf;
+}
 /// One term of dist(): s + (a - c)^2, summed from s = 0 over the coordinates in order.
 inline double dist_term(double s, double a, double c) noexcept {
   const double d = a - c;
@@ -82,10 +90,10 @@ inline double apply_binary(Kind k, double a, double b) noexcept {
       return dmax(a, b);
     case Kind::Ge:
     case Kind::Gt:
-      return a - b;
+      return predicate_value(a - b);
     case Kind::Le:
     case Kind::Lt:
-      return b - a;
+      return predicate_value(b - a);
     case Kind::Implies:
       return dmax(-a, b);
     default:
