@@ -171,7 +171,8 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
     goals = lgsst::stl::extract_fragment(formula, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi))
                 .goals;
   const Vec2 start(problem.start[0], problem.start[1]);
-  const double heading = problem.start.size() > 2 ? problem.start[2] : 0.0;
+  const double heading =
+      problem.start.size() > 2 && model.is_angle(2) ? problem.start[2] : 0.0;  // 0: no heading
   const auto& popt = problem.planner;
   const std::uint64_t seed = args.seed ? *args.seed : popt.seed;
 

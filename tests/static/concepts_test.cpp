@@ -16,6 +16,11 @@ using lgsst::Vec2;
 static_assert(Dynamics<lgsst::dynamics::Ackermann>);
 static_assert(Dynamics<lgsst::dynamics::Unicycle>);
 static_assert(Dynamics<lgsst::dynamics::SecondOrderCar>);
+static_assert(Dynamics<lgsst::dynamics::DoubleIntegrator>);
+// Only the double integrator has a closed-form solution (IntegrationMethod::Exact).
+static_assert(lgsst::HasExactStep<lgsst::dynamics::DoubleIntegrator>);
+static_assert(!lgsst::HasExactStep<lgsst::dynamics::Ackermann>);
+static_assert(!lgsst::HasExactStep<lgsst::dynamics::SecondOrderCar>);
 static_assert(lgsst::dynamics::Dynamics<lgsst::dynamics::Ackermann>);  // also reachable from lgsst::dynamics
 
 /// A minimal model satisfying the concept; the near misses below each break one requirement.

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -475,6 +476,67 @@ TEST_CASE("io: every planner key and the other models", "[io]") {
   REQUIRE(ps.start.size() == 5);
   s["start"][3] = 3.0;
   REQUIRE_THROWS_WITH(lgsst::io::parse_problem(s), Catch::StartsWith("/start/3: initial speed 3"));
+  // The double integrator: velocity and acceleration default to [-1, 1]; start has x, y, vx, vy.
+  json d = base();
+  d["robot"] = json::parse(R"({"model": "double-integrator"})");
+  REQUIRE_THROWS_WITH(lgsst::io::parse_problem(d),
+                      Catch::StartsWith("/start: expected 4 numbers for model double-integrator, got 3"));
+  d["start"] = json::array({0.5, 1.0, 0.0, 0.0});
+  const auto pd = lgsst::io::parse_problem(d);
+  REQUIRE(pd.robot.velocity == std::array<double, 2>{-1, 1});
+  REQUIRE(pd.robot.acceleration == std::array<double, 2>{-1, 1});
+  REQUIRE(pd.planner.integration == lgsst::IntegrationMethod::Exact);  // no key: integrated exactly
+  d["robot"] = json::parse(R"({"model": "double-integrator", "velocity": [-2, 1.5], "acceleration": [-0.5, 2],
+                               "radius": 0.1})");
+  const auto pd2 = lgsst::io::parse_problem(d);
+  REQUIRE(pd2.robot.velocity == std::array<double, 2>{-2, 1.5});
+  REQUIRE(pd2.robot.acceleration == std::array<double, 2>{-0.5, 2});
+  REQUIRE(pd2.workspace.robot_radius() == 0.1);
+  d["planner"]["integration"] = "exact";
+  REQUIRE(lgsst::io::parse_problem(d).planner.integration == lgsst::IntegrationMethod::Exact);
+  const std::vector<std::pair<std::function<void(json&)>, std::string>> bad_di{
+      {[](json& q) {
+         q["robot"]["speed"] = json::array({0, 1});
+       },
+       "/robot/speed: unknown key for model double-integrator"},
+      {[](json& q) {
+         q["robot"]["velocity"] = json::array({0, 0});
+       },
+       "/robot/velocity: the robot cannot move"},
+      {[](json& q) {
+         q["robot"]["velocity"] = json::array({1, -1});
+       },
+       "/robot/velocity: min must be <= max"},
+      {[](json& q) { q["robot"]["velocity"] = json::array({-1}); }, "/robot/velocity: expected 2 numbers"},
+      {[](json& q) { q["robot"]["velocity"] = "fast"; }, "/robot/velocity: expected an array"},
+      {[](json& q) {
+         q["robot"]["acceleration"] = json::array({2, 1});
+       },
+       "/robot/acceleration: min must be <= max"},
+      {[](json& q) {
+         q["robot"]["acceleration"] = json::array({0.0, std::numeric_limits<double>::infinity()});
+       },
+       "/robot/acceleration/1: "},
+      {[](json& q) { q["start"][2] = 3.0; }, "/start/2: initial vx 3 is outside robot velocity [-2, 1.5]"},
+      {[](json& q) { q["start"][3] = -2.5; },
+       "/start/3: initial vy -2.5 is outside robot velocity [-2, 1.5]"},
+      {[](json& q) { q["start"].push_back(0.0); },
+       "/start: expected 4 numbers for model double-integrator, got 5"},
+      {[](json& q) { q["planner"]["integration"] = "rk4"; },
+       "/planner/integration: the double-integrator is integrated exactly: expected \"exact\""},
+      {[](json& q) { q["planner"]["integration"] = "euler"; }, "/planner/integration: the double-integrator"},
+  };
+  for (const auto& [mutate, message] : bad_di) {
+    json q = d;
+    mutate(q);
+    INFO(q.dump());
+    REQUIRE_THROWS_WITH(lgsst::io::parse_problem(q), Catch::StartsWith(message));
+  }
+  // "exact" is only for a model with a closed-form solution.
+  json e = base();
+  e["planner"]["integration"] = "exact";
+  REQUIRE_THROWS_WITH(lgsst::io::parse_problem(e),
+                      Catch::StartsWith("/planner/integration: model ackermann has no closed-form solution"));
   // Integral floats are accepted for integer keys; keys with '/' are escaped in paths.
   json f = base();
   f["planner"]["seed"] = 7.0;

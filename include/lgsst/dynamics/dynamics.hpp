@@ -3,6 +3,7 @@
 
 #include <lgsst/dynamics/ackermann.hpp>
 #include <lgsst/dynamics/concepts.hpp>
+#include <lgsst/dynamics/double_integrator.hpp>
 #include <lgsst/dynamics/integration_method.hpp>
 #include <lgsst/dynamics/integrators.hpp>
 #include <lgsst/dynamics/second_order_car.hpp>

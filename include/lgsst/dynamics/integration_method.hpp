@@ -5,12 +5,13 @@
 
 namespace lgsst {
 
-/// Numerical integration of the dynamics between control changes.
-enum class IntegrationMethod { Rk4, Euler };
+/// Integration of the dynamics between control changes: numerical (RK4, Euler), or the closed-form
+/// solution of a model that has one (the double integrator; see integration_method_for()).
+enum class IntegrationMethod { Rk4, Euler, Exact };
 
-/// "rk4" or "euler", the spelling of the problem and result files.
+/// "rk4", "euler" or "exact", the spelling of the problem and result files.
 inline const char* to_string(IntegrationMethod m) {
-  return m == IntegrationMethod::Rk4 ? "rk4" : "euler";
+  return m == IntegrationMethod::Rk4 ? "rk4" : m == IntegrationMethod::Euler ? "euler" : "exact";
 }
 
 }  // namespace lgsst

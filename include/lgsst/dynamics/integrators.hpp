@@ -1,6 +1,7 @@
 #pragma once
 /// \file Fixed-step integration of a Dynamics model under a constant control (the paper's propagation
-/// between control changes): classical Runge-Kutta 4 or explicit Euler, then normalize().
+/// between control changes): classical Runge-Kutta 4 or explicit Euler, then normalize(); a model with a
+/// closed-form solution (`exact_step`, the double integrator) is always integrated exactly.
 
 #include <lgsst/core/error.hpp>
 #include <lgsst/dynamics/concepts.hpp>
@@ -18,17 +19,51 @@ inline void check_step(double h) {
   if (!std::isfinite(h) || !(h > 0.0))
     throw InvalidArgument("integration step must be finite and > 0, got " + format_number(h));
 }
+
+[[noreturn]] inline void no_exact_solution() {
+  throw InvalidArgument(
+      "integration \"exact\" needs a model with a closed-form solution (double-integrator); use rk4 or euler",
+      "planner");
+}
 }  // namespace detail
 
-/// One step of length h from x under control u (RK4 or Euler), normalized; throws InvalidArgument
-/// unless h is finite and > 0.
+/// Satisfied by a model whose dynamics have a closed-form solution: `d.exact_step(x, u, h)` is the
+/// state after h seconds of the constant control u from x (dynamics::DoubleIntegrator).
+template <class D>
+concept HasExactStep = Dynamics<D> &&
+    requires(const D& d, const typename D::State& x, const typename D::Control& u, double h) {
+  { d.exact_step(x, u, h) } -> std::convertible_to<typename D::State>;
+};
+
+/// The method a model is really integrated with when `requested` is asked for: IntegrationMethod::Exact
+/// for a model with an exact solution, whatever is requested (RK4 and Euler would only approximate
+/// it; the result file names "exact"), else `requested`. Throws InvalidArgument (field "planner") when
+/// Exact is requested for a model without a closed-form solution.
+template <Dynamics D>
+IntegrationMethod integration_method_for(const D& /*d*/, IntegrationMethod requested) {
+  if constexpr (HasExactStep<D>) {
+    return IntegrationMethod::Exact;
+  } else {
+    if (requested == IntegrationMethod::Exact) detail::no_exact_solution();
+    return requested;
+  }
+}
+
+/// One step of length h from x under control u (RK4 or Euler; exactly for a model with exact_step,
+/// whatever `method` says), normalized; throws InvalidArgument unless h is finite and > 0, or for
+/// IntegrationMethod::Exact on a model without a closed-form solution.
 template <Dynamics D>
 typename D::State integrate_step(const D& d, IntegrationMethod method, const typename D::State& x,
                                  const typename D::Control& u, double h) {
   using State = typename D::State;
   detail::check_step(h);
   State next;
-  if (method == IntegrationMethod::Euler) {
+  if constexpr (HasExactStep<D>) {
+    (void)method;
+    next = d.exact_step(x, u, h);
+  } else if (method == IntegrationMethod::Exact) {
+    detail::no_exact_solution();
+  } else if (method == IntegrationMethod::Euler) {
     const State k1 = d.derivative(x, u);
     next = x + h * k1;
   } else if constexpr (requires {
@@ -91,6 +126,7 @@ class EdgeIntegrator {
 
   static Fast make_fast(const D& d, IntegrationMethod method, const State& x0, const Control& u, double h) {
     detail::check_step(h);
+    (void)integration_method_for(d, method);  // Exact without a closed-form solution throws here
     if constexpr (kHasStepper) {
       (void)method;
       return Fast(d, x0, u, h);

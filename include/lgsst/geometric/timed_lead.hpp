@@ -83,6 +83,38 @@ class TimedLead {
     return std::max(0.0, remaining) / left;
   }
 
+  /// Velocity that keeps a state at `p` (of layer `layer`) at time `t` on schedule, for models whose
+  /// velocity is a state (the double integrator): desired_speed() towards the point `lookahead` metres
+  /// further along the sub-path than the point nearest to p (so a state off the path is steered back to
+  /// it); zero while early in a goal region. The speed is at most `max_speed` (which it is when late).
+  Vec2 desired_velocity(int layer, const Vec2& p, double t, double lookahead,
+                        double max_speed) const noexcept {
+    const double speed = std::min(desired_speed(layer, p, t), max_speed);
+    if (!(speed > 0)) return Vec2::Zero();
+    std::size_t i = static_cast<std::size_t>(layer / 2);
+    if (layer % 2 == 1) i += 1;  // leaving goal layer `layer`: the next sub-path (desired_speed > 0)
+    if (i >= cumulative_.size()) return Vec2::Zero();
+    const double s = std::min(arc_length(i, p) + std::max(lookahead, 0.0), cumulative_[i].back());
+    const Vec2 d = point_at(i, s) - p;
+    const double n = d.norm();
+    if (!(n > 1e-12)) return Vec2::Zero();
+    return speed * (d / n);
+  }
+
+  /// The point at arc length s along sub-path i (s clamped to the sub-path).
+  Vec2 point_at(std::size_t i, double s) const noexcept {
+    const auto& poly = lead_->subpaths()[i];
+    const auto& cum = cumulative_[i];
+    if (poly.size() < 2 || s <= 0) return poly.front();
+    for (std::size_t k = 1; k < poly.size(); ++k) {
+      if (s > cum[k] && k + 1 < poly.size()) continue;
+      const double len = cum[k] - cum[k - 1];
+      const double u = len > 0 ? std::clamp((s - cum[k - 1]) / len, 0.0, 1.0) : 1.0;
+      return poly[k - 1] + u * (poly[k] - poly[k - 1]);
+    }
+    return poly.back();
+  }
+
   /// Arc length along sub-path i of the point of it nearest to p.
   double arc_length(std::size_t i, const Vec2& p) const noexcept {
     const auto& poly = lead_->subpaths()[i];

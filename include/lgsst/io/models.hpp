@@ -45,8 +45,12 @@ decltype(auto) visit_model(const RobotSpec& robot, F&& f) {
       return dynamics::SecondOrderCar(robot.wheelbase, robot.speed, robot.steering, robot.acceleration,
                                       robot.steering_rate);
     }));
-  throw ProblemError("/robot/model", "unknown model " + detail::quote_text(robot.model) +
-                                         " (expected ackermann, unicycle or second-order-car)");
+  if (robot.model == "double-integrator")
+    return std::forward<F>(f)(
+        detail::make_model([&] { return dynamics::DoubleIntegrator(robot.velocity, robot.acceleration); }));
+  throw ProblemError("/robot/model",
+                     "unknown model " + detail::quote_text(robot.model) +
+                         " (expected ackermann, unicycle, second-order-car or double-integrator)");
 }
 
 /// The start state of `D` from the problem's `start` array (the loader checked its length).

@@ -41,8 +41,8 @@ namespace lgsst::io {
 
 /// The `robot` object: the model name and every model's parameters (a model reads the ones it needs).
 struct RobotSpec {
-  std::string model = "ackermann";      ///< "ackermann" | "unicycle" | "second-order-car"
-  double wheelbase = 0.4;               ///< ackermann, second-order-car (m)
+  std::string model = "ackermann";  ///< "ackermann" | "unicycle" | "second-order-car" | "double-integrator"
+  double wheelbase = 0.4;           ///< ackermann, second-order-car (m)
   std::array<double, 2> speed{0, 1.5};  ///< [min, max] forward speed (m/s)
   std::array<double, 2> steering{-0.5,
                                  0.5};  ///< [min, max] steering angle (rad); ackermann, second-order-car
@@ -50,8 +50,10 @@ struct RobotSpec {
   /* unicycle */
   std::array<double, 2> turn_rate{-1, 1};  ///< [min, max] yaw rate (rad/s)
   /* second-order car */
-  std::array<double, 2> acceleration{-1, 1};   ///< [min, max] (m/s^2)
+  std::array<double, 2> acceleration{-1, 1};   ///< [min, max] (m/s^2); also the double integrator's ax, ay
   std::array<double, 2> steering_rate{-1, 1};  ///< [min, max] (rad/s)
+  /* double integrator */
+  std::array<double, 2> velocity{-1, 1};  ///< [min, max] of each of vx, vy (m/s)
 };
 
 /// A whole problem file.
@@ -75,6 +77,7 @@ inline constexpr std::size_t kMaxPolygonPoints = 10000;
 inline std::size_t model_state_dim(std::string_view model) noexcept {
   if (model == "ackermann" || model == "unicycle") return 3;  // x, y, theta
   if (model == "second-order-car") return 5;                  // x, y, theta, v, steering
+  if (model == "double-integrator") return 4;                 // x, y, vx, vy
   return 0;
 }
 
@@ -286,9 +289,11 @@ inline RobotSpec parse_robot(const json& j, const std::string& path) {
     check_keys(j, path,
                {"model", "wheelbase", "speed", "steering", "acceleration", "steering_rate", "radius"},
                " for model second-order-car");
+  } else if (r.model == "double-integrator") {
+    check_keys(j, path, {"model", "velocity", "acceleration", "radius"}, " for model double-integrator");
   } else {
     fail(mp, "unknown robot model " + quote_text(r.model) +
-                 " (expected ackermann, unicycle or second-order-car)");
+                 " (expected ackermann, unicycle, second-order-car or double-integrator)");
   }
   if (const json* v = find(j, "wheelbase")) r.wheelbase = positive(*v, child(path, "wheelbase"));
   if (const json* v = find(j, "speed")) {
@@ -308,6 +313,11 @@ inline RobotSpec parse_robot(const json& j, const std::string& path) {
     r.acceleration = interval(*v, child(path, "acceleration"), false);
   if (const json* v = find(j, "steering_rate"))
     r.steering_rate = interval(*v, child(path, "steering_rate"), false);
+  if (const json* v = find(j, "velocity")) {
+    r.velocity = interval(*v, child(path, "velocity"), false);
+    if (r.velocity[0] == 0.0 && r.velocity[1] == 0.0)
+      fail(child(path, "velocity"), "the robot cannot move: velocity is [0, 0]");
+  }
   return r;
 }
 
@@ -480,8 +490,11 @@ inline PlannerOptions parse_planner(const json& j, const std::string& path) {
       o.integration = IntegrationMethod::Rk4;
     else if (m == "euler")
       o.integration = IntegrationMethod::Euler;
+    else if (m == "exact")
+      o.integration = IntegrationMethod::Exact;  // parse_problem checks that the model has it
     else
-      fail(at("integration"), "unknown integration method " + quote_text(m) + " (expected rk4 or euler)");
+      fail(at("integration"),
+           "unknown integration method " + quote_text(m) + " (expected rk4, euler or exact)");
   }
   if (const json* v = find(j, "max_iterations"))
     o.max_iterations = unsigned_integer(*v, at("max_iterations"));
@@ -546,7 +559,35 @@ inline std::vector<double> parse_start(const json& j, const std::string& path, c
       fail(child(path, std::size_t{4}), "initial steering " + num(s[4]) + " is outside robot steering [" +
                                             num(robot.steering[0]) + ", " + num(robot.steering[1]) + "]");
   }
+  if (robot.model == "double-integrator") {
+    for (std::size_t i : {std::size_t{2}, std::size_t{3}})
+      if (s[i] < robot.velocity[0] || s[i] > robot.velocity[1])
+        fail(child(path, i), std::string("initial ") + (i == 2 ? "vx " : "vy ") + num(s[i]) +
+                                 " is outside robot velocity [" + num(robot.velocity[0]) + ", " +
+                                 num(robot.velocity[1]) + "]");
+  }
   return s;
+}
+
+/// The double integrator is integrated exactly (its closed-form solution; FORMATS.md section 3): its
+/// problem files may leave planner.integration out or say "exact", and "rk4" / "euler" are an error
+/// (they would only approximate what the planner computes exactly). Every other model has no exact
+/// solution, so "exact" is an error for it.
+inline void check_integration(const RobotSpec& robot, const json& doc, PlannerOptions& planner) {
+  const json* pl = find(doc, "planner");
+  const bool given = pl != nullptr && find(*pl, "integration") != nullptr;
+  const bool exact_model = robot.model == "double-integrator";
+  if (exact_model) {
+    if (given && planner.integration != IntegrationMethod::Exact)
+      fail("/planner/integration",
+           std::string("the double-integrator is integrated exactly: expected \"exact\" ") +
+               "(or no key), got " + quote_text(to_string(planner.integration)));
+    planner.integration = IntegrationMethod::Exact;
+  } else if (planner.integration == IntegrationMethod::Exact) {
+    fail("/planner/integration", "model " + robot.model +
+                                     " has no closed-form solution: \"exact\" is only for the "
+                                     "double-integrator (expected rk4 or euler)");
+  }
 }
 
 /// JSON parsing that also rejects duplicate keys (nlohmann would keep the last one silently).
@@ -616,6 +657,7 @@ inline Problem parse_problem(const nlohmann::json& j) {
   if (spec.find_first_not_of(" \t\r\n") == std::string::npos) fail("/spec", "the specification is empty");
   PlannerOptions planner;
   if (const json* v = find(j, "planner")) planner = parse_planner(*v, "/planner");
+  check_integration(robot, j, planner);
   return Problem{std::move(name),  std::move(ws),   std::move(robot),
                  std::move(start), std::move(spec), planner};
 }

@@ -41,6 +41,7 @@
 #include "lgsst/dynamics/integrators.hpp"
 #include "lgsst/geometric/lead_path.hpp"
 #include "lgsst/geometric/timed_lead.hpp"
+#include "lgsst/kinodynamic/pacing.hpp"
 #include "lgsst/kinodynamic/state_metric.hpp"
 #include "lgsst/kinodynamic/stl_cost.hpp"
 #include "lgsst/spatial/tagged_index.hpp"
@@ -75,7 +76,8 @@ struct SstOptions {
   // that best-near selection prefers nodes that are on time for the windows.
   double time_spread = 2.0;  ///< half-width (s) of the uniform noise around the scheduled time
   /// Probability of drawing the speed control (models with D::kSpeedControl) around the speed that
-  /// keeps the parent on schedule, instead of uniformly.
+  /// keeps the parent on schedule, instead of uniformly (a double integrator: the acceleration towards
+  /// the scheduled velocity, kinodynamic/pacing.hpp).
   double speed_bias = 0.5;
   /// Edges tried per iteration, the one ending nearest to the sample kept (1 = the paper's SST).
   int blossom = 1;
@@ -685,6 +687,13 @@ class LayeredSst {
           u[k] = rng_.uniform(vlo, vhi);
         else
           u[k] = std::clamp(v, lo[k], hi[k]);
+      }
+    } else if constexpr (VelocityPaced<D>) {
+      // No speed control (a double integrator): accelerate towards the scheduled velocity (pacing.hpp).
+      if (schedule_ != nullptr && opt_.speed_bias > 0 && rng_.bernoulli(opt_.speed_bias)) {
+        const auto pi = static_cast<std::size_t>(parent);
+        pace_acceleration(dyn_, *schedule_, layer_[pi], state_[pi],
+                          static_cast<double>(step_index_[pi]) * opt_.step, opt_.propagation_radius, rng_, u);
       }
     }
     return u;

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cmath>
+#include <concepts>
 
 #include "lgsst/dynamics/concepts.hpp"
 
@@ -25,7 +26,8 @@ constexpr int angle_slots() {
 }  // namespace detail
 
 /// Maps a state of `D` to a point of dimension `kDim`: angles as weighted (cos, sin), other components
-/// weighted.
+/// weighted. A model may weigh its non-angle components itself with `metric_weight(i)` (metres per
+/// unit of component i: the double integrator's velocities); otherwise they weigh `other_weight`.
 template <Dynamics D>
 class StateMetric {
  public:
@@ -35,7 +37,12 @@ class StateMetric {
   StateMetric(const D& dynamics, double angle_weight, double other_weight = 1.0) {
     for (int i = 0; i < D::kStateDim; ++i) {
       angle_[i] = dynamics.is_angle(i);
-      weight_[i] = angle_[i] ? angle_weight : other_weight;
+      if constexpr (requires {
+                      { dynamics.metric_weight(i) } -> std::convertible_to<double>;
+                    })
+        weight_[i] = angle_[i] ? angle_weight : dynamics.metric_weight(i);
+      else
+        weight_[i] = angle_[i] ? angle_weight : other_weight;
     }
   }
 

@@ -26,6 +26,7 @@
 #include "lgsst/core/geometry.hpp"
 #include "lgsst/core/random.hpp"
 #include "lgsst/dynamics/concepts.hpp"
+#include "lgsst/dynamics/integrators.hpp"
 #include "lgsst/geometric/lead_path.hpp"
 #include "lgsst/geometric/timed_lead.hpp"
 #include "lgsst/kinodynamic/layered_sst.hpp"
@@ -220,7 +221,7 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
 
   PlanResult<D> result;
   result.algorithm = options.algorithm;
-  result.integration = options.integration;
+  result.integration = integration_method_for(dynamics, options.integration);  // "exact" for some models
   result.step = options.step;
 
   const stl::Monitor monitor(spec);

@@ -1,0 +1,152 @@
+// End-to-end: the paper's three experiments with the double integrator (examples/problems/
+// paper-exp{1,2,3}-di.json, starting at rest). Every returned trajectory is re-integrated here with the
+// closed-form solution of each edge (not the library's step-by-step integrator), checked sample by sample
+// for bounds and collisions, and its robustness recomputed offline and by a hand-written evaluator.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <lgsst/io/models.hpp>
+#include <lgsst/io/problem.hpp>
+#include <lgsst/io/result.hpp>
+#include <lgsst/planner.hpp>
+#include <string>
+#include <vector>
+
+#include "catch.hpp"
+
+namespace {
+
+using lgsst::Vec2;
+using lgsst::dynamics::DoubleIntegrator;
+using State = DoubleIntegrator::State;
+
+std::string problem_path(const std::string& name) {
+  return std::string(LGSST_SOURCE_DIR) + "/examples/problems/" + name + ".json";
+}
+
+/// One axis after T seconds of constant a from (p0, v0), v saturated in [lo, hi] (FORMATS.md section 3).
+std::array<double, 2> axis(double p0, double v0, double a, double T, double lo, double hi) {
+  if (a == 0.0) return {p0 + v0 * T, v0};
+  const double bound = a > 0 ? hi : lo;
+  const double ts = std::max(0.0, (bound - v0) / a);
+  if (T <= ts) return {p0 + v0 * T + 0.5 * a * T * T, v0 + a * T};
+  return {p0 + v0 * ts + 0.5 * a * ts * ts + bound * (T - ts), bound};
+}
+
+/// The samples of a control sequence by the closed form of every edge, evaluated at each step's time.
+std::vector<State> closed_form(const State& start, const std::vector<DoubleIntegrator::Control>& controls,
+                               const std::vector<int>& steps, double h, std::array<double, 2> v) {
+  std::vector<State> out{start};
+  State x0 = start;
+  for (std::size_t i = 0; i < controls.size(); ++i) {
+    for (int s = 1; s <= steps[i]; ++s) {
+      const double T = s * h;
+      const auto ax = axis(x0[0], x0[2], controls[i][0], T, v[0], v[1]);
+      const auto ay = axis(x0[1], x0[3], controls[i][1], T, v[0], v[1]);
+      out.emplace_back(ax[0], ay[0], ax[1], ay[1]);
+    }
+    x0 = out.back();
+  }
+  return out;
+}
+
+struct DiscGoal {
+  double cx, cy, r, a, b;
+};
+std::vector<DiscGoal> paper_goals(const std::string& name) {
+  const double inf = lgsst::kInf;
+  if (name == "paper-exp1-di") return {{5, 4, 0.3, 0, inf}, {10, 4, 0.3, 0, inf}};
+  if (name == "paper-exp2-di")
+    return {{0.5, 4, 0.3, 0, 3}, {5, 4, 0.3, 6, 20}, {10, 4, 0.3, 20, 40}, {10, 1, 0.3, 35, 65}};
+  return {{0.5, 4, 0.3, 0, 2}, {5, 4, 0.3, 6, 20},        {4, 1, 0.3, 20, 30},
+          {1, 1, 0.3, 25, 90}, {1.25, 3.5, 0.3, 30, 120}, {4, 6, 0.3, 35, 150}};
+}
+double fragment_robustness(const std::vector<DiscGoal>& goals, const std::vector<double>& t,
+                           const std::vector<State>& x) {
+  double rho = lgsst::kInf;
+  for (const auto& g : goals) {
+    double best = -lgsst::kInf;
+    for (std::size_t k = 0; k < t.size(); ++k)
+      if (t[k] >= g.a && t[k] <= g.b) best = std::max(best, g.r - std::hypot(x[k][0] - g.cx, x[k][1] - g.cy));
+    rho = std::min(rho, best);
+  }
+  return rho;
+}
+
+}  // namespace
+
+TEST_CASE("LG-SST-STL plans the paper's experiments with the double integrator; closed-form re-check",
+          "[e2e][planner][double-integrator]") {
+  for (const std::string name : {"paper-exp1-di", "paper-exp2-di", "paper-exp3-di"}) {
+    for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+      auto problem = lgsst::io::load_problem(problem_path(name));
+      REQUIRE(problem.robot.model == "double-integrator");
+      REQUIRE(problem.planner.integration == lgsst::IntegrationMethod::Exact);
+      problem.planner.seed = seed;
+      problem.planner.stop_at_first = true;
+      problem.planner.time_limit = 60;  // first solutions take < 0.5 s; generous for valgrind and ASan
+      const DoubleIntegrator di(problem.robot.velocity, problem.robot.acceleration);
+      const auto start = lgsst::io::start_state(di, problem);
+      REQUIRE(start[2] == 0.0);  // starts at rest
+      REQUIRE(start[3] == 0.0);
+      const auto formula = lgsst::io::parse_spec(di, problem);
+      const auto r = lgsst::plan(di, problem.workspace, start, formula, problem.planner);
+      INFO(name << " seed " << seed << " robustness " << r.robustness);
+      CHECK(r.satisfied);
+      REQUIRE(r.integration == lgsst::IntegrationMethod::Exact);
+      for (const auto& u : r.controls)
+        for (int i = 0; i < 2; ++i) {
+          REQUIRE(u[i] >= problem.robot.acceleration[0]);
+          REQUIRE(u[i] <= problem.robot.acceleration[1]);
+        }
+      for (int d : r.durations) {
+        REQUIRE(d >= problem.planner.min_steps);
+        REQUIRE(d <= problem.planner.max_steps);
+      }
+      const auto xs =
+          closed_form(start, r.controls, r.durations, problem.planner.step, problem.robot.velocity);
+      REQUIRE(xs.size() == r.states.size());
+      std::vector<double> t(xs.size());
+      for (std::size_t k = 0; k < xs.size(); ++k) {
+        t[k] = static_cast<double>(k) * problem.planner.step;
+        REQUIRE(r.times[k] == Approx(t[k]).margin(1e-12));
+        REQUIRE((xs[k] - r.states[k]).cwiseAbs().maxCoeff() < 1e-9);
+        REQUIRE(xs[k][2] >= problem.robot.velocity[0]);
+        REQUIRE(xs[k][3] <= problem.robot.velocity[1]);
+        const Vec2 p(xs[k][0], xs[k][1]);
+        REQUIRE(problem.workspace.in_bounds(p));
+        REQUIRE(problem.workspace.valid(p));
+      }
+      std::vector<double> flat;
+      for (const auto& x : xs) flat.insert(flat.end(), x.data(), x.data() + 4);
+      const double offline = lgsst::stl::robustness(formula, lgsst::stl::SignalView{t, flat, 4});
+      REQUIRE(offline == Approx(fragment_robustness(paper_goals(name), t, xs)).margin(1e-9));
+      REQUIRE(r.robustness == Approx(offline).margin(1e-9));
+      REQUIRE(r.monitor_robustness == Approx(offline).margin(1e-9));
+      REQUIRE(r.satisfied == (r.robustness >= 0));
+      // The result file names the exact integration and the state names.
+      const auto doc = lgsst::io::result_json(di, r, problem.name, seed);
+      REQUIRE(doc["integration"]["method"] == "exact");
+      REQUIRE(doc["trajectory"]["names"] == nlohmann::json::array({"t", "x", "y", "vx", "vy"}));
+      REQUIRE(doc["control_names"] == nlohmann::json::array({"ax", "ay"}));
+    }
+  }
+}
+
+TEST_CASE("a NaN predicate gives a defined robustness in the result file", "[e2e][planner][nan]") {
+  // sqrt(x - 5) is NaN left of x = 5, where the robot starts: the predicate is -inf there, never NaN.
+  lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8));
+  const DoubleIntegrator di({-1.5, 1.5}, {-1.0, 1.0});
+  lgsst::PlannerOptions o;
+  o.max_iterations = 3000;
+  o.time_limit = 60;
+  const auto r = lgsst::plan(di, ws, State(0.5, 4, 0, 0), "G[0,1](sqrt(x - 5) >= 0) | F[0,10](x >= 3)", o);
+  REQUIRE_FALSE(std::isnan(r.robustness));
+  REQUIRE_FALSE(std::isnan(r.monitor_robustness));
+  const auto doc = lgsst::io::result_json(di, r, "nan", 1);
+  REQUIRE(doc["robustness"].is_number());
+  const auto g = lgsst::plan(di, ws, State(0.5, 4, 0, 0), "G[0,1](sqrt(x - 5) >= 0)", o);
+  REQUIRE(g.robustness == -lgsst::kInf);
+  REQUIRE(lgsst::io::result_json(di, g, "nan", 1)["robustness"] == "-inf");
+}
