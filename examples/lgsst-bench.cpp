@@ -5,6 +5,10 @@
 // that OMPL's ompl_benchmark_statistics.py turns into its SQLite database (and Planner Arena into plots),
 // prints a summary table to stdout and one progress line per run to stderr.
 // Exit status: 0 ok, 2 bad input (or the log cannot be written).
+// SIGINT or SIGTERM stops the run in progress (the planner's cancellation hook) and writes the log of
+// the runs that had finished: the interrupted run is left out (it did not get the time limit the log
+// states, so its numbers would not compare with the others), planners without a finished run are left
+// out, and the exit status is 0. A second signal quits at once with status 128 + signal.
 //
 // Log contents (see docs/benchmarks.md):
 //   run properties: time REAL (planning time, s), solved BOOLEAN (the returned trajectory satisfies the
@@ -43,6 +47,7 @@
 
 #include "bench_support.hpp"
 #include "cli.hpp"
+#include "stop_signal.hpp"
 
 namespace {
 
@@ -197,6 +202,8 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
   lgsst::PlannerOptions base = problem.planner;
   if (args.time_limit) base.time_limit = *args.time_limit;
   base.threads = 1;
+  base.cancel = lgsst::cli::install_stop_handlers();  // SIGINT/SIGTERM: stop, log the finished runs
+  const auto stopped = [&] { return base.cancel->load(); };
 
   lgsst::io::BenchmarkLog log;
   log.experiment = one_word(problem.name, std::filesystem::path(args.problem).stem().string());
@@ -239,6 +246,7 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
 
   struct Summary {
     std::string name;
+    int runs = 0;  // finished runs (fewer than --runs when stopped by a signal)
     int solved = 0;
     std::vector<double> first, rho, states, rate;
   };
@@ -277,6 +285,11 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
                                  : lgsst::plan(dynamics, problem.workspace, start, formula, options, hooks);
       } catch (const lgsst::InvalidArgument& e) {
         throw lgsst::ProblemError("/" + (e.field().empty() ? std::string("planner") : e.field()), e.what());
+      }
+      if (stopped()) {
+        std::fprintf(stderr, "[%s %d/%d] seed %d: stopped by %s after %.2f s, not logged\n",
+                     planner.name.c_str(), i, args.runs, i, lgsst::cli::stop_signal_name(), r.planning_time);
+        break;
       }
       double length = 0;
       for (std::size_t k = 1; k < r.states.size(); ++k)
@@ -338,8 +351,29 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
             std::isfinite(first) ? "reported" : "did not report",
             r.satisfied ? "satisfying" : "not satisfying", num17(r.robustness).c_str());
     }
-    log.planners.push_back(std::move(planner));
-    summaries.push_back(std::move(summary));
+    if (!planner.runs.empty()) {
+      summary.runs = static_cast<int>(planner.runs.size());
+      log.planners.push_back(std::move(planner));
+      summaries.push_back(std::move(summary));
+    }
+    if (stopped()) break;
+  }
+  if (stopped()) {
+    // Planners may have finished different numbers of runs: the optional "runs per planner" line
+    // then says nothing rather than something wrong (each planner still states its own count).
+    bool same = true;
+    for (const auto& pl : log.planners) same = same && pl.runs.size() == log.planners.front().runs.size();
+    log.run_count = log.planners.empty() ? 0
+                    : same               ? static_cast<std::int64_t>(log.planners.front().runs.size())
+                                         : -1;
+    std::fprintf(
+        stderr, "stopped by %s: logging the %zu finished run%s\n", lgsst::cli::stop_signal_name(),
+        [&] {
+          std::size_t n = 0;
+          for (const auto& pl : log.planners) n += pl.runs.size();
+          return n;
+        }(),
+        log.planners.size() == 1 && log.planners.front().runs.size() == 1 ? "" : "s");
   }
   log.total_time = std::chrono::duration<double>(Clock::now() - t_all).count();
   lgsst::io::write_file_atomic(log_path, lgsst::io::benchmark_log_text(log));
@@ -356,7 +390,7 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
     return fmt(s.median, digits) + " [" + fmt(s.min, digits) + ", " + fmt(s.max, digits) + "]";
   };
   for (const auto& s : summaries) {
-    const std::string solved = std::to_string(s.solved) + "/" + std::to_string(args.runs);
+    const std::string solved = std::to_string(s.solved) + "/" + std::to_string(s.runs);
     std::printf("%-*s %7s  %-30s %-30s %-30s %-30s\n", width, s.name.c_str(), solved.c_str(),
                 cell(stats_of(s.first), 3).c_str(), cell(stats_of(s.rho), 3).c_str(),
                 cell(stats_of(s.states), 3).c_str(), cell(stats_of(s.rate), 3).c_str());

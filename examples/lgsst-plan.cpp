@@ -1,7 +1,9 @@
 // lgsst-plan: plans a problem file (FORMATS.md sections 3-5).
 //   lgsst-plan PROBLEM.json [--out RESULT.json] [--svg PICTURE.svg] [--seed N] [--time-limit S]
-//              [--algorithm A] [--threads N] [--quiet]
+//              [--algorithm A] [--threads N] [--svg-tree-edges N|all|none] [--quiet]
 // Exit status: 0 satisfied, 1 not satisfied within the limit (result still written), 2 bad input.
+// SIGINT or SIGTERM stops planning: the best result so far is written as at the time limit and the
+// status is as above; a second signal quits at once with status 128 + signal (stop_signal.hpp).
 
 #include <unistd.h>
 
@@ -24,12 +26,17 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "stop_signal.hpp"
 
 namespace {
 
 constexpr const char* kUsage =
     "usage: lgsst-plan PROBLEM.json [--out RESULT.json] [--svg PICTURE.svg] [--seed N] [--time-limit S]\n"
-    "                  [--algorithm lg-sst-stl|sst-stl] [--threads N] [--quiet]\n";
+    "                  [--algorithm lg-sst-stl|sst-stl] [--threads N] [--svg-tree-edges N|all|none] "
+    "[--quiet]\n"
+    "  --svg-tree-edges  tree edges drawn in the picture, evenly chosen (default 800; all; none); the\n"
+    "                    trajectory, goals and obstacles are always drawn in full\n"
+    "  SIGINT/SIGTERM    stop planning and write the best result so far (a second signal quits at once)\n";
 
 struct Args {
   std::string problem;
@@ -38,6 +45,7 @@ struct Args {
   std::optional<double> time_limit;
   std::optional<std::string> algorithm;
   std::optional<int> threads;
+  std::size_t svg_tree_edges = lgsst::io::SvgScene::kDefaultTreeEdges;
   bool quiet = false;
 };
 
@@ -65,6 +73,14 @@ Args parse_args(int argc, char** argv) {
           a.threads = parse_number<int>(arg, text);
           if (*a.threads < 1 || *a.threads > 1024)
             throw UsageError{"--threads must be in [1, 1024], got " + text};
+        } else if (arg == "--svg-tree-edges") {
+          const std::string text = value();
+          if (text == "all")
+            a.svg_tree_edges = lgsst::io::SvgScene::kAllTreeEdges;
+          else if (text == "none")
+            a.svg_tree_edges = 0;
+          else
+            a.svg_tree_edges = parse_number<std::size_t>(arg, text);
         } else if (arg == "--quiet") {
           a.quiet = true;
         } else {
@@ -110,10 +126,11 @@ template <lgsst::Dynamics D>
 int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) {
   const auto start = lgsst::io::start_state(dynamics, problem);
   const auto formula = lgsst::io::parse_spec(dynamics, problem);
-  const lgsst::PlannerOptions& options = problem.planner;
+  lgsst::PlannerOptions options = problem.planner;
+  options.cancel = lgsst::cli::install_stop_handlers();  // SIGINT/SIGTERM: stop as at the time limit
 
   lgsst::PlanHooks hooks;
-  hooks.collect_tree = args.svg.has_value();
+  hooks.collect_tree = args.svg.has_value() && args.svg_tree_edges > 0;
   const bool progress = !args.quiet && isatty(STDERR_FILENO) != 0;
   double next_line = 0.0;
   if (progress) {
@@ -148,13 +165,13 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
     scene.add_workspace(problem.workspace);
     if (result.lead) scene.add_lead_path(*result.lead, options.sampler_radius, options.propagation_radius);
     scene.set_tree_label("tree (" + std::to_string(result.tree_states) + " states)");
-    scene.add_tree(result.tree_edges);
+    scene.add_tree(result.tree_edges, args.svg_tree_edges);
     scene.add_keep_out(result.keep_out);
     scene.add_goals(result.goals);
     std::vector<lgsst::Vec2> points;
     for (const auto& s : result.states) points.push_back(dynamics.position(s));
     scene.add_trajectory(points, result.times);
-    scene.add_start(dynamics.position(start), start.size() > 2 ? start[2] : 0.0);
+    scene.add_start(dynamics.position(start), start.size() > 2 && dynamics.is_angle(2) ? start[2] : 0.0);
     try {
       scene.write(*args.svg);
     } catch (...) {
@@ -172,6 +189,9 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
       result.planning_time, static_cast<unsigned long long>(result.iterations), result.tree_states,
       format_order(result.chosen).c_str(), result.candidates, result.tried);
   if (!result.notes.empty() && !args.quiet) std::fprintf(stderr, "note: %s\n", result.notes.c_str());
+  if (const char* sig = lgsst::cli::stop_signal_name(); sig != nullptr && !args.quiet)
+    std::fprintf(stderr, "stopped by %s after %.3f s: the best trajectory so far was written\n", sig,
+                 result.planning_time);
   if (!args.quiet) {
     if (args.out) std::fprintf(stderr, "wrote result %s\n", args.out->c_str());
     if (args.svg) std::fprintf(stderr, "wrote picture %s\n", args.svg->c_str());

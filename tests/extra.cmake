@@ -79,5 +79,37 @@ if(LGSST_BUILD_EXAMPLES AND EXISTS "${LGSST_OMPL_READER}" AND EXISTS "${PROJECT_
   endif()
 endif()
 
+# --- Stop and keep: SIGINT / SIGTERM to lgsst-plan and lgsst-bench (tests/tools/signal-test.py) -----------
+# The program runs as a child process and gets the signal; it must write its results as at the time limit.
+if(LGSST_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/lgsst-plan.cpp" AND
+   (NOT LGSST_EXAMPLE_FILTER OR ("${PROJECT_SOURCE_DIR}/examples/lgsst-plan.cpp" MATCHES "${LGSST_EXAMPLE_FILTER}" AND
+                                 "${PROJECT_SOURCE_DIR}/examples/lgsst-stl-eval.cpp" MATCHES "${LGSST_EXAMPLE_FILTER}")))
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  if(Python3_Interpreter_FOUND)
+    set(lgsst_signal_dir "${CMAKE_CURRENT_BINARY_DIR}/signal")
+    foreach(sig IN ITEMS INT TERM)
+      add_test(NAME "signal:plan-${sig}"
+               COMMAND Python3::Interpreter "${PROJECT_SOURCE_DIR}/tests/tools/signal-test.py" plan
+                       --plan "$<TARGET_FILE:lgsst-plan>" --stl-eval "$<TARGET_FILE:lgsst-stl-eval>"
+                       --problem "${PROJECT_SOURCE_DIR}/examples/problems/paper-exp2.json" --signal ${sig}
+                       --dir "${lgsst_signal_dir}")
+      set_tests_properties("signal:plan-${sig}" PROPERTIES TIMEOUT 120 LABELS signal)
+    endforeach()
+    add_test(NAME "signal:plan-twice"
+             COMMAND Python3::Interpreter "${PROJECT_SOURCE_DIR}/tests/tools/signal-test.py" twice
+                     --plan "$<TARGET_FILE:lgsst-plan>"
+                     --problem "${PROJECT_SOURCE_DIR}/examples/problems/paper-exp2.json" --dir "${lgsst_signal_dir}")
+    set_tests_properties("signal:plan-twice" PROPERTIES TIMEOUT 120 LABELS signal)
+    if(EXISTS "${PROJECT_SOURCE_DIR}/examples/lgsst-bench.cpp" AND
+       (NOT LGSST_EXAMPLE_FILTER OR "${PROJECT_SOURCE_DIR}/examples/lgsst-bench.cpp" MATCHES "${LGSST_EXAMPLE_FILTER}"))
+      add_test(NAME "signal:bench"
+               COMMAND Python3::Interpreter "${PROJECT_SOURCE_DIR}/tests/tools/signal-test.py" bench
+                       --bench "$<TARGET_FILE:lgsst-bench>" --checker "${PROJECT_SOURCE_DIR}/tests/tools/check-ompl-log.py"
+                       --problem "${PROJECT_SOURCE_DIR}/examples/problems/paper-exp2.json" --dir "${lgsst_signal_dir}")
+      set_tests_properties("signal:bench" PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS signal)
+    endif()
+  endif()
+endif()
+
 # --- Bad input to the programs: one `cmake -P` test per row of tests/bad_inputs/cases.json ----------------
 include("${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/tests.cmake")

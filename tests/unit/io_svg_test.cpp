@@ -102,3 +102,77 @@ TEST_CASE("io: SVG write is atomic", "[io]") {
   REQUIRE_FALSE(exists(bad));
   REQUIRE_THROWS_AS(lgsst::io::SvgScene(Vec2(0, 0), Vec2(0, 1)), lgsst::InvalidArgument);
 }
+
+TEST_CASE("io: SVG tree thinning draws a bounded, deterministic, evenly spread set of whole edges",
+          "[io][svg]") {
+  // 1000 edges (chains of 5 segments each, every edge starting at a new point), and a trajectory.
+  std::vector<std::pair<Vec2, Vec2>> tree;
+  for (int e = 0; e < 1000; ++e) {
+    Vec2 a(0.01 * e, 1.0);
+    for (int s = 0; s < 5; ++s) {
+      const Vec2 b = a + Vec2(0.001, 0.002 * (s + 1));
+      tree.emplace_back(a, b);
+      a = b;
+    }
+  }
+  std::vector<Vec2> traj;
+  std::vector<double> times;
+  for (int k = 0; k <= 300; ++k) {
+    traj.emplace_back(0.02 * k, 2.0 + 0.001 * k);
+    times.push_back(0.05 * k);
+  }
+  auto picture = [&](std::size_t max_edges, std::size_t* drawn = nullptr) {
+    lgsst::io::SvgScene scene(Vec2(0, 0), Vec2(12, 8));
+    scene.set_tree_label("tree");
+    const std::size_t n = scene.add_tree(tree, max_edges);
+    if (drawn != nullptr) *drawn = n;
+    scene.add_trajectory(traj, times);
+    return scene.str();
+  };
+  // The tree is one path: its moves (M) are the drawn edges, its lines (L) their segments.
+  auto tree_path = [](const std::string& svg) {
+    const auto end = svg.find("stroke=\"#78909c\" stroke-opacity=\"0.5\"");
+    if (end == std::string::npos) return std::string();
+    const auto start = svg.rfind("<path d=\"", end);
+    return svg.substr(start, end - start);
+  };
+  std::size_t drawn = 0;
+  const std::string all = picture(lgsst::io::SvgScene::kAllTreeEdges, &drawn);
+  REQUIRE(drawn == 1000);
+  REQUIRE(count(tree_path(all), "M") == 1000);
+  REQUIRE(count(tree_path(all), "L") == 5000);
+  REQUIRE(all.find("edges drawn") == std::string::npos);  // nothing left out, nothing said
+  for (std::size_t m : {std::size_t{1}, std::size_t{7}, std::size_t{300}, std::size_t{999}}) {
+    const std::string thin = picture(m, &drawn);
+    INFO("max " << m);
+    REQUIRE(drawn == m);
+    REQUIRE(count(tree_path(thin), "M") == m);
+    REQUIRE(count(tree_path(thin), "L") == 5 * m);  // whole edges
+    REQUIRE(thin.find(", " + std::to_string(m) + " of 1000 edges drawn") != std::string::npos);
+    REQUIRE(thin == picture(m));  // deterministic
+    REQUIRE(thin.size() < all.size());
+  }
+  // Evenly spread: with 10 of 1000, the kept edges are every 100th (starting x 0.99, 1.99, ...).
+  const std::string ten = tree_path(picture(10));
+  lgsst::io::SvgScene probe(Vec2(0, 0), Vec2(12, 8));
+  for (int e = 99; e < 1000; e += 100)
+    REQUIRE(ten.find("M" + lgsst::io::svg_detail::f(probe.px(0.01 * e)) + " ") != std::string::npos);
+  REQUIRE(ten.find("M" + lgsst::io::svg_detail::f(probe.px(0.0)) + " ") == std::string::npos);
+  // None: no tree at all; the trajectory is drawn in full in every case.
+  const std::string none = picture(0, &drawn);
+  REQUIRE(drawn == 0);
+  REQUIRE(tree_path(none).empty());
+  // The trajectory (its white casing is one path through every point) is the same in every picture.
+  auto casing = [](const std::string& svg) {
+    const auto end = svg.find("stroke=\"white\" stroke-width=\"5\"");
+    REQUIRE(end != std::string::npos);
+    const auto start = svg.rfind("<path d=\"", end);
+    return svg.substr(start, end - start);
+  };
+  REQUIRE(count(casing(all), "L") == 300);
+  REQUIRE(casing(none) == casing(all));
+  REQUIRE(casing(picture(10)) == casing(all));
+  // The default bound applies when none is given.
+  lgsst::io::SvgScene scene(Vec2(0, 0), Vec2(12, 8));
+  REQUIRE(scene.add_tree(tree) == lgsst::io::SvgScene::kDefaultTreeEdges);
+}

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <span>
@@ -273,24 +274,54 @@ class SvgScene {
              "sampler band s_r = " + svg_detail::label_num(sampler_radius) + " m");
   }
 
-  /// Tree edges as light thin lines.
-  void add_tree(std::span<const std::pair<Vec2, Vec2>> segments) {
+  /// add_tree's default bound on drawn tree edges: a picture of the paper's experiment 2 stays well under
+  /// 300 KB (800 edges of at most 20 segments at about 16 bytes each is at most ~260 KB).
+  static constexpr std::size_t kDefaultTreeEdges = 800;
+  /// add_tree's bound meaning "draw every edge".
+  static constexpr std::size_t kAllTreeEdges = std::numeric_limits<std::size_t>::max();
+
+  /// Tree edges as light thin lines, at most `max_edges` of them (0 = none). An edge is a chain of
+  /// consecutive segments (each continuing the previous one, as LayeredSst::edges() writes a node's
+  /// edge); when there are more chains than `max_edges`, exactly `max_edges` of them, evenly spread
+  /// over the list (chain i is kept when floor((i + 1) m / n) > floor(i m / n)), are drawn whole, the
+  /// others left out, and the legend says how many were drawn. Deterministic: the same segments give
+  /// the same picture. Returns the number of chains drawn.
+  std::size_t add_tree(std::span<const std::pair<Vec2, Vec2>> segments,
+                       std::size_t max_edges = kDefaultTreeEdges) {
     using svg_detail::f;
-    if (segments.empty()) return;
+    if (segments.empty() || max_edges == 0) return 0;
+    // Chain boundaries: segment k starts a chain unless it continues segment k - 1.
+    std::size_t chains = 0;
+    for (std::size_t k = 0; k < segments.size(); ++k)
+      if (k == 0 || segments[k - 1].second != segments[k].first) ++chains;
+    const std::size_t keep = std::min(chains, max_edges);
+    // floor(i m / n); i m <= n^2 cannot overflow (n segments of 32 bytes each fit in memory: n < 2^32).
+    auto slot = [&](std::size_t i) { return i * keep / chains; };
     std::string d;
-    d.reserve(segments.size() * 16);
-    const Vec2* last = nullptr;
-    for (const auto& [a, b] : segments) {
-      // Chain segments that continue the previous one into one polyline (a tree edge is many
-      // integration steps): half the bytes of a move per segment.
-      if (last == nullptr || *last != a) svg_detail::append(d, "M", f(px(a.x())), " ", f(py(a.y())));
-      svg_detail::append(d, "L", f(px(b.x())), " ", f(py(b.y())));
-      last = &b;
+    d.reserve(std::min(segments.size(), keep * 24) * 16);
+    std::size_t chain = 0, drawn = 0;
+    bool drawing = false;
+    for (std::size_t k = 0; k < segments.size(); ++k) {
+      const auto& [a, b] = segments[k];
+      if (k == 0 || segments[k - 1].second != a) {
+        if (k > 0) ++chain;
+        drawing = slot(chain + 1) > slot(chain);
+        if (drawing) {
+          ++drawn;
+          // Chained segments share their points (a tree edge is many integration steps): half the
+          // bytes of a move per segment.
+          svg_detail::append(d, "M", f(px(a.x())), " ", f(py(a.y())));
+        }
+      }
+      if (drawing) svg_detail::append(d, "L", f(px(b.x())), " ", f(py(b.y())));
     }
     layer(Z::Tree) += "<path d=\"" + d +
                       "\" fill=\"none\" stroke=\"#78909c\" stroke-opacity=\"0.5\" stroke-width=\"0.6\"/>\n";
-    legend(Z::Tree, "<path d=\"M0 0 h22\" stroke=\"#78909c\" stroke-width=\"1\"/>",
-           tree_label_.empty() ? "search tree" : tree_label_);
+    std::string label = tree_label_.empty() ? "search tree" : tree_label_;
+    if (drawn < chains)
+      label += ", " + std::to_string(drawn) + " of " + std::to_string(chains) + " edges drawn";
+    legend(Z::Tree, "<path d=\"M0 0 h22\" stroke=\"#78909c\" stroke-width=\"1\"/>", label);
+    return drawn;
   }
 
   /// A trajectory coloured by time, with a colour bar; `times` has one entry per point (or is empty).
