@@ -76,8 +76,9 @@ double fragment_robustness(const std::vector<DiscGoal>& goals, const std::vector
 
 }  // namespace
 
-TEST_CASE("LG-SST-STL plans the paper's experiments with the double integrator; closed-form re-check",
-          "[e2e][planner][double-integrator]") {
+TEST_CASE(
+    "LG-SST-STL plans the paper's experiments with the double integrator, re-checked by the closed form",
+    "[e2e][planner][double-integrator]") {
   for (const std::string name : {"paper-exp1-di", "paper-exp2-di", "paper-exp3-di"}) {
     for (std::uint64_t seed = 1; seed <= 2; ++seed) {
       auto problem = lgsst::io::load_problem(problem_path(name));
