@@ -1,0 +1,88 @@
+// Determinism across refactors: for the paper's three experiments and seeds 1-5 with a fixed
+// iteration budget (one thread, so the result does not depend on the clock), a hash of the returned
+// trajectory (every control, duration, sample time and sample state, bit for bit) must equal the
+// constants recorded from commit 33dc2ee (the base of the restructuring of issue 11).
+//
+// Tagged [determinism] and not [e2e]: 15 runs of 200,000 iterations take about a minute, too slow
+// under valgrind (CI runs [e2e] there). Set LGSST_PRINT_HASHES=1 to print the hashes (to re-record
+// them after an intended change of behaviour; say which commit they come from).
+
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <lgsst/io/models.hpp>
+#include <lgsst/io/problem.hpp>
+#include <lgsst/planner.hpp>
+#include <string>
+
+#include "catch.hpp"
+
+namespace {
+
+// FNV-1a, 64 bits, over raw bytes.
+struct Fnv1a {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  void bytes(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= b[i];
+      h *= 0x100000001b3ULL;
+    }
+  }
+  void number(double v) { bytes(&v, sizeof v); }
+  void integer(std::int64_t v) { bytes(&v, sizeof v); }
+};
+
+std::uint64_t trajectory_hash(const std::string& name, std::uint64_t seed) {
+  auto problem =
+      lgsst::io::load_problem(std::string(LGSST_SOURCE_DIR) + "/examples/problems/" + name + ".json");
+  problem.planner.seed = seed;
+  problem.planner.max_iterations = 200000;
+  problem.planner.time_limit = 1e6;
+  problem.planner.threads = 1;
+  const lgsst::dynamics::Ackermann car(problem.robot.wheelbase, problem.robot.speed, problem.robot.steering);
+  const auto r = lgsst::plan(car, problem.workspace, lgsst::io::start_state(car, problem),
+                             lgsst::io::parse_spec(car, problem), problem.planner);
+  Fnv1a f;
+  f.integer(static_cast<std::int64_t>(r.controls.size()));
+  for (const auto& u : r.controls)
+    for (int i = 0; i < u.size(); ++i) f.number(u[i]);
+  for (int d : r.durations) f.integer(d);
+  f.integer(static_cast<std::int64_t>(r.states.size()));
+  for (double t : r.times) f.number(t);
+  for (const auto& x : r.states)
+    for (int i = 0; i < x.size(); ++i) f.number(x[i]);
+  return f.h;
+}
+
+}  // namespace
+
+TEST_CASE("the paper's experiments give bit-identical trajectories (hashes from 33dc2ee)", "[determinism]") {
+  struct Row {
+    const char* name;
+    std::uint64_t seed;
+    std::uint64_t hash;
+  };
+  // Recorded at commit 33dc2ee (before issue 11's restructuring), Release build, g++ 12, x86-64.
+  const Row rows[] = {
+      {"paper-exp1", 1, 0xf7b20356437cd545ULL}, {"paper-exp1", 2, 0xeb2e739403da1f29ULL},
+      {"paper-exp1", 3, 0x076bf3c8d0f60e02ULL}, {"paper-exp1", 4, 0x1822ed15925c7a02ULL},
+      {"paper-exp1", 5, 0x8655fcfc1c4b1441ULL}, {"paper-exp2", 1, 0xb583fcc3c7aa800aULL},
+      {"paper-exp2", 2, 0x2cd6f994eeb073bbULL}, {"paper-exp2", 3, 0xdb3ae232d2821a60ULL},
+      {"paper-exp2", 4, 0xc2e869b4ac76b772ULL}, {"paper-exp2", 5, 0x71249446591c36c8ULL},
+      {"paper-exp3", 1, 0x4ef32578fb631dbcULL}, {"paper-exp3", 2, 0x933aff4b58fa7212ULL},
+      {"paper-exp3", 3, 0x5d91f12c341635deULL}, {"paper-exp3", 4, 0x00472d61e2e29d35ULL},
+      {"paper-exp3", 5, 0x6c5a4b475a4b2227ULL},
+  };
+
+  const bool print = std::getenv("LGSST_PRINT_HASHES") != nullptr;
+  for (const Row& row : rows) {
+    const std::uint64_t h = trajectory_hash(row.name, row.seed);
+    if (print)
+      std::cout << "{\"" << row.name << "\", " << row.seed << ", 0x" << std::hex << h << std::dec
+                << "ULL},\n";
+    INFO(row.name << " seed " << row.seed);
+    CHECK(h == row.hash);
+  }
+}
