@@ -28,6 +28,9 @@
 // Layer 4: the high-level planner (Alg. 1) and its options.
 #include <lgsst/planner.hpp>
 #include <lgsst/planner/options.hpp>
+#include <lgsst/planner/order_search.hpp>
+#include <lgsst/planner/result.hpp>
+#include <lgsst/planner/task_world.hpp>
 
 // Still open for the lead: per-folder umbrellas for geometric/, kinodynamic/ and task/ (then include
 // those instead of the single files above), and any header added after this list was written.

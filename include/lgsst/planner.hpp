@@ -3,3 +3,4 @@
 
 #include "lgsst/planner/high_level.hpp"
 #include "lgsst/planner/options.hpp"
+#include "lgsst/planner/result.hpp"

@@ -1,100 +1,33 @@
 #pragma once
 /// \file Algorithm 1 of the paper: the high-level planner. CandidatePlans (Alg. 2) gives the visiting
 /// orders, GeoPlanner (Alg. 3) a lead path for each, LG-SST-STL (Alg. 4) a trajectory; the first
-/// satisfying order wins. Beyond the paper: orders are ranked and interleaved in deterministic
-/// iteration slices (so an unlucky order cannot eat the whole budget), can run in parallel threads,
-/// and the search keeps improving after the first satisfying trajectory (anytime) unless
-/// `stop_at_first`.
+/// satisfying order wins. Each step is a function of its own: the task (planner/task_world.hpp),
+/// the search over orders (planner/order_search.hpp: deterministic slices, threads, anytime), the
+/// re-check of the returned trajectory (below).
 
-#include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <deque>
-#include <exception>
-#include <functional>
-#include <memory>
-#include <mutex>
-#include <optional>
 #include <span>
 #include <string>
-#include <thread>
+#include <string_view>
 #include <vector>
 
 #include "lgsst/core/error.hpp"
+#include "lgsst/core/format.hpp"
 #include "lgsst/core/geometry.hpp"
-#include "lgsst/core/random.hpp"
 #include "lgsst/dynamics/concepts.hpp"
-#include "lgsst/geometric/lead_path.hpp"
-#include "lgsst/geometric/timed_lead.hpp"
 #include "lgsst/kinodynamic/layered_sst.hpp"
 #include "lgsst/planner/options.hpp"
+#include "lgsst/planner/order_search.hpp"
+#include "lgsst/planner/result.hpp"
+#include "lgsst/planner/task_world.hpp"
 #include "lgsst/stl/stl.hpp"
-#include "lgsst/task/candidate_plans.hpp"
 #include "lgsst/world/workspace.hpp"
 
 namespace lgsst {
 
-/// One point of the planner's progress over time (benchmark logs sample it every 0.05 s).
-struct ProgressSample {
-  double time = 0;  ///< seconds since the start of plan()
-  double best_cost = kInf;
-  double best_robustness = -kInf;
-  std::size_t tree_states = 0;
-  std::uint64_t iterations = 0;
-  bool solved = false;
-};
-
-/// What plan() returns: the trajectory (always, satisfying or the best found) and how it was found.
-template <Dynamics D>
-struct PlanResult {
-  using State = typename D::State;
-  using Control = typename D::Control;
-
-  bool satisfied = false;              ///< robustness >= 0
-  double robustness = -kInf;           ///< offline robustness (FORMATS.md section 2) of `states`
-  double monitor_robustness = -kInf;   ///< what the planner's incremental monitor said (equal when exact)
-  double cost = kInf;                  ///< the planner's cost of the returned trajectory
-  double time_to_first_solution = -1;  ///< seconds, -1 if none
-  double planning_time = 0;            ///< seconds
-  std::uint64_t iterations = 0;        ///< over every order tried
-  std::size_t tree_states = 0;         ///< nodes in the trees at the end, over every order tried
-  std::size_t candidates = 0;          ///< candidate orders (after pruning)
-  std::size_t tried = 0;               ///< orders whose tree was grown
-  std::vector<int> chosen;             ///< goal indices of the winning order (empty for sst-stl)
-  Algorithm algorithm = Algorithm::LgSstStl;
-  IntegrationMethod integration = IntegrationMethod::Rk4;
-  double step = 0.05;
-  std::vector<Control> controls;
-  std::vector<int> durations;               ///< steps of each control
-  std::vector<double> times;                ///< t of every sample (t_k = k step)
-  std::vector<State> states;                ///< state after every integration step, starting with the start
-  std::vector<TimedGoal> goals;             ///< the fragment's goals (for pictures)
-  std::vector<Region> keep_out;             ///< regions of the spec's G(!region) conjuncts (for pictures)
-  std::optional<geometric::LeadPath> lead;  ///< the chosen order's lead path
-  std::vector<std::pair<Vec2, Vec2>> tree_edges;  ///< filled when PlanHooks::collect_tree
-  std::vector<ProgressSample> progress;           ///< every PlanHooks::progress_period seconds
-  std::string notes;                              ///< why orders were pruned, fallbacks taken
-  task::CandidatePlans plans;                     ///< the task layer's answer
-  std::size_t bytes_per_node = 0;
-};
-
-/// Optional observers of plan().
-struct PlanHooks {
-  std::function<void(const ProgressSample&)> on_progress;  ///< called about every progress_period
-  double progress_period = 0.05;
-  bool collect_tree = false;  ///< fill PlanResult::tree_edges (for pictures)
-};
-
 namespace detail {
-
-inline std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t salt) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (salt + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
 
 inline kino::SstOptions sst_options(const PlannerOptions& o, double horizon) {
   kino::SstOptions s;
@@ -145,49 +78,48 @@ inline void validate(const PlannerOptions& o) {
     bad("horizon must be >= 0, got " + format_number(o.horizon));
 }
 
-/// Index of a state signal by name, -1 if the model has none.
-template <Dynamics D>
-int signal_index(const D& d, std::string_view name) {
-  const auto names = d.state_names();
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == name) return static_cast<int>(i);
-  return -1;
+/// Fills `result` from the chosen job and the search's counters (no trajectory yet: see recheck()).
+template <Dynamics D, class Indexes>
+void report(const OrderSearch<D, Indexes>& search, int chosen, std::span<const task::CandidateOrder> orders,
+            const PlanHooks& hooks, PlanResult<D>& result) {
+  for (const auto& j : search.jobs()) {
+    if (j.failed) result.notes += "order " + std::to_string(j.order) + ": " + j.failure + ". ";
+    if (!j.planner) continue;
+    if (!orders.empty()) ++result.tried;
+    const auto st = j.planner->stats();
+    result.iterations += st.iterations;
+    result.tree_states += st.tree_states;
+  }
+  if (chosen < 0) return;
+  const auto& job = search.jobs()[static_cast<std::size_t>(chosen)];
+  const auto seq = job.planner->best();
+  result.controls = seq.controls;
+  result.durations = seq.durations;
+  result.cost = seq.cost;
+  result.monitor_robustness = seq.robustness;
+  if (job.order >= 0) result.chosen = orders[static_cast<std::size_t>(job.order)].order;
+  if (job.lead) result.lead = *job.lead;
+  result.bytes_per_node = job.planner->bytes_per_node();
+  if (hooks.collect_tree) job.planner->edges(result.tree_edges);
+  result.time_to_first_solution = search.first_solution_time();
 }
 
-/// A goal region that does not meet the workspace can never be visited: bad input, not a planning
-/// failure. Throws InvalidArgument (field "spec") naming the goal.
-inline void check_goals_meet_workspace(std::span<const TimedGoal> goals, const stl::Formula& spec,
-                                       const world::Workspace& workspace) {
-  const Vec2 lo = workspace.lo(), hi = workspace.hi();
-  for (std::size_t i = 0; i < goals.size(); ++i) {
-    const Region& r = goals[i].region;
-    const Vec2 nearest = r.center.cwiseMax(lo).cwiseMin(hi);
-    const bool meets = r.kind == Region::Kind::Circle
-                           ? (nearest - r.center).norm() <= r.radius
-                           : (r.min.array() <= hi.array()).all() && (r.max.array() >= lo.array()).all();
-    if (!meets)
-      throw InvalidArgument("goal " + std::to_string(i) + " (" + spec.to_string(goals[i].formula_node) +
-                                ") lies outside the workspace [" + format_number(lo.x()) + ", " +
-                                format_number(hi.x()) + "] x [" + format_number(lo.y()) + ", " +
-                                format_number(hi.y()) + "]",
-                            "spec");
-  }
+/// The reported trajectory is re-integrated from the controls (none: the start alone) and its
+/// robustness recomputed offline: the result never relies on the tree's bookkeeping.
+template <Dynamics D>
+void recheck(const D& dynamics, const stl::Formula& spec, const PlannerOptions& options,
+             const typename D::State& x0, PlanResult<D>& result) {
+  kino::simulate(dynamics, options.integration, options.step, x0,
+                 std::span<const typename D::Control>(result.controls),
+                 std::span<const int>(result.durations), result.times, result.states);
+  std::vector<double> flat;
+  flat.reserve(result.states.size() * D::kStateDim);
+  for (const auto& s : result.states) flat.insert(flat.end(), s.data(), s.data() + D::kStateDim);
+  result.robustness = stl::robustness(spec, stl::SignalView{result.times, flat, D::kStateDim});
+  result.satisfied = result.robustness >= 0;
 }
 
 }  // namespace detail
-
-/// The default horizon (latest time of any tree node) when PlannerOptions::horizon is 0: the latest
-/// finite window end, or three times the straight-line travel time of the best order plus 10 s if
-/// that is later (unbounded goals), 30 s without goals.
-inline double planning_horizon(std::span<const TimedGoal> goals, std::span<const task::CandidateOrder> orders,
-                               double max_speed) {
-  if (goals.empty()) return 30.0;
-  double latest = 0;
-  for (const auto& g : goals)
-    if (g.bounded()) latest = std::max(latest, g.b);
-  const double travel = orders.empty() ? 0.0 : orders.front().lower_bound / std::max(max_speed, 1e-9);
-  return std::max(latest, 3.0 * travel + 10.0);
-}
 
 /// Algorithm 1. Plans a trajectory of `dynamics` from `start` in `workspace` satisfying `spec`.
 /// Throws lgsst::Error on bad input (invalid start, bad options); a specification that cannot be
@@ -198,323 +130,53 @@ template <Dynamics D, class Indexes = spatial::UseGrid>
 PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const typename D::State& start,
                    const stl::Formula& spec, const PlannerOptions& options, const PlanHooks& hooks = {}) {
   using Clock = std::chrono::steady_clock;
-  using Planner = kino::LayeredSst<D, Indexes>;
   const auto t0 = Clock::now();
-  detail::validate(options);
-  const auto deadline =
-      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit));
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  auto cancelled = [&] {
-    return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed);
-  };
-
-  typename D::State x0 = start;
-  dynamics.normalize(x0);
+  detail::validate(options);
+  const typename D::State x0 = detail::checked_start(dynamics, workspace, start);
   const Vec2 p0 = dynamics.position(x0);
-  if (!workspace.in_bounds(p0))
-    throw InvalidArgument(
-        "start (" + format_number(p0.x()) + ", " + format_number(p0.y()) + ") is out of bounds", "start");
-  if (!workspace.valid(p0))
-    throw InvalidArgument(
-        "start (" + format_number(p0.x()) + ", " + format_number(p0.y()) + ") is in collision", "start");
-
   PlanResult<D> result;
   result.algorithm = options.algorithm;
   result.integration = options.integration;
   result.step = options.step;
-
   const stl::Monitor monitor(spec);
-  const int xi = detail::signal_index(dynamics, "x");
-  const int yi = detail::signal_index(dynamics, "y");
-  // The lead path avoids, besides the obstacles, the regions of safety conjuncts G(!region)
-  // (beyond the paper): a lead through a forbidden region would guide the tree into it.
-  world::Workspace lead_world = workspace;
-  if (xi >= 0 && yi >= 0) {
-    const auto fragment =
-        stl::extract_fragment(spec, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
-    result.goals = fragment.goals;
-    result.keep_out =
-        stl::keep_out_regions(spec, fragment, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
-    for (const Region& r : result.keep_out) {
-      bool blocks_task = r.contains(p0);  // the start or a goal inside: leave it to the cost
-      for (const auto& g : fragment.goals) blocks_task = blocks_task || r.contains(g.region.center);
-      if (blocks_task) continue;
-      try {
-        if (r.kind == Region::Kind::Circle)
-          lead_world.add(world::Circle{r.center, r.radius});
-        else
-          lead_world.add(world::Box{r.min, r.max});
-      } catch (const InvalidArgument&) {
-        // a degenerate region (zero radius, empty box) blocks nothing
-      }
-    }
-  }
-  const std::vector<TimedGoal>& goals = result.goals;
-  detail::check_goals_meet_workspace(goals, spec, workspace);
 
-  // Task layer (Alg. 2) - also used to size the horizon of the baseline.
-  std::vector<task::CandidateOrder> orders;
-  if (!goals.empty()) {
-    task::CandidateOptions copt;
-    // Very many unconstrained goals have more orders than any budget can enumerate: the search gets
-    // a tenth of the time limit and the planner keeps the best orders it found.
-    copt.deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                             std::chrono::duration<double>(0.1 * options.time_limit));
-    result.plans = task::candidate_plans(goals, p0, dynamics.max_speed(), copt);
-    orders = result.plans.orders;
-    if (!result.plans.complete) result.notes += "candidate orders: " + result.plans.explanation + ". ";
-    if (orders.empty()) {
-      // No order can meet the deadlines even in straight lines at top speed: still plan (the user
-      // gets the best trajectory and satisfied = false), with the precedence-respecting orders.
-      result.notes += "no order meets the deadlines (" + result.plans.explanation +
-                      "); planning the precedence-respecting orders anyway. ";
-      task::CandidateOptions relaxed = copt;
-      relaxed.prune_deadlines = false;
-      orders = task::candidate_plans(goals, p0, dynamics.max_speed(), relaxed).orders;
-    }
-  }
-  const double horizon =
-      options.horizon > 0 ? options.horizon : planning_horizon(goals, orders, dynamics.max_speed());
-  const kino::SstOptions sopt = detail::sst_options(options, horizon);
-
-  std::mutex mutex;  // guards published counters, progress samples and hooks when threads > 1
-
-  // One job per order (or a single job for SST-STL). Planners are created lazily and kept, so that
-  // later rounds resume their trees.
-  struct Job {
-    int order = -1;  // index into `orders`, -1 = SST-STL
-    std::unique_ptr<geometric::LeadPath> lead;
-    std::unique_ptr<geometric::TimedLead> schedule;
-    std::unique_ptr<Planner> planner;
-    bool failed = false;  // lead path could not be planned
-    std::string failure;
-    double started_at = -1;  // seconds since plan() started, when its tree first grew
-  };
-  const bool guided = options.algorithm == Algorithm::LgSstStl && !orders.empty();
-  if (options.algorithm == Algorithm::LgSstStl && goals.empty())
+  // The task: goals of the fragment, keep-out regions, the lead path's world.
+  const TaskWorld task = compile_task(dynamics, workspace, spec, p0);
+  result.goals = task.goals;
+  result.keep_out = task.keep_out;
+  // Alg. 2: candidate orders; their search gets a tenth of the time limit.
+  const auto order_deadline = t0 + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double>(0.1 * options.time_limit));
+  OrderChoice choice = candidate_orders(task.goals, p0, dynamics.max_speed(), order_deadline);
+  result.plans = choice.plans;
+  result.notes += choice.notes;
+  const double horizon = options.horizon > 0
+                             ? options.horizon
+                             : planning_horizon(task.goals, choice.orders, dynamics.max_speed());
+  const bool guided = options.algorithm == Algorithm::LgSstStl && !choice.orders.empty();
+  if (options.algorithm == Algorithm::LgSstStl && task.goals.empty())
     result.notes += "the specification has no goals of the paper's fragment: planning without a lead path. ";
-  std::vector<Job> jobs(guided ? orders.size() : 1);
-  for (std::size_t i = 0; i < jobs.size(); ++i) jobs[i].order = guided ? static_cast<int>(i) : -1;
-  result.candidates = guided ? orders.size() : 0;
+  const std::span<const task::CandidateOrder> orders =
+      guided ? std::span<const task::CandidateOrder>(choice.orders) : std::span<const task::CandidateOrder>();
+  result.candidates = orders.size();
 
-  // Aggregate statistics over all jobs, for progress. A running planner publishes its counters
-  // through its progress callback (under `mutex`), so other threads never read a live tree.
-  std::vector<kino::SstStats> published(jobs.size());
-  const int nthreads = std::max(1, std::min<int>(options.threads, static_cast<int>(jobs.size())));
-  auto aggregate = [&](const std::vector<kino::SstStats>& all) {
-    ProgressSample s;
-    s.time = elapsed();
-    for (const auto& st : all) {
-      s.iterations += st.iterations;
-      s.tree_states += st.tree_states;
-      s.best_robustness = std::max(s.best_robustness, st.best_robustness);
-      if (st.solved) {
-        s.solved = true;
-        s.best_cost = std::min(s.best_cost, st.best_cost);
-      }
-    }
-    return s;
-  };
-  // Exact counters: only when no planner runs concurrently (one thread, or after the join).
-  auto exact_stats = [&]() {
-    std::vector<kino::SstStats> all(jobs.size());
-    for (std::size_t i = 0; i < jobs.size(); ++i)
-      if (jobs[i].planner) all[i] = jobs[i].planner->stats();
-    return all;
-  };
+  // Alg. 1 lines 2-8: per order a lead path (Alg. 3, lazily) and a tree (Alg. 4), scheduled in slices.
+  const detail::SearchInputs<D> inputs{dynamics, workspace, task.lead_world,
+                                       x0,       monitor,   task.goals,
+                                       orders,   options,   detail::sst_options(options, horizon),
+                                       t0,       hooks};
+  detail::OrderSearch<D, Indexes> search(inputs);
+  search.run();
 
-  std::atomic<bool> solved_flag{false};
-  std::atomic<int> winner{-1};
-  std::atomic<double> first_time{-1.0};
-  std::deque<std::pair<std::size_t, int>> queue;  // (job, round)
-  for (std::size_t i = 0; i < jobs.size(); ++i) queue.emplace_back(i, 0);
-  std::mutex queue_mutex;
-  // Deterministic interleaving: a job runs for a number of iterations, not seconds, doubling each round.
-  constexpr std::uint64_t kSlice = 20000;
-  const double progress_period = hooks.progress_period > 0 ? hooks.progress_period : 0.05;
-  double next_progress = 0.0;  // guarded by `mutex`
-  auto make_progress = [&](std::size_t ji) {
-    return [&, ji](const kino::SstStats& st) {
-      std::lock_guard<std::mutex> lock(mutex);
-      published[ji] = st;
-      const double now = elapsed();
-      if (now + 1e-12 < next_progress) return;
-      next_progress = now + progress_period;
-      ProgressSample s = aggregate(published);
-      result.progress.push_back(s);
-      if (hooks.on_progress) hooks.on_progress(s);
-    };
-  };
-  // Iterations still allowed by options.max_iterations (only meaningful with one thread).
-  auto iterations_left = [&]() -> std::uint64_t {
-    if (options.max_iterations == 0) return 0;  // 0 = unlimited
-    std::uint64_t done = 0;
-    if (nthreads == 1) {
-      for (const auto& st : exact_stats()) done += st.iterations;
-    } else {
-      std::lock_guard<std::mutex> lock(mutex);
-      for (const auto& st : published) done += st.iterations;
-    }
-    return done >= options.max_iterations ? std::uint64_t{1} << 63 : options.max_iterations - done;
-  };
-  constexpr std::uint64_t kExhausted = std::uint64_t{1} << 63;
-
-  auto ensure_planner = [&](Job& job) -> bool {
-    if (job.planner) return true;
-    if (job.failed) return false;
-    const geometric::LeadPath* lead = nullptr;
-    if (job.order >= 0) {
-      Rng lead_rng(detail::mix_seed(options.seed, 1000 + static_cast<std::uint64_t>(job.order)));
-      geometric::RrtStarOptions ropt;
-      ropt.iterations = options.lead_iterations;
-      ropt.margin = options.lead_margin;
-      try {
-        job.lead = std::make_unique<geometric::LeadPath>(geometric::LeadPath::plan(
-            lead_world, p0, goals, orders[static_cast<std::size_t>(job.order)].order, ropt, lead_rng));
-      } catch (const Error& e) {
-        job.failed = true;
-        job.failure = e.what();
-        return false;
-      }
-      lead = job.lead.get();
-      if (options.timed_lead) {
-        std::vector<TimedGoal> in_order;
-        for (int g : orders[static_cast<std::size_t>(job.order)].order)
-          in_order.push_back(goals[static_cast<std::size_t>(g)]);
-        job.schedule = std::make_unique<geometric::TimedLead>(*lead, in_order,
-                                                              options.nominal_speed * dynamics.max_speed());
-      }
-    }
-    job.planner = std::make_unique<Planner>(
-        dynamics, workspace, x0, monitor, goals, lead, sopt,
-        detail::mix_seed(options.seed, static_cast<std::uint64_t>(job.order + 1)), job.schedule.get());
-    return true;
-  };
-
-  auto worker = [&]() {
-    for (;;) {
-      std::size_t ji;
-      int round;
-      {
-        std::lock_guard<std::mutex> lock(queue_mutex);
-        if (queue.empty() || solved_flag.load()) return;
-        ji = queue.front().first;
-        round = queue.front().second;
-        queue.pop_front();
-      }
-      if (Clock::now() >= deadline || cancelled()) return;
-      Job& job = jobs[ji];
-      if (!ensure_planner(job)) continue;  // a job is owned by one worker at a time
-      std::uint64_t budget = jobs.size() == 1 ? 0 : (kSlice << std::min(round, 20));
-      if (const std::uint64_t left = iterations_left(); left != 0) {
-        if (left == kExhausted) return;
-        budget = budget == 0 ? left : std::min(budget, left);
-      }
-      // A planner returns at the end of its slice, at the deadline, when another job has solved
-      // (solved_flag), or - with stop_at_first - at its own first solution. A solved job then runs
-      // alone until the deadline (anytime) unless stop_at_first.
-      const auto progress = make_progress(ji);
-      if (job.started_at < 0) job.started_at = elapsed();
-      job.planner->run(deadline, &solved_flag, progress, progress_period, budget);
-      if (job.planner->solved()) {
-        int expected = -1;
-        if (winner.compare_exchange_strong(expected, static_cast<int>(ji))) {
-          // The planner timed its first solution in wall time from its first run(); add when that was.
-          first_time.store(job.started_at + job.planner->stats().first_solution_time);
-          solved_flag.store(true);
-          if (!options.stop_at_first) {
-            const std::uint64_t rest = iterations_left();
-            if (rest == kExhausted) return;
-            job.planner->run(deadline, nullptr, progress, progress_period, rest);
-          }
-        }
-        return;
-      }
-      if (Clock::now() >= deadline || cancelled()) return;
-      std::lock_guard<std::mutex> lock(queue_mutex);
-      queue.emplace_back(ji, round + 1);
-    }
-  };
-
-  if (nthreads == 1) {
-    worker();
-  } else {
-    // An exception in a worker (e.g. bad_alloc) must not terminate the program: the first one stops
-    // the other workers and is rethrown here after the join.
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    auto guarded = [&]() {
-      try {
-        worker();
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        solved_flag.store(true);  // stops the others at their next check
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int i = 0; i < nthreads; ++i) pool.emplace_back(guarded);
-    for (auto& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
-  }
-
-  // Choose the trajectory: the winner's, else the best partial one over all jobs.
-  int chosen = winner.load();
-  if (chosen < 0) {
-    int best_met = -1;
-    double best_rho = -kInf;
-    for (std::size_t i = 0; i < jobs.size(); ++i) {
-      if (!jobs[i].planner) continue;
-      const auto b = jobs[i].planner->best();
-      if (chosen < 0 || b.goals_met > best_met || (b.goals_met == best_met && b.robustness > best_rho)) {
-        chosen = static_cast<int>(i);
-        best_met = b.goals_met;
-        best_rho = b.robustness;
-      }
-    }
-  }
-  for (const auto& j : jobs) {
-    if (j.failed) result.notes += "order " + std::to_string(j.order) + ": " + j.failure + ". ";
-    if (!j.planner) continue;
-    if (guided) ++result.tried;
-    const auto st = j.planner->stats();
-    result.iterations += st.iterations;
-    result.tree_states += st.tree_states;
-  }
-  if (chosen < 0) {
-    // No planner could even start (every lead path failed): return the start alone.
-    result.times = {0.0};
-    result.states = {x0};
-    result.robustness = stl::robustness(
-        spec, stl::SignalView{result.times, std::span<const double>(x0.data(), D::kStateDim), D::kStateDim});
-    result.satisfied = result.robustness >= 0;
-    result.planning_time = elapsed();
-    return result;
-  }
-  Job& best_job = jobs[static_cast<std::size_t>(chosen)];
-  const auto seq = best_job.planner->best();
-  result.controls = seq.controls;
-  result.durations = seq.durations;
-  result.cost = seq.cost;
-  result.monitor_robustness = seq.robustness;
-  if (best_job.order >= 0) result.chosen = orders[static_cast<std::size_t>(best_job.order)].order;
-  if (best_job.lead) result.lead = *best_job.lead;
-  result.bytes_per_node = best_job.planner->bytes_per_node();
-  if (hooks.collect_tree) best_job.planner->edges(result.tree_edges);
-
-  // The reported trajectory is re-integrated from the controls and its robustness recomputed offline:
-  // the result never relies on the tree's bookkeeping.
-  kino::simulate(dynamics, options.integration, options.step, x0,
-                 std::span<const typename D::Control>(result.controls),
-                 std::span<const int>(result.durations), result.times, result.states);
-  std::vector<double> flat;
-  flat.reserve(result.states.size() * D::kStateDim);
-  for (const auto& s : result.states) flat.insert(flat.end(), s.data(), s.data() + D::kStateDim);
-  result.robustness = stl::robustness(spec, stl::SignalView{result.times, flat, D::kStateDim});
-  result.satisfied = result.robustness >= 0;
-  result.time_to_first_solution = first_time.load();
+  // The winner (or the best partial trajectory), re-simulated and re-evaluated offline.
+  const int chosen = search.chosen();
+  detail::report(search, chosen, orders, hooks, result);
+  detail::recheck(dynamics, spec, options, x0, result);
   result.planning_time = elapsed();
-  ProgressSample final_sample = aggregate(exact_stats());
+  if (chosen < 0) return result;  // no tree could even start (every lead path failed)
+  result.progress = std::move(search.progress());
+  const ProgressSample final_sample = search.final_sample();
   result.progress.push_back(final_sample);
   if (hooks.on_progress) hooks.on_progress(final_sample);
   return result;

@@ -1,0 +1,329 @@
+#pragma once
+/// \file The loop of Algorithm 1 over the candidate orders: one job per order, each with its lead
+/// path (Alg. 3, planned lazily when the job first runs) and its LG-SST-STL tree (Alg. 4). Beyond the
+/// paper, jobs are interleaved in deterministic iteration slices that double each round (an unlucky
+/// order cannot eat the whole budget), several may run in parallel threads, and the first job to
+/// satisfy the specification keeps improving alone until the deadline unless `stop_at_first`.
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "lgsst/core/error.hpp"
+#include "lgsst/core/random.hpp"
+#include "lgsst/dynamics/concepts.hpp"
+#include "lgsst/geometric/lead_path.hpp"
+#include "lgsst/geometric/timed_lead.hpp"
+#include "lgsst/kinodynamic/layered_sst.hpp"
+#include "lgsst/planner/options.hpp"
+#include "lgsst/planner/result.hpp"
+#include "lgsst/task/candidate_plans.hpp"
+#include "lgsst/world/workspace.hpp"
+
+namespace lgsst::detail {
+
+inline std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t salt) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (salt + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+/// What a job's tree offers when no job satisfied the specification.
+struct PartialCandidate {
+  bool started = false;  ///< the job has a tree
+  int goals_met = 0;
+  double robustness = -kInf;
+};
+
+/// The job whose best trajectory is returned when none satisfied: most goals met, then highest
+/// robustness, then the lowest index; -1 if no job has a tree.
+inline int best_partial(std::span<const PartialCandidate> jobs) {
+  int chosen = -1, best_met = -1;
+  double best_rho = -kInf;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const PartialCandidate& c = jobs[i];
+    if (!c.started) continue;
+    if (chosen < 0 || c.goals_met > best_met || (c.goals_met == best_met && c.robustness > best_rho)) {
+      chosen = static_cast<int>(i);
+      best_met = c.goals_met;
+      best_rho = c.robustness;
+    }
+  }
+  return chosen;
+}
+
+/// Budget of a job's run in round `round`: kSlice iterations doubling each round (0 = no slice, a
+/// single job runs until it stops), capped by what is left of max_iterations (`left`, 0 = no cap).
+inline std::uint64_t slice_budget(std::size_t jobs, int round, std::uint64_t left) {
+  constexpr std::uint64_t kSlice = 20000;
+  std::uint64_t budget = jobs == 1 ? 0 : (kSlice << std::min(round, 20));
+  if (left != 0) budget = budget == 0 ? left : std::min(budget, left);
+  return budget;
+}
+
+/// What the search over orders needs from plan(): the problem, compiled.
+template <Dynamics D>
+struct SearchInputs {
+  const D& dynamics;
+  const world::Workspace& workspace;   ///< where the tree grows
+  const world::Workspace& lead_world;  ///< where lead paths are planned (TaskWorld::lead_world)
+  const typename D::State& start;      ///< normalised
+  const stl::Monitor& monitor;
+  std::span<const TimedGoal> goals;
+  std::span<const task::CandidateOrder> orders;  ///< empty = one unguided job (SST-STL)
+  const PlannerOptions& options;
+  kino::SstOptions sst;
+  std::chrono::steady_clock::time_point t0;  ///< when plan() started
+  const PlanHooks& hooks;
+};
+
+/// The scheduler over orders. run() grows the trees; then winner(), the jobs and the exact counters
+/// say what was found. Threads only ever share the queue, the flags and the published counters.
+template <Dynamics D, class Indexes>
+class OrderSearch {
+ public:
+  using Clock = std::chrono::steady_clock;
+  using Planner = kino::LayeredSst<D, Indexes>;
+
+  /// One candidate order (or the single SST-STL job, order -1). Planners are created lazily and
+  /// kept, so that later rounds resume their trees.
+  struct Job {
+    int order = -1;
+    std::unique_ptr<geometric::LeadPath> lead;
+    std::unique_ptr<geometric::TimedLead> schedule;
+    std::unique_ptr<Planner> planner;
+    bool failed = false;  ///< the lead path could not be planned
+    std::string failure;
+    double started_at = -1;  ///< seconds since plan() started, when its tree first grew
+  };
+
+  explicit OrderSearch(const SearchInputs<D>& in)
+      : in_(in),
+        jobs_(in.orders.empty() ? 1 : in.orders.size()),
+        published_(jobs_.size()),
+        deadline_(in.t0 + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>(in.options.time_limit))),
+        nthreads_(std::max(1, std::min<int>(in.options.threads, static_cast<int>(jobs_.size())))),
+        progress_period_(in.hooks.progress_period > 0 ? in.hooks.progress_period : 0.05) {
+    for (std::size_t i = 0; i < jobs_.size(); ++i) {
+      jobs_[i].order = in.orders.empty() ? -1 : static_cast<int>(i);
+      queue_.emplace_back(i, 0);
+    }
+  }
+
+  /// Runs the jobs in `options.threads` threads (at most one per job) until one satisfies (and then,
+  /// unless stop_at_first, that one alone until the deadline), the deadline, the iteration budget or
+  /// the cancellation flag. An exception in a worker stops the others and is rethrown here.
+  void run() {
+    if (nthreads_ == 1) return worker();
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    auto guarded = [&]() {
+      try {
+        worker();
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        solved_flag_.store(true);  // stops the others at their next check
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int i = 0; i < nthreads_; ++i) pool.emplace_back(guarded);
+    for (auto& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
+  }
+
+  /// The job whose trajectory is returned: the first to satisfy, else best_partial(); -1 if none ran.
+  int chosen() const {
+    if (winner_.load() >= 0) return winner_.load();
+    std::vector<PartialCandidate> c(jobs_.size());
+    for (std::size_t i = 0; i < jobs_.size(); ++i) {
+      if (!jobs_[i].planner) continue;
+      const auto b = jobs_[i].planner->best();
+      c[i] = {true, b.goals_met, b.robustness};
+    }
+    return best_partial(c);
+  }
+
+  const std::vector<Job>& jobs() const noexcept { return jobs_; }
+  /// Seconds from plan()'s start to the first satisfying trajectory, -1 if none.
+  double first_solution_time() const noexcept { return first_time_.load(); }
+  /// The progress samples taken while running.
+  std::vector<ProgressSample>& progress() noexcept { return progress_; }
+
+  /// Exact counters: only when no planner runs concurrently (one thread, or after run()).
+  ProgressSample final_sample() const { return aggregate(exact_stats()); }
+
+ private:
+  static constexpr std::uint64_t kExhausted = std::uint64_t{1} << 63;
+
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - in_.t0).count(); }
+  bool stopped() const {
+    return Clock::now() >= deadline_ ||
+           (in_.options.cancel != nullptr && in_.options.cancel->load(std::memory_order_relaxed));
+  }
+
+  ProgressSample aggregate(const std::vector<kino::SstStats>& all) const {
+    ProgressSample s;
+    s.time = elapsed();
+    for (const auto& st : all) {
+      s.iterations += st.iterations;
+      s.tree_states += st.tree_states;
+      s.best_robustness = std::max(s.best_robustness, st.best_robustness);
+      if (st.solved) {
+        s.solved = true;
+        s.best_cost = std::min(s.best_cost, st.best_cost);
+      }
+    }
+    return s;
+  }
+
+  std::vector<kino::SstStats> exact_stats() const {
+    std::vector<kino::SstStats> all(jobs_.size());
+    for (std::size_t i = 0; i < jobs_.size(); ++i)
+      if (jobs_[i].planner) all[i] = jobs_[i].planner->stats();
+    return all;
+  }
+
+  /// A running planner publishes its counters through this callback (under the mutex), so other
+  /// threads never read a live tree; a progress sample is taken every progress period.
+  std::function<void(const kino::SstStats&)> progress_of(std::size_t ji) {
+    return [this, ji](const kino::SstStats& st) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      published_[ji] = st;
+      const double now = elapsed();
+      if (now + 1e-12 < next_progress_) return;
+      next_progress_ = now + progress_period_;
+      ProgressSample s = aggregate(published_);
+      progress_.push_back(s);
+      if (in_.hooks.on_progress) in_.hooks.on_progress(s);
+    };
+  }
+
+  /// Iterations still allowed by options.max_iterations (only meaningful with one thread): 0 =
+  /// unlimited, kExhausted = none left.
+  std::uint64_t iterations_left() {
+    const std::uint64_t max = in_.options.max_iterations;
+    if (max == 0) return 0;
+    std::uint64_t done = 0;
+    if (nthreads_ == 1) {
+      for (const auto& st : exact_stats()) done += st.iterations;
+    } else {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (const auto& st : published_) done += st.iterations;
+    }
+    return done >= max ? kExhausted : max - done;
+  }
+
+  /// Lead path of a guided job (Alg. 3), seeded by the order; false (and the job marked failed) when
+  /// the lead cannot be planned.
+  bool plan_lead(Job& job) {
+    const PlannerOptions& o = in_.options;
+    const auto& order = in_.orders[static_cast<std::size_t>(job.order)].order;
+    Rng lead_rng(mix_seed(o.seed, 1000 + static_cast<std::uint64_t>(job.order)));
+    geometric::RrtStarOptions ropt;
+    ropt.iterations = o.lead_iterations;
+    ropt.margin = o.lead_margin;
+    try {
+      job.lead = std::make_unique<geometric::LeadPath>(geometric::LeadPath::plan(
+          in_.lead_world, in_.dynamics.position(in_.start), in_.goals, order, ropt, lead_rng));
+    } catch (const Error& e) {
+      job.failed = true;
+      job.failure = e.what();
+      return false;
+    }
+    if (o.timed_lead) {
+      std::vector<TimedGoal> in_order;
+      for (int g : order) in_order.push_back(in_.goals[static_cast<std::size_t>(g)]);
+      job.schedule = std::make_unique<geometric::TimedLead>(*job.lead, in_order,
+                                                            o.nominal_speed * in_.dynamics.max_speed());
+    }
+    return true;
+  }
+
+  /// The job's planner, created at its first run (after its lead path, if guided).
+  bool ensure_planner(Job& job) {
+    if (job.planner) return true;
+    if (job.failed) return false;
+    if (job.order >= 0 && !plan_lead(job)) return false;
+    job.planner = std::make_unique<Planner>(
+        in_.dynamics, in_.workspace, in_.start, in_.monitor, in_.goals, job.lead.get(), in_.sst,
+        mix_seed(in_.options.seed, static_cast<std::uint64_t>(job.order + 1)), job.schedule.get());
+    return true;
+  }
+
+  /// Takes the next (job, round) off the queue; false when the queue is empty or a job has solved.
+  bool next(std::size_t& ji, int& round) {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    if (queue_.empty() || solved_flag_.load()) return false;
+    ji = queue_.front().first;
+    round = queue_.front().second;
+    queue_.pop_front();
+    return true;
+  }
+
+  /// The first job to solve becomes the winner and, unless stop_at_first, runs on alone.
+  void on_solved(std::size_t ji, const std::function<void(const kino::SstStats&)>& progress) {
+    Job& job = jobs_[ji];
+    int expected = -1;
+    if (!winner_.compare_exchange_strong(expected, static_cast<int>(ji))) return;
+    // The planner timed its first solution in wall time from its first run(); add when that was.
+    first_time_.store(job.started_at + job.planner->stats().first_solution_time);
+    solved_flag_.store(true);
+    if (in_.options.stop_at_first) return;
+    const std::uint64_t rest = iterations_left();
+    if (rest == kExhausted) return;
+    job.planner->run(deadline_, nullptr, progress, progress_period_, rest);
+  }
+
+  void worker() {
+    std::size_t ji = 0;
+    int round = 0;
+    while (next(ji, round)) {
+      if (stopped()) return;
+      Job& job = jobs_[ji];
+      if (!ensure_planner(job)) continue;  // a job is owned by one worker at a time
+      const std::uint64_t left = iterations_left();
+      if (left == kExhausted) return;
+      // A planner returns at the end of its slice, at the deadline, when another job has solved
+      // (solved_flag), or - with stop_at_first - at its own first solution.
+      const auto progress = progress_of(ji);
+      if (job.started_at < 0) job.started_at = elapsed();
+      job.planner->run(deadline_, &solved_flag_, progress, progress_period_,
+                       slice_budget(jobs_.size(), round, left));
+      if (job.planner->solved()) return on_solved(ji, progress);
+      if (stopped()) return;
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      queue_.emplace_back(ji, round + 1);
+    }
+  }
+
+  const SearchInputs<D>& in_;
+  std::vector<Job> jobs_;
+  std::vector<kino::SstStats> published_;  // guarded by mutex_
+  std::vector<ProgressSample> progress_;   // guarded by mutex_
+  Clock::time_point deadline_;
+  int nthreads_;
+  double progress_period_;
+  double next_progress_ = 0.0;  // guarded by mutex_
+  std::mutex mutex_;
+  std::deque<std::pair<std::size_t, int>> queue_;  // (job, round), guarded by queue_mutex_
+  std::mutex queue_mutex_;
+  std::atomic<bool> solved_flag_{false};
+  std::atomic<int> winner_{-1};
+  std::atomic<double> first_time_{-1.0};
+};
+
+}  // namespace lgsst::detail

@@ -1,0 +1,155 @@
+#pragma once
+/// \file The first steps of Algorithm 1: the task compiled from the specification (the fragment's
+/// goals, the keep-out regions and the world the lead path avoids), the candidate orders (Alg. 2)
+/// and the planning horizon.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "lgsst/core/error.hpp"
+#include "lgsst/core/format.hpp"
+#include "lgsst/core/geometry.hpp"
+#include "lgsst/dynamics/concepts.hpp"
+#include "lgsst/stl/stl.hpp"
+#include "lgsst/task/candidate_plans.hpp"
+#include "lgsst/world/workspace.hpp"
+
+namespace lgsst {
+
+/// The default horizon (latest time of any tree node) when PlannerOptions::horizon is 0: the latest
+/// finite window end, or three times the straight-line travel time of the best order plus 10 s if
+/// that is later (unbounded goals), 30 s without goals.
+inline double planning_horizon(std::span<const TimedGoal> goals, std::span<const task::CandidateOrder> orders,
+                               double max_speed) {
+  if (goals.empty()) return 30.0;
+  double latest = 0;
+  for (const auto& g : goals)
+    if (g.bounded()) latest = std::max(latest, g.b);
+  const double travel = orders.empty() ? 0.0 : orders.front().lower_bound / std::max(max_speed, 1e-9);
+  return std::max(latest, 3.0 * travel + 10.0);
+}
+
+namespace detail {
+
+/// Index of a state signal by name, -1 if the model has none.
+template <Dynamics D>
+int signal_index(const D& d, std::string_view name) {
+  const auto names = d.state_names();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+/// A goal region that does not meet the workspace can never be visited: bad input, not a planning
+/// failure. Throws InvalidArgument (field "spec") naming the goal.
+inline void check_goals_meet_workspace(std::span<const TimedGoal> goals, const stl::Formula& spec,
+                                       const world::Workspace& workspace) {
+  const Vec2 lo = workspace.lo(), hi = workspace.hi();
+  for (std::size_t i = 0; i < goals.size(); ++i) {
+    const Region& r = goals[i].region;
+    const Vec2 nearest = r.center.cwiseMax(lo).cwiseMin(hi);
+    const bool meets = r.kind == Region::Kind::Circle
+                           ? (nearest - r.center).norm() <= r.radius
+                           : (r.min.array() <= hi.array()).all() && (r.max.array() >= lo.array()).all();
+    if (!meets)
+      throw InvalidArgument("goal " + std::to_string(i) + " (" + spec.to_string(goals[i].formula_node) +
+                                ") lies outside the workspace [" + format_number(lo.x()) + ", " +
+                                format_number(hi.x()) + "] x [" + format_number(lo.y()) + ", " +
+                                format_number(hi.y()) + "]",
+                            "spec");
+  }
+}
+
+/// The normalised start, or InvalidArgument (field "start") if it is out of bounds or in collision.
+template <Dynamics D>
+typename D::State checked_start(const D& dynamics, const world::Workspace& workspace,
+                                const typename D::State& start) {
+  typename D::State x0 = start;
+  dynamics.normalize(x0);
+  const Vec2 p0 = dynamics.position(x0);
+  const std::string at = "start (" + format_number(p0.x()) + ", " + format_number(p0.y()) + ")";
+  if (!workspace.in_bounds(p0)) throw InvalidArgument(at + " is out of bounds", "start");
+  if (!workspace.valid(p0)) throw InvalidArgument(at + " is in collision", "start");
+  return x0;
+}
+
+}  // namespace detail
+
+/// The task as the planner sees it: the goals of the paper's fragment, the regions of the safety
+/// conjuncts G(!region), and the world the lead path is planned in.
+struct TaskWorld {
+  std::vector<TimedGoal> goals;
+  std::vector<Region> keep_out;
+  world::Workspace lead_world;  ///< the workspace plus the keep-out regions that do not block the task
+};
+
+/// Compiles the task of `spec` for a model whose position is (x, y); without such signals the task
+/// has no goals (the planner then runs without a lead path). Throws InvalidArgument (field "spec")
+/// when a goal lies outside the workspace.
+template <Dynamics D>
+TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, const stl::Formula& spec,
+                       const Vec2& p0) {
+  TaskWorld task{{}, {}, workspace};
+  const int xi = detail::signal_index(dynamics, "x");
+  const int yi = detail::signal_index(dynamics, "y");
+  if (xi >= 0 && yi >= 0) {
+    const auto x = static_cast<std::size_t>(xi), y = static_cast<std::size_t>(yi);
+    const auto fragment = stl::extract_fragment(spec, x, y);
+    task.goals = fragment.goals;
+    task.keep_out = stl::keep_out_regions(spec, fragment, x, y);
+    // The lead path avoids, besides the obstacles, the regions of safety conjuncts G(!region)
+    // (beyond the paper): a lead through a forbidden region would guide the tree into it.
+    for (const Region& r : task.keep_out) {
+      bool blocks_task = r.contains(p0);  // the start or a goal inside: leave it to the cost
+      for (const auto& g : fragment.goals) blocks_task = blocks_task || r.contains(g.region.center);
+      if (blocks_task) continue;
+      try {
+        if (r.kind == Region::Kind::Circle)
+          task.lead_world.add(world::Circle{r.center, r.radius});
+        else
+          task.lead_world.add(world::Box{r.min, r.max});
+      } catch (const InvalidArgument&) {
+        // a degenerate region (zero radius, empty box) blocks nothing
+      }
+    }
+  }
+  detail::check_goals_meet_workspace(task.goals, spec, workspace);
+  return task;
+}
+
+/// Alg. 2's answer as the planner uses it: the orders to plan and why some were dropped.
+struct OrderChoice {
+  task::CandidatePlans plans;                ///< the task layer's answer
+  std::vector<task::CandidateOrder> orders;  ///< the orders to plan (relaxed when none meets the deadlines)
+  std::string notes;
+};
+
+/// The candidate orders of `goals`. The search ends at `deadline` (very many unconstrained goals have
+/// more orders than any budget can enumerate; the best ones found are kept). When no order can meet
+/// the deadlines even in straight lines at top speed, the precedence-respecting orders are planned
+/// anyway: the user gets the best trajectory and satisfied = false.
+inline OrderChoice candidate_orders(std::span<const TimedGoal> goals, const Vec2& p0, double max_speed,
+                                    std::chrono::steady_clock::time_point deadline) {
+  OrderChoice c;
+  if (goals.empty()) return c;
+  task::CandidateOptions copt;
+  copt.deadline = deadline;
+  c.plans = task::candidate_plans(goals, p0, max_speed, copt);
+  c.orders = c.plans.orders;
+  if (!c.plans.complete) c.notes += "candidate orders: " + c.plans.explanation + ". ";
+  if (c.orders.empty()) {
+    c.notes += "no order meets the deadlines (" + c.plans.explanation +
+               "); planning the precedence-respecting orders anyway. ";
+    task::CandidateOptions relaxed = copt;
+    relaxed.prune_deadlines = false;
+    c.orders = task::candidate_plans(goals, p0, max_speed, relaxed).orders;
+  }
+  return c;
+}
+
+}  // namespace lgsst

@@ -1,0 +1,95 @@
+// The named steps of Algorithm 1 (planner/task_world.hpp, planner/order_search.hpp), each on its own.
+
+#include <chrono>
+#include <lgsst/dynamics/dynamics.hpp>
+#include <lgsst/planner.hpp>
+#include <string>
+#include <vector>
+
+#include "catch.hpp"
+
+namespace {
+
+using lgsst::Vec2;
+
+const lgsst::dynamics::Ackermann kCar(0.4, {0.0, 1.5}, {-0.5, 0.5});
+
+lgsst::stl::Formula parse(const std::string& text) {
+  return lgsst::stl::parse(text, {"x", "y", "theta"});
+}
+
+auto far_deadline() {
+  return std::chrono::steady_clock::now() + std::chrono::hours(1);
+}
+
+}  // namespace
+
+TEST_CASE("checked_start normalises the start and names bad ones", "[planner]") {
+  lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8));
+  ws.add(lgsst::world::Box{{2, 2}, {3, 3}});
+  const auto x = lgsst::detail::checked_start(kCar, ws, Eigen::Vector3d(1, 1, 7.0));
+  REQUIRE(x[2] == Approx(7.0 - 2 * M_PI));
+  REQUIRE_THROWS_WITH(lgsst::detail::checked_start(kCar, ws, Eigen::Vector3d(13, 1, 0)),
+                      Catch::Contains("start (13, 1) is out of bounds"));
+  REQUIRE_THROWS_WITH(lgsst::detail::checked_start(kCar, ws, Eigen::Vector3d(2.5, 2.5, 0)),
+                      Catch::Contains("start (2.5, 2.5) is in collision"));
+}
+
+TEST_CASE("compile_task: goals, keep-out regions, and a lead world without the ones that block the task",
+          "[planner]") {
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8));
+  // Three keep-out boxes: one free (added to the lead world), one around the goal, one around the start.
+  const auto spec = parse(
+      "F[0,20](dist((x,y),(5,4)) <= 0.3) & G(!(x >= 7 & x <= 8 & y >= 3 & y <= 5)) & "
+      "G(!(x >= 4.5 & x <= 5.5 & y >= 3.5 & y <= 4.5)) & G(!(x >= 0 & x <= 1 & y >= 3 & y <= 5))");
+  const auto task = lgsst::compile_task(kCar, ws, spec, Vec2(0.5, 4));
+  REQUIRE(task.goals.size() == 1);
+  REQUIRE(task.goals[0].region.center.isApprox(Vec2(5, 4)));
+  REQUIRE(task.keep_out.size() == 3);
+  REQUIRE_FALSE(task.lead_world.valid(Vec2(7.5, 4)));  // the free box blocks the lead path
+  REQUIRE(task.lead_world.valid(Vec2(5.2, 4)));        // the goal's box does not
+  REQUIRE(task.lead_world.valid(Vec2(0.7, 4)));        // nor the start's
+  REQUIRE(ws.valid(Vec2(7.5, 4)));                     // the tree's workspace is unchanged
+  REQUIRE_THROWS_WITH(lgsst::compile_task(kCar, ws, parse("F(dist((x,y),(20,4)) <= 0.3)"), Vec2(0.5, 4)),
+                      Catch::Contains("lies outside the workspace"));
+}
+
+TEST_CASE("candidate_orders: an impossible deadline falls back to the precedence-respecting orders",
+          "[planner]") {
+  const auto possible = lgsst::compile_task(
+      kCar, lgsst::world::Workspace(Vec2(0, 0), Vec2(12, 8)),
+      parse("F[0,15](dist((x,y),(5,4)) <= 0.3) & F[20,40](dist((x,y),(10,4)) <= 0.3)"), Vec2(0.5, 4));
+  const auto a = lgsst::candidate_orders(possible.goals, Vec2(0.5, 4), 1.5, far_deadline());
+  REQUIRE(a.orders.size() == 1);
+  REQUIRE(a.orders[0].order == std::vector<int>{0, 1});
+  REQUIRE(a.notes.empty());
+
+  const auto impossible = lgsst::compile_task(kCar, lgsst::world::Workspace(Vec2(0, 0), Vec2(12, 8)),
+                                              parse("F[0,2](dist((x,y),(10,4)) <= 0.3)"), Vec2(0.5, 4));
+  const auto b = lgsst::candidate_orders(impossible.goals, Vec2(0.5, 4), 1.5, far_deadline());
+  REQUIRE(b.plans.orders.empty());
+  REQUIRE(b.orders.size() == 1);  // planned anyway
+  REQUIRE(b.notes.find("no order meets the deadlines") != std::string::npos);
+
+  REQUIRE(lgsst::candidate_orders({}, Vec2(0, 0), 1.5, far_deadline()).orders.empty());
+}
+
+TEST_CASE("best_partial: most goals met, then robustness, then the lowest index", "[planner]") {
+  using C = lgsst::detail::PartialCandidate;
+  REQUIRE(lgsst::detail::best_partial(std::vector<C>{}) == -1);
+  REQUIRE(lgsst::detail::best_partial(std::vector<C>{{false, 3, 1.0}}) == -1);
+  REQUIRE(lgsst::detail::best_partial(std::vector<C>{{true, 1, -5.0}, {true, 2, -9.0}, {false, 3, 0}}) == 1);
+  REQUIRE(lgsst::detail::best_partial(std::vector<C>{{true, 1, -5.0}, {true, 1, -2.0}, {true, 1, -2.0}}) ==
+          1);
+  REQUIRE(lgsst::detail::best_partial(std::vector<C>{{true, 0, -lgsst::kInf}, {true, 0, -lgsst::kInf}}) == 0);
+}
+
+TEST_CASE("slice_budget: doubling slices, none for a single job, capped by max_iterations", "[planner]") {
+  using lgsst::detail::slice_budget;
+  REQUIRE(slice_budget(1, 0, 0) == 0);
+  REQUIRE(slice_budget(1, 5, 123) == 123);
+  REQUIRE(slice_budget(3, 0, 0) == 20000);
+  REQUIRE(slice_budget(3, 2, 0) == 80000);
+  REQUIRE(slice_budget(3, 2, 50000) == 50000);
+  REQUIRE(slice_budget(3, 40, 0) == (std::uint64_t{20000} << 20));  // the doubling stops at round 20
+}
