@@ -1,0 +1,201 @@
+#pragma once
+/// \file How the lead path guides LG-SST-STL (Alg. 4 lines 3 and 5-9): the state sampler (Alg. 5
+/// near the lead path, with goal bias and a scheduled time), the control sampler (uniform, or the
+/// speed paced along the lead path's schedule), and propagation with its culling tests (workspace
+/// validity, distance r_prop to the lead path, the horizon). Without a lead path the same class is
+/// SST-STL's uniform sampler.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <span>
+#include <vector>
+
+#include "lgsst/core/geometry.hpp"
+#include "lgsst/core/random.hpp"
+#include "lgsst/dynamics/concepts.hpp"
+#include "lgsst/dynamics/integrators.hpp"
+#include "lgsst/geometric/lead_path.hpp"
+#include "lgsst/geometric/timed_lead.hpp"
+#include "lgsst/kinodynamic/sst_options.hpp"
+#include "lgsst/world/workspace.hpp"
+
+namespace lgsst::kino {
+
+/// Why an edge was not added.
+enum class Rejection { None, Horizon, Collision, Propagation };
+
+template <Dynamics D>
+class Guidance {
+ public:
+  using State = typename D::State;
+  using Control = typename D::Control;
+
+  /// A state sample, the layer it was drawn for (-1 = none) and its time (0 without a schedule).
+  struct Sample {
+    State state;
+    int layer;
+    double time;
+  };
+  /// An edge's outcome: the steps integrated (possibly cut at the horizon), or why it was rejected.
+  struct Propagation {
+    int steps;
+    Rejection rejected;
+  };
+
+  /// `lead` and `schedule` may be null; all references must outlive the guidance.
+  Guidance(const D& dynamics, const world::Workspace& workspace, std::span<const TimedGoal> goals,
+           const geometric::LeadPath* lead, const geometric::TimedLead* schedule, const SstOptions& options)
+      : dyn_(dynamics),
+        ws_(workspace),
+        goals_(goals.begin(), goals.end()),
+        lead_(lead),
+        schedule_(lead != nullptr ? schedule : nullptr),
+        opt_(options) {}
+
+  const std::vector<TimedGoal>& goals() const noexcept { return goals_; }
+  const geometric::LeadPath* lead() const noexcept { return lead_; }
+  const geometric::TimedLead* schedule() const noexcept { return schedule_; }
+
+  /// Alg. 4 line 3: a position (Alg. 5 near the lead path, else uniform; goal-biased), its layer and
+  /// scheduled time, and the other state components drawn over their ranges.
+  Sample sample(Rng& rng) const {
+    Sample s{State::Zero(), -1, 0.0};
+    const Vec2 p = sample_position(rng, s.layer);
+    if (schedule_ != nullptr && s.layer < 0) s.layer = lead_->assign_layer(p);
+    if (schedule_ != nullptr)
+      s.time = schedule_->time_at(s.layer, p) + rng.uniform(-opt_.time_spread, opt_.time_spread);
+    s.state[0] = p.x();
+    s.state[1] = p.y();
+    sample_other_components(rng, s.state);
+    return s;
+  }
+
+  /// Alg. 4 line 5: a random control; with a schedule, the speed is paced (with probability
+  /// speed_bias) around the one that keeps the parent (layer, position, time) on schedule.
+  Control control(Rng& rng, int parent_layer, const Vec2& parent_position, double parent_time) const {
+    Control u;
+    const Control lo = dyn_.control_lower();
+    const Control hi = dyn_.control_upper();
+    for (int i = 0; i < D::kControlDim; ++i) u[i] = rng.uniform(lo[i], hi[i]);
+    if constexpr (requires { D::kSpeedControl; }) {
+      if (schedule_ != nullptr && opt_.speed_bias > 0 && rng.bernoulli(opt_.speed_bias)) {
+        constexpr int k = D::kSpeedControl;
+        const double v = schedule_->desired_speed(parent_layer, parent_position, parent_time);
+        const double vlo = std::isinf(v) ? 0.8 * hi[k] : std::max(lo[k], 0.5 * v);
+        const double vhi = std::isinf(v) ? hi[k] : std::min(hi[k], 1.5 * v);
+        if (vlo < vhi)
+          u[k] = rng.uniform(vlo, vhi);
+        else
+          u[k] = std::clamp(v, lo[k], hi[k]);
+      }
+    }
+    return u;
+  }
+
+  /// Alg. 4 lines 7-9: integrates `steps` steps of `u` from `from` (at step index `k0`) into `out`,
+  /// cut at the horizon, testing every step for validity and for the distance to the lead path. Both
+  /// tests are distances (clearance, distance to GP) and the position moves at most h * max_speed per
+  /// step, so after one exact test the next floor(slack / (h v)) steps are known to pass and are not
+  /// tested again: the same answers as testing every step, for less work.
+  Propagation propagate(const State& from, std::int64_t k0, const Control& u, int steps,
+                        std::span<State> out) const {
+    const auto max_k = static_cast<std::int64_t>(std::floor(opt_.horizon / opt_.step + 1e-9));
+    if (k0 + steps > max_k) {
+      steps = static_cast<int>(max_k - k0);
+      if (steps < 1) return {0, Rejection::Horizon};
+    }
+    const bool check_prop = lead_ != nullptr && opt_.propagation_check;
+    const double reach = opt_.step * dyn_.max_speed() * (1.0 + 1e-9);
+    int free_steps = 0, near_steps = 0;
+    EdgeIntegrator<D> edge(dyn_, opt_.integration, from, u, opt_.step);
+    for (int s = 0; s < steps; ++s) {
+      const State x = edge.next();
+      const bool test_free = free_steps == 0;
+      const bool test_near = check_prop && near_steps == 0;
+      if (!test_free) --free_steps;
+      if (check_prop && !test_near) --near_steps;
+      if (test_free || test_near) {
+        const Vec2 p = dyn_.position(x);
+        if (test_free) {
+          const double c = ws_.clearance(p);
+          if (!(c > 0) || !ws_.valid(p)) return {0, Rejection::Collision};
+          free_steps = safe_steps(c, reach);
+        }
+        if (test_near) {
+          const double slack = opt_.propagation_radius - lead_->distance(p);
+          if (slack < 0) return {0, Rejection::Propagation};  // Alg. 4 line 9: farther than r_prop from GP
+          near_steps = safe_steps(slack, reach);
+        }
+      }
+      out[static_cast<std::size_t>(s)] = x;
+    }
+    return {steps, Rejection::None};
+  }
+
+  /// Steps after a test at distance `slack` that cannot cross the boundary (moving at most `reach` per step).
+  static int safe_steps(double slack, double reach) noexcept {
+    if (!(reach > 0)) return std::numeric_limits<int>::max();
+    const double n = std::floor(slack / reach);
+    return n >= 1e6 ? 1000000 : static_cast<int>(n);
+  }
+
+ private:
+  /// Alg. 5 (layer first, then a point near it) or uniform; then, with probability goal_bias, a
+  /// point in a goal (with a lead path: the goal of the drawn layer, whose goal layer is returned).
+  Vec2 sample_position(Rng& rng, int& layer) const {
+    Vec2 p;
+    if (lead_ != nullptr && opt_.spatial_bias) {
+      layer = lead_->sample(rng, opt_.sampler_radius, p);
+    } else {
+      p = Vec2(rng.uniform(ws_.lo().x(), ws_.hi().x()), rng.uniform(ws_.lo().y(), ws_.hi().y()));
+    }
+    if (goals_.empty() || !(opt_.goal_bias > 0) || !rng.bernoulli(opt_.goal_bias)) return p;
+    if (lead_ == nullptr) {
+      const auto g =
+          static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(goals_.size()) - 1));
+      return sample_in_region(rng, goals_[g].region);
+    }
+    // The goal this layer leads to (sub-path 2i and goal layer 2i+1 both belong to goal i).
+    if (layer < 0) layer = static_cast<int>(rng.uniform_int(0, lead_->num_layers() - 1));
+    const auto& regions = lead_->goal_regions();
+    const auto gi = std::min<std::size_t>(static_cast<std::size_t>(layer / 2), regions.size() - 1);
+    layer = std::min(2 * static_cast<int>(gi) + 1, lead_->num_layers() - 1);
+    return sample_in_region(rng, regions[gi]);
+  }
+
+  /// Angles uniformly; bounded components (a second-order car's speed and steering) over their
+  /// range, as SST samples the whole state space; without bounds they stay 0.
+  void sample_other_components(Rng& rng, State& out) const {
+    for (int i = 2; i < D::kStateDim; ++i)
+      if (dyn_.is_angle(i)) out[i] = rng.uniform(-std::numbers::pi, std::numbers::pi);
+    if constexpr (requires {
+                    { dyn_.state_lower() } -> std::convertible_to<State>;
+                    { dyn_.state_upper() } -> std::convertible_to<State>;
+                  }) {
+      const State lo = dyn_.state_lower(), hi = dyn_.state_upper();
+      for (int i = 2; i < D::kStateDim; ++i)
+        if (!dyn_.is_angle(i) && std::isfinite(lo[i]) && std::isfinite(hi[i]) && lo[i] < hi[i])
+          out[i] = rng.uniform(lo[i], hi[i]);
+    }
+  }
+
+  static Vec2 sample_in_region(Rng& rng, const Region& r) {
+    if (r.kind == Region::Kind::Box)
+      return Vec2(rng.uniform(r.min.x(), r.max.x()), rng.uniform(r.min.y(), r.max.y()));
+    const double rad = r.radius * std::sqrt(rng.uniform01());
+    const double ang = rng.uniform(-std::numbers::pi, std::numbers::pi);
+    return r.center + rad * Vec2(std::cos(ang), std::sin(ang));
+  }
+
+  const D& dyn_;
+  const world::Workspace& ws_;
+  std::vector<TimedGoal> goals_;
+  const geometric::LeadPath* lead_;
+  const geometric::TimedLead* schedule_;
+  SstOptions opt_;
+};
+
+}  // namespace lgsst::kino
