@@ -5,6 +5,8 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "catch.hpp"
@@ -265,7 +267,7 @@ TEST_CASE("io: bad problem documents name the offending value", "[io]") {
       {"nominal_speed above one", [](json& j) { j["planner"]["nominal_speed"] = 1.2; },
        "/planner/nominal_speed: ", "(0, 1]"},
       {"nominal_speed zero", [](json& j) { j["planner"]["nominal_speed"] = 0; },
-       "/planner/nominal_speed: ", "must be > 0"},
+       "/planner/nominal_speed: ", "must be in (0, 1], got 0"},
       {"time_spread negative", [](json& j) { j["planner"]["time_spread"] = -1; },
        "/planner/time_spread: ", "must be >= 0"},
       {"blossom zero", [](json& j) { j["planner"]["blossom"] = 0; }, "/planner/blossom: ", "must be >= 1"},
@@ -483,19 +485,10 @@ TEST_CASE("io: every planner key and the other models", "[io]") {
   REQUIRE_THROWS_WITH(lgsst::io::parse_problem(f), Catch::StartsWith("/planner/a~1b~0c: unknown key"));
 }
 
-TEST_CASE("io: the loader knows every key documented in planner/options.hpp", "[io]") {
-  // Each PlannerOptions field names its key (and its allowed strings) in a comment: a key added there
-  // and forgotten here fails this test.
-  std::ifstream in(std::string(LGSST_SOURCE_DIR) + "/include/lgsst/planner/options.hpp");
-  REQUIRE(in.good());
-  std::string line;
-  int keys = 0, strings = 0;
-  while (std::getline(in, line)) {
-    const auto k = line.find("key \"");
-    if (k == std::string::npos) continue;
-    const auto end = line.find('"', k + 5);
-    const std::string key = line.substr(k + 5, end - k - 5);
-    ++keys;
+TEST_CASE("io: the loader reads every option of planner_options(), with its type and choices", "[io]") {
+  int strings = 0;
+  for (const lgsst::OptionSpec& s : lgsst::planner_options()) {
+    const std::string key(s.name);
     INFO("key " << key);
     // A value of the wrong type must give a type error at /planner/<key>, never "unknown key".
     json j = base();
@@ -508,22 +501,85 @@ TEST_CASE("io: the loader knows every key documented in planner/options.hpp", "[
       REQUIRE(e.path() == "/planner/" + key);
       REQUIRE(std::string(e.what()).find("unknown key") == std::string::npos);
     }
-    // Allowed strings listed after the colon ("a" | "b") are all accepted.
-    const auto colon = line.find(':', end);
-    if (colon == std::string::npos) continue;
-    std::string rest = line.substr(colon + 1);
-    if (rest.find('|') == std::string::npos) continue;
-    for (std::size_t q = rest.find('"'); q != std::string::npos; q = rest.find('"', q)) {
-      const auto q2 = rest.find('"', q + 1);
-      const std::string value = rest.substr(q + 1, q2 - q - 1);
+    // Every choice of a string option is accepted.
+    for (std::string_view value : s.choices) {
+      if (value.empty()) continue;
       json ok = base();
-      ok["planner"][key] = value;
+      ok["planner"][key] = std::string(value);
       INFO("value " << value);
       REQUIRE_NOTHROW(lgsst::io::parse_problem(ok));
       ++strings;
-      q = q2 + 1;
     }
   }
-  REQUIRE(keys >= 29);
-  REQUIRE(strings >= 6);
+  REQUIRE(lgsst::planner_options().size() == 33);
+  REQUIRE(strings == 6);
+}
+
+TEST_CASE("io: the loader and PlannerOptions::validate() give the same verdict and message", "[io]") {
+  // For each numeric option, values on both sides of its bounds: the file and the C++ struct must
+  // accept the same ones and reject the others with the same rule.
+  for (const lgsst::OptionSpec& s : lgsst::planner_options()) {
+    if (!lgsst::detail::numeric_value(s, lgsst::PlannerOptions{})) continue;
+    const auto& r = s.range;
+    std::vector<double> values{r.lo, r.lo - 1, r.lo + 0.5, r.lo + 1};
+    if (std::isfinite(r.hi)) values.insert(values.end(), {r.hi, r.hi + 1, r.hi - 0.5});
+    for (double v : values) {
+      if (!std::isfinite(v)) continue;
+      const bool integral = lgsst::detail::integral(s);
+      const bool is_unsigned = std::holds_alternative<std::uint64_t lgsst::PlannerOptions::*>(s.field);
+      if (integral && (v != std::floor(v) || (v < 0 && is_unsigned)))
+        continue;  // not representable in the field: the loader's type check
+      // min_steps <= max_steps (defaults 2 and 60) is checked apart.
+      if ((s.name == "min_steps" && v > 60) || (s.name == "max_steps" && v < 2)) continue;
+      INFO(s.name << " = " << v);
+      json j = base();
+      if (integral)
+        j["planner"][std::string(s.name)] = static_cast<std::int64_t>(v);
+      else
+        j["planner"][std::string(s.name)] = v;
+      std::string file_error, cpp_error;
+      lgsst::PlannerOptions o;
+      try {
+        o = lgsst::io::parse_problem(j).planner;
+      } catch (const lgsst::ProblemError& e) {
+        file_error = e.what();
+      }
+      if (file_error.empty()) {
+        REQUIRE_NOTHROW(o.validate());
+        continue;
+      }
+      const std::string prefix = "/planner/" + std::string(s.name) + ": ";
+      REQUIRE(file_error.rfind(prefix, 0) == 0);
+      // The same value in the struct.
+      lgsst::PlannerOptions c;
+      std::visit(
+          [&](auto field) {
+            using T = std::remove_cvref_t<decltype(c.*field)>;
+            if constexpr (!std::is_same_v<T, bool> && !std::is_enum_v<T>) c.*field = static_cast<T>(v);
+          },
+          s.field);
+      try {
+        c.validate();
+      } catch (const lgsst::InvalidArgument& e) {
+        cpp_error = e.what();
+      }
+      REQUIRE(cpp_error == std::string(s.name) + " " + file_error.substr(prefix.size()));
+    }
+  }
+}
+
+TEST_CASE("io: docs/formats.md's planner table is planner_options_markdown()", "[io]") {
+  std::ifstream in(std::string(LGSST_SOURCE_DIR) + "/docs/formats.md");
+  REQUIRE(in.good());
+  std::string line, table;
+  bool in_section = false, in_table = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("### 3.5 `planner`", 0) == 0) in_section = true;
+    if (!in_section) continue;
+    if (line.rfind("| key |", 0) == 0) in_table = true;
+    if (in_table && line.empty()) break;
+    if (in_table) table += line + "\n";
+  }
+  INFO("expected (paste into docs/formats.md section 3.5):\n" << lgsst::planner_options_markdown());
+  REQUIRE(table == lgsst::planner_options_markdown());
 }

@@ -29,10 +29,12 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <set>
+#include <span>
 #include <sstream>
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <type_traits>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -175,14 +177,18 @@ inline const json& as_object(const json& j, const std::string& path) {
 }
 
 /// Every key of `obj` must be in `allowed`.
-inline void check_keys(const json& obj, const std::string& path,
-                       std::initializer_list<std::string_view> allowed, const std::string& context = "") {
+inline void check_keys(const json& obj, const std::string& path, std::span<const std::string_view> allowed,
+                       const std::string& context = "") {
   for (auto it = obj.begin(); it != obj.end(); ++it) {
     if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
     std::string list;
     for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
     fail(child(path, it.key()), "unknown key" + context + " (expected one of: " + list + ")");
   }
+}
+inline void check_keys(const json& obj, const std::string& path,
+                       std::initializer_list<std::string_view> allowed, const std::string& context = "") {
+  check_keys(obj, path, std::span<const std::string_view>(allowed.begin(), allowed.size()), context);
 }
 
 inline const json* find(const json& obj, std::string_view key) {
@@ -381,138 +387,45 @@ inline world::Workspace parse_workspace(const json& j, const std::string& path, 
   return ws;
 }
 
+/// Reads one planner option (the type of its field says how) and checks it against its range.
+inline void read_option(const OptionSpec& spec, const json& v, const std::string& path, PlannerOptions& o) {
+  std::visit(
+      [&](auto field) {
+        using T = std::remove_cvref_t<decltype(o.*field)>;
+        if constexpr (std::is_same_v<T, bool>) {
+          o.*field = boolean(v, path);
+        } else if constexpr (std::is_same_v<T, int>) {
+          o.*field = static_cast<int>(integer(v, path, static_cast<std::int64_t>(spec.range.lo),
+                                              static_cast<std::int64_t>(spec.range.hi)));
+        } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+          o.*field = unsigned_integer(v, path);
+        } else if constexpr (std::is_same_v<T, double>) {
+          o.*field = number(v, path);
+        } else {
+          const std::string text = string(v, path);
+          const auto& c = spec.choices;
+          const auto it = std::find(c.begin(), c.end(), text);
+          if (it == c.end())
+            fail(path, "unknown " + std::string(spec.choice_noun) + " " + quote_text(text) + " (expected " +
+                           std::string(c[0]) + " or " + std::string(c[1]) + ")");
+          o.*field = static_cast<T>(it - c.begin());
+        }
+      },
+      spec.field);
+  if (const auto value = lgsst::detail::numeric_value(spec, o))
+    if (auto e = option_range_error(spec, *value)) fail(path, *e);
+}
+
+/// The `planner` object: every key, its parsing and its range come from planner_options().
 inline PlannerOptions parse_planner(const json& j, const std::string& path) {
   as_object(j, path);
-  check_keys(j, path,
-             {"algorithm",
-              "time_limit",
-              "seed",
-              "step",
-              "min_steps",
-              "max_steps",
-              "selection_radius",
-              "pruning_radius",
-              "sampler_radius",
-              "propagation_radius",
-              "goal_bias",
-              "threads",
-              "stop_at_first",
-              "cost",
-              "prune",
-              "time_weight",
-              "angle_weight",
-              "spatial_bias",
-              "propagation_check",
-              "layer_check",
-              "integration",
-              "max_iterations",
-              "lead_iterations",
-              "lead_margin",
-              "horizon",
-              "timed_lead",
-              "nominal_speed",
-              "time_spread",
-              "speed_bias",
-              "blossom",
-              "sst_star",
-              "sst_star_iterations",
-              "sst_star_factor"});
+  std::vector<std::string_view> keys;
+  for (const OptionSpec& s : planner_options()) keys.push_back(s.name);
+  check_keys(j, path, keys);
   PlannerOptions o;
-  auto at = [&](std::string_view key) { return child(path, key); };
-  if (const json* v = find(j, "algorithm")) {
-    const std::string a = string(*v, at("algorithm"));
-    if (a == "lg-sst-stl")
-      o.algorithm = Algorithm::LgSstStl;
-    else if (a == "sst-stl")
-      o.algorithm = Algorithm::SstStl;
-    else
-      fail(at("algorithm"), "unknown algorithm " + quote_text(a) + " (expected lg-sst-stl or sst-stl)");
-  }
-  if (const json* v = find(j, "time_limit")) {
-    o.time_limit = positive(*v, at("time_limit"));
-    if (o.time_limit > kMaxTimeLimit) fail(at("time_limit"), "must be <= 1e9 (s), got " + num(o.time_limit));
-  }
-  if (const json* v = find(j, "seed")) o.seed = unsigned_integer(*v, at("seed"));
-  if (const json* v = find(j, "step")) o.step = positive(*v, at("step"));
-  constexpr std::int64_t kMaxSteps = 1000000;
-  if (const json* v = find(j, "min_steps"))
-    o.min_steps = static_cast<int>(integer(*v, at("min_steps"), 1, kMaxSteps));
-  if (const json* v = find(j, "max_steps"))
-    o.max_steps = static_cast<int>(integer(*v, at("max_steps"), 1, kMaxSteps));
-  if (o.min_steps > o.max_steps) {
-    if (find(j, "min_steps") != nullptr)
-      fail(at("min_steps"),
-           "must be <= max_steps (" + std::to_string(o.max_steps) + "), got " + std::to_string(o.min_steps));
-    fail(at("max_steps"),
-         "must be >= min_steps (" + std::to_string(o.min_steps) + "), got " + std::to_string(o.max_steps));
-  }
-  if (const json* v = find(j, "selection_radius")) o.selection_radius = positive(*v, at("selection_radius"));
-  if (const json* v = find(j, "pruning_radius")) o.pruning_radius = positive(*v, at("pruning_radius"));
-  if (const json* v = find(j, "sampler_radius")) o.sampler_radius = positive(*v, at("sampler_radius"));
-  if (const json* v = find(j, "propagation_radius"))
-    o.propagation_radius = positive(*v, at("propagation_radius"));
-  if (const json* v = find(j, "goal_bias")) {
-    o.goal_bias = number(*v, at("goal_bias"));
-    if (!(o.goal_bias >= 0.0 && o.goal_bias <= 1.0))
-      fail(at("goal_bias"), "must be in [0, 1], got " + num(o.goal_bias));
-  }
-  if (const json* v = find(j, "threads")) o.threads = static_cast<int>(integer(*v, at("threads"), 1, 1024));
-  if (const json* v = find(j, "stop_at_first")) o.stop_at_first = boolean(*v, at("stop_at_first"));
-  if (const json* v = find(j, "cost")) {
-    const std::string c = string(*v, at("cost"));
-    if (c == "paper")
-      o.cost = CostMode::Paper;
-    else if (c == "robustness")
-      o.cost = CostMode::Robustness;
-    else
-      fail(at("cost"), "unknown cost " + quote_text(c) + " (expected paper or robustness)");
-  }
-  if (const json* v = find(j, "prune")) o.prune = boolean(*v, at("prune"));
-  if (const json* v = find(j, "time_weight")) o.time_weight = non_negative(*v, at("time_weight"));
-  if (const json* v = find(j, "angle_weight")) o.angle_weight = non_negative(*v, at("angle_weight"));
-  if (const json* v = find(j, "spatial_bias")) o.spatial_bias = boolean(*v, at("spatial_bias"));
-  if (const json* v = find(j, "propagation_check"))
-    o.propagation_check = boolean(*v, at("propagation_check"));
-  if (const json* v = find(j, "layer_check")) o.layer_check = boolean(*v, at("layer_check"));
-  if (const json* v = find(j, "integration")) {
-    const std::string m = string(*v, at("integration"));
-    if (m == "rk4")
-      o.integration = IntegrationMethod::Rk4;
-    else if (m == "euler")
-      o.integration = IntegrationMethod::Euler;
-    else
-      fail(at("integration"), "unknown integration method " + quote_text(m) + " (expected rk4 or euler)");
-  }
-  if (const json* v = find(j, "max_iterations"))
-    o.max_iterations = unsigned_integer(*v, at("max_iterations"));
-  if (const json* v = find(j, "lead_iterations"))
-    o.lead_iterations = static_cast<int>(integer(*v, at("lead_iterations"), 1, 100000000));
-  if (const json* v = find(j, "lead_margin")) o.lead_margin = non_negative(*v, at("lead_margin"));
-  if (const json* v = find(j, "horizon")) o.horizon = non_negative(*v, at("horizon"));
-  if (const json* v = find(j, "timed_lead")) o.timed_lead = boolean(*v, at("timed_lead"));
-  if (const json* v = find(j, "nominal_speed")) {
-    o.nominal_speed = positive(*v, at("nominal_speed"));
-    if (o.nominal_speed > 1.0)
-      fail(at("nominal_speed"),
-           "is a fraction of the top speed: must be in (0, 1], got " + num(o.nominal_speed));
-  }
-  if (const json* v = find(j, "time_spread")) o.time_spread = non_negative(*v, at("time_spread"));
-  if (const json* v = find(j, "blossom")) o.blossom = static_cast<int>(integer(*v, at("blossom"), 1, 1000));
-  if (const json* v = find(j, "sst_star")) o.sst_star = boolean(*v, at("sst_star"));
-  if (const json* v = find(j, "sst_star_iterations")) {
-    o.sst_star_iterations = unsigned_integer(*v, at("sst_star_iterations"));
-    if (o.sst_star_iterations == 0) fail(at("sst_star_iterations"), "must be >= 1, got 0");
-  }
-  if (const json* v = find(j, "sst_star_factor")) {
-    o.sst_star_factor = number(*v, at("sst_star_factor"));
-    if (!(o.sst_star_factor > 0.0 && o.sst_star_factor < 1.0))
-      fail(at("sst_star_factor"), "must be in (0, 1), got " + num(o.sst_star_factor));
-  }
-  if (const json* v = find(j, "speed_bias")) {
-    o.speed_bias = number(*v, at("speed_bias"));
-    if (!(o.speed_bias >= 0.0 && o.speed_bias <= 1.0))
-      fail(at("speed_bias"), "must be in [0, 1], got " + num(o.speed_bias));
-  }
+  for (const OptionSpec& s : planner_options())
+    if (const json* v = find(j, s.name)) read_option(s, *v, child(path, s.name), o);
+  if (auto e = steps_order_error(o, find(j, "min_steps") != nullptr)) fail(child(path, e->first), e->second);
   return o;
 }
 

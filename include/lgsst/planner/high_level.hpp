@@ -60,24 +60,6 @@ inline kino::SstOptions sst_options(const PlannerOptions& o, double horizon) {
   return s;
 }
 
-inline void validate(const PlannerOptions& o) {
-  auto bad = [](const std::string& what) { throw InvalidArgument(what, "planner"); };
-  // 1e9 s (32 years) keeps the deadline representable in steady_clock's nanoseconds.
-  if (!(o.time_limit > 0) || !(o.time_limit <= 1e9))
-    bad("time_limit must be a number in (0, 1e9] s, got " + format_number(o.time_limit));
-  if (!(o.step > 0) || !std::isfinite(o.step)) bad("step must be > 0, got " + format_number(o.step));
-  if (o.min_steps < 1 || o.max_steps < o.min_steps)
-    bad("need 1 <= min_steps <= max_steps, got " + std::to_string(o.min_steps) + ", " +
-        std::to_string(o.max_steps));
-  if (o.threads < 1) bad("threads must be >= 1, got " + std::to_string(o.threads));
-  if (o.blossom < 1) bad("blossom must be >= 1, got " + std::to_string(o.blossom));
-  if (o.sst_star && o.sst_star_iterations == 0) bad("sst_star_iterations must be >= 1, got 0");
-  if (o.sst_star && !(o.sst_star_factor > 0 && o.sst_star_factor < 1))
-    bad("sst_star_factor must be in (0, 1), got " + format_number(o.sst_star_factor));
-  if (!(o.horizon >= 0) || !std::isfinite(o.horizon))
-    bad("horizon must be >= 0, got " + format_number(o.horizon));
-}
-
 /// Fills `result` from the chosen job and the search's counters (no trajectory yet: see recheck()).
 template <Dynamics D, class Indexes>
 void report(const OrderSearch<D, Indexes>& search, int chosen, std::span<const task::CandidateOrder> orders,
@@ -132,7 +114,7 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  detail::validate(options);
+  options.validate();
   const typename D::State x0 = detail::checked_start(dynamics, workspace, start);
   const Vec2 p0 = dynamics.position(x0);
   PlanResult<D> result;

@@ -1,11 +1,26 @@
 #pragma once
 /// \file Options of the high-level planner (Alg. 1) and of the SST planners it runs (Alg. 4).
-/// Every field has a problem-file key of the same name under "planner" (FORMATS.md section 3).
+///
+/// Each option is declared once: its field and default in PlannerOptions, and everything else (problem
+/// file key, type, range, unit, one-line meaning) in the table planner_options() below. The table
+/// drives the JSON loader (io/problem.hpp: keys, parsing and range checks), PlannerOptions::validate()
+/// (called by plan(), so C++ callers get the same checks and messages as file users) and the table of
+/// docs/formats.md section 3.5 (planner_options_markdown(); a test fails when the two differ).
 
+#include <array>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <string>
+#include <string_view>
+#include <type_traits>
+#include <variant>
 
+#include "lgsst/core/error.hpp"
+#include "lgsst/core/format.hpp"
+#include "lgsst/core/geometry.hpp"
 #include "lgsst/dynamics/integration_method.hpp"  // IntegrationMethod, to_string(IntegrationMethod)
 #include "lgsst/kinodynamic/stl_cost.hpp"
 
@@ -18,50 +33,353 @@ inline const char* to_string(Algorithm a) {
   return a == Algorithm::LgSstStl ? "lg-sst-stl" : "sst-stl";
 }
 
-/// All planner parameters; defaults are the ones the benchmarks in docs/benchmarks.md use.
+/// All planner parameters; defaults are the ones the benchmarks in docs/benchmarks.md use. What each
+/// means, its range and unit: planner_options() (and docs/formats.md section 3.5).
 struct PlannerOptions {
-  Algorithm algorithm = Algorithm::LgSstStl;  ///< key "algorithm": "lg-sst-stl" | "sst-stl"
-  double time_limit = 10.0;                   ///< key "time_limit": wall-clock seconds for the whole plan
-  std::uint64_t seed = 1;                     ///< key "seed"
-  double step = 0.05;                         ///< key "step": integration step (s)
-  int min_steps = 2;                          ///< key "min_steps": shortest control duration, in steps
-  int max_steps = 60;                         ///< key "max_steps": longest control duration, in steps
-  double selection_radius = 0.5;    ///< key "selection_radius": SST best-near radius (delta_BN in Li et al.)
-  double pruning_radius = 0.3;      ///< key "pruning_radius": SST witness radius (delta_s in Li et al.)
-  double sampler_radius = 0.5;      ///< key "sampler_radius": s_r of Alg. 5
-  double propagation_radius = 0.8;  ///< key "propagation_radius": r_prop of Alg. 4 line 9
-  double goal_bias = 0.05;          ///< key "goal_bias": probability of sampling inside a goal
-  int threads = 1;                  ///< key "threads": candidate orders planned in parallel
-  bool stop_at_first = false;       ///< key "stop_at_first": return the first satisfying plan
-
-  // Beyond the paper (optional keys; the defaults reproduce the paper's method).
-  CostMode cost = CostMode::Paper;  ///< key "cost": "paper" | "robustness"
-  bool prune = true;                ///< key "prune": false = OMPL's SST (no deactivation)
-  double time_weight = 0.1;         ///< key "time_weight": metres per second in the SST metric
-  double angle_weight = 0.3;        ///< key "angle_weight": metres per radian in the SST metric
-  bool spatial_bias = true;         ///< key "spatial_bias": Alg. 5 sampler (LG only)
-  bool propagation_check = true;    ///< key "propagation_check": r_prop test (LG only)
-  bool layer_check = true;          ///< key "layer_check": |L(parent)-L(child)| <= 1 (LG only)
-  IntegrationMethod integration = IntegrationMethod::Rk4;  ///< key "integration": "rk4" | "euler"
-  std::uint64_t max_iterations = 0;                        ///< key "max_iterations": 0 = until time_limit
-  int lead_iterations = 3000;  ///< key "lead_iterations": RRT* iterations per sub-path
-  double lead_margin = 0.1;    ///< key "lead_margin": clearance of the lead path (m)
-  double horizon = 0.0;  ///< key "horizon": longest trajectory (s); 0 = from the windows and the lead path
-  // Time parametrisation of the lead path (beyond the paper, LG only; see geometric/timed_lead.hpp).
-  bool timed_lead = true;      ///< key "timed_lead": sample times from the schedule, pace the speed
-  double nominal_speed = 0.6;  ///< key "nominal_speed": schedule speed as a fraction of the top speed
-  double time_spread = 2.0;    ///< key "time_spread": noise (s) around the scheduled time of a sample
-  double speed_bias = 0.5;     ///< key "speed_bias": probability of pacing the speed control
-  int blossom = 1;  ///< key "blossom": edges tried per iteration, nearest to the sample kept (1 = SST)
-  // SST* (Li et al. 2016): both SST radii shrink by sst_star_factor after phases of growing length.
-  bool sst_star = false;                       ///< key "sst_star"
-  std::uint64_t sst_star_iterations = 100000;  ///< key "sst_star_iterations": K, the first phase
-  double sst_star_factor = 0.8;                ///< key "sst_star_factor": xi in (0, 1)
+  Algorithm algorithm = Algorithm::LgSstStl;
+  double time_limit = 10.0;
+  std::uint64_t seed = 1;
+  double step = 0.05;
+  int min_steps = 2;
+  int max_steps = 60;
+  double selection_radius = 0.5;
+  double pruning_radius = 0.3;
+  double sampler_radius = 0.5;
+  double propagation_radius = 0.8;
+  double goal_bias = 0.05;
+  int threads = 1;
+  bool stop_at_first = false;
+  // Beyond the paper (the defaults reproduce the paper's method).
+  CostMode cost = CostMode::Paper;
+  bool prune = true;
+  double time_weight = 0.1;
+  double angle_weight = 0.3;
+  bool spatial_bias = true;
+  bool propagation_check = true;
+  bool layer_check = true;
+  IntegrationMethod integration = IntegrationMethod::Rk4;
+  std::uint64_t max_iterations = 0;
+  int lead_iterations = 3000;
+  double lead_margin = 0.1;
+  double horizon = 0.0;
+  bool timed_lead = true;
+  double nominal_speed = 0.6;
+  double time_spread = 2.0;
+  double speed_bias = 0.5;
+  int blossom = 1;
+  bool sst_star = false;
+  std::uint64_t sst_star_iterations = 100000;
+  double sst_star_factor = 0.8;
 
   /// Cancellation hook (no problem-file key): while planning, `*cancel` is polled about every 32
   /// iterations; once it is true, plan() stops as at the time limit and returns the best trajectory
   /// found so far. Setting it from a signal handler is safe (a lock-free atomic). nullptr = none.
   const std::atomic<bool>* cancel = nullptr;
+
+  /// Throws InvalidArgument (field "planner", message "<key> <rule>, got <value>") for the first
+  /// option outside its range in planner_options(), or min_steps > max_steps.
+  void validate() const;
 };
+
+/// The field an option sets (its C++ type says how the loader reads it).
+using OptionField =
+    std::variant<bool PlannerOptions::*, int PlannerOptions::*, std::uint64_t PlannerOptions::*,
+                 double PlannerOptions::*, Algorithm PlannerOptions::*, CostMode PlannerOptions::*,
+                 IntegrationMethod PlannerOptions::*>;
+
+/// The accepted values of a numeric option: [lo, hi] with either end open. `interval` options are
+/// described as a whole ("must be in [0, 1]"), the others by the end that is broken ("must be > 0").
+struct OptionRange {
+  double lo = -kInf;
+  double hi = kInf;
+  bool lo_open = false;
+  bool hi_open = false;
+  bool interval = false;
+};
+
+/// One planner option: the problem-file key under "planner" (FORMATS section 3.5) and its rules.
+struct OptionSpec {
+  std::string_view name;
+  OptionField field;
+  OptionRange range;           ///< numbers and integers only
+  std::string_view unit;       ///< "" = none
+  std::string_view meaning;    ///< one line
+  std::string_view note = {};  ///< said before the rule in messages (e.g. "is a fraction of the top speed: ")
+  std::string_view extra = {};                   ///< a further rule, for the docs (e.g. "<= max_steps")
+  std::string_view default_note = {};            ///< e.g. "no limit" for a default 0
+  std::array<std::string_view, 2> choices = {};  ///< strings of an enum option, in enum order
+  std::string_view choice_noun = {};             ///< "unknown <noun> ..." in messages
+};
+
+namespace detail {
+constexpr OptionRange positive() {
+  return {0, kInf, true, false, false};
+}
+constexpr OptionRange non_negative() {
+  return {0, kInf, false, false, false};
+}
+constexpr OptionRange at_least(double lo) {
+  return {lo, kInf, false, false, false};
+}
+constexpr OptionRange between(double lo, double hi) {
+  return {lo, hi, false, false, false};
+}
+constexpr OptionRange unit_interval() {
+  return {0, 1, false, false, true};
+}
+}  // namespace detail
+
+/// Every planner option, in the order of the problem file's documentation.
+inline std::span<const OptionSpec> planner_options() {
+  using P = PlannerOptions;
+  using namespace detail;
+  static const std::array<OptionSpec, 33> table{{
+      {"algorithm",
+       &P::algorithm,
+       {},
+       "",
+       "LG-SST-STL (guided by a lead path) or its baseline SST-STL",
+       {},
+       {},
+       {},
+       {"lg-sst-stl", "sst-stl"},
+       "algorithm"},
+      {"time_limit",
+       &P::time_limit,
+       {0, 1e9, true, false, false},
+       "s",
+       "wall-clock budget of the whole plan"},
+      {"seed", &P::seed, at_least(0), "",
+       "random seed (one thread and max_iterations: same seed, same result)"},
+      {"step", &P::step, positive(), "s", "integration step"},
+      {"min_steps",
+       &P::min_steps,
+       between(1, 1000000),
+       "steps",
+       "shortest duration of a control",
+       {},
+       "<= max_steps"},
+      {"max_steps",
+       &P::max_steps,
+       between(1, 1000000),
+       "steps",
+       "longest duration of a control",
+       {},
+       ">= min_steps"},
+      {"selection_radius", &P::selection_radius, positive(), "weighted metric",
+       "SST best-near radius delta_BN: m of position, angles weighted by angle_weight, time by time_weight"},
+      {"pruning_radius", &P::pruning_radius, positive(), "weighted metric",
+       "SST witness radius delta_s, in the same weighted state metric"},
+      {"sampler_radius", &P::sampler_radius, positive(), "m", "s_r of Alg. 5: samples near the lead path"},
+      {"propagation_radius", &P::propagation_radius, positive(), "m",
+       "r_prop of Alg. 4 line 9: edges farther from the lead path are rejected"},
+      {"goal_bias", &P::goal_bias, unit_interval(), "", "probability of sampling inside a goal"},
+      {"threads", &P::threads, between(1, 1024), "", "candidate orders planned in parallel"},
+      {"stop_at_first", &P::stop_at_first, {}, "", "return the first satisfying trajectory"},
+      {"cost",
+       &P::cost,
+       {},
+       "",
+       "node cost: the paper's, or minus the robustness (keeps widening the margin)",
+       {},
+       {},
+       {},
+       {"paper", "robustness"},
+       "cost"},
+      {"prune", &P::prune, {}, "", "false = OMPL's SST (dominated nodes stay active, none is deleted)"},
+      {"time_weight", &P::time_weight, non_negative(), "m/s", "weight of time in the SST metrics"},
+      {"angle_weight", &P::angle_weight, non_negative(), "m/rad", "weight of angles in the SST metrics"},
+      {"spatial_bias", &P::spatial_bias, {}, "", "Alg. 5 sampler near the lead path (LG only)"},
+      {"propagation_check", &P::propagation_check, {}, "", "the r_prop test of Alg. 4 line 9 (LG only)"},
+      {"layer_check",
+       &P::layer_check,
+       {},
+       "",
+       "a child's layer is adjacent to its parent's, Alg. 4 line 11 (LG only)"},
+      {"integration",
+       &P::integration,
+       {},
+       "",
+       "integrator of the dynamics",
+       {},
+       {},
+       {},
+       {"rk4", "euler"},
+       "integration method"},
+      {"max_iterations",
+       &P::max_iterations,
+       at_least(0),
+       "",
+       "iterations over every order",
+       {},
+       {},
+       "no limit"},
+      {"lead_iterations", &P::lead_iterations, between(1, 100000000), "", "RRT* iterations per sub-path"},
+      {"lead_margin", &P::lead_margin, non_negative(), "m", "clearance of the lead path"},
+      {"horizon",
+       &P::horizon,
+       non_negative(),
+       "s",
+       "latest time of any tree node",
+       {},
+       {},
+       "automatic: from the windows and the lead path"},
+      {"timed_lead", &P::timed_lead, {}, "", "sample times from the lead path's schedule, pace the speed"},
+      {"nominal_speed",
+       &P::nominal_speed,
+       {0, 1, true, false, true},
+       "of the top speed",
+       "speed of the lead path's schedule",
+       "is a fraction of the top speed: "},
+      {"time_spread", &P::time_spread, non_negative(), "s", "noise around the scheduled time of a sample"},
+      {"speed_bias", &P::speed_bias, unit_interval(), "", "probability of pacing the speed control"},
+      {"blossom", &P::blossom, between(1, 1000), "", "edges tried per iteration, nearest to the sample kept"},
+      {"sst_star", &P::sst_star, {}, "", "SST*: shrink both SST radii in phases of growing length"},
+      {"sst_star_iterations", &P::sst_star_iterations, at_least(1), "",
+       "K, iterations of SST*'s first phase"},
+      {"sst_star_factor",
+       &P::sst_star_factor,
+       {0, 1, true, true, true},
+       "",
+       "xi, SST*'s shrink factor per phase"},
+  }};
+  return table;
+}
+
+/// The option named `name`, nullptr if none.
+inline const OptionSpec* find_planner_option(std::string_view name) {
+  for (const OptionSpec& s : planner_options())
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+namespace detail {
+
+template <class T>
+constexpr bool is_choice_v = std::is_enum_v<T>;
+
+/// A bound as messages and docs write it: integers in full; for numbers, powers of ten from 1e7 as
+/// "1e9", others shortest.
+inline std::string bound_text(double v, bool integral) {
+  if (!integral && v >= 1e7 && v < 1e16 && v == std::floor(v)) {
+    const double e = std::round(std::log10(v));
+    if (std::pow(10.0, e) == v) return "1e" + std::to_string(static_cast<int>(e));
+  }
+  if (std::abs(v) < 1e16 && v == std::floor(v)) return std::to_string(static_cast<std::int64_t>(v));
+  return format_number(v);
+}
+
+/// The value of a numeric option as a double; nullopt for booleans and choices.
+inline std::optional<double> numeric_value(const OptionSpec& s, const PlannerOptions& o) {
+  return std::visit(
+      [&](auto field) -> std::optional<double> {
+        using T = std::remove_cvref_t<decltype(o.*field)>;
+        if constexpr (std::is_same_v<T, bool> || is_choice_v<T>)
+          return std::nullopt;
+        else
+          return static_cast<double>(o.*field);
+      },
+      s.field);
+}
+
+inline bool integral(const OptionSpec& s) {
+  return !std::holds_alternative<double PlannerOptions::*>(s.field);
+}
+
+inline std::string value_text(const OptionSpec& s, double v) {
+  return integral(s) && std::abs(v) < 1e18 ? std::to_string(static_cast<std::int64_t>(v)) : format_number(v);
+}
+
+inline std::string bound_text(const OptionSpec& s, double v) {
+  return bound_text(v, integral(s));
+}
+
+}  // namespace detail
+
+/// The rule `s` breaks with value `v` ("must be > 0, got -1"), or nullopt when `v` is accepted.
+/// Numbers must be finite; a finite upper bound of a number that is not an interval carries its unit.
+inline std::optional<std::string> option_range_error(const OptionSpec& s, double v) {
+  const OptionRange& r = s.range;
+  const std::string got = ", got " + detail::value_text(s, v);
+  if (!std::isfinite(v)) return "must be finite" + got;
+  const bool low = r.lo_open ? !(v > r.lo) : !(v >= r.lo);
+  const bool high = r.hi_open ? !(v < r.hi) : !(v <= r.hi);
+  if (!low && !high) return std::nullopt;
+  std::string rule;
+  if (r.interval) {
+    rule = std::string("in ") + (r.lo_open ? "(" : "[") + detail::bound_text(s, r.lo) + ", " +
+           detail::bound_text(s, r.hi) + (r.hi_open ? ")" : "]");
+  } else if (low) {
+    rule = std::string(r.lo_open ? "> " : ">= ") + detail::bound_text(s, r.lo);
+  } else {
+    rule = std::string(r.hi_open ? "< " : "<= ") + detail::bound_text(s, r.hi);
+    if (!s.unit.empty() && !detail::integral(s)) rule += " (" + std::string(s.unit) + ")";
+  }
+  return std::string(s.note) + "must be " + rule + got;
+}
+
+/// min_steps <= max_steps, or which of the two breaks it (`min_given`: blame min_steps) and how.
+inline std::optional<std::pair<std::string_view, std::string>> steps_order_error(const PlannerOptions& o,
+                                                                                 bool min_given) {
+  if (o.min_steps <= o.max_steps) return std::nullopt;
+  if (min_given)
+    return std::pair<std::string_view, std::string>{
+        "min_steps",
+        "must be <= max_steps (" + std::to_string(o.max_steps) + "), got " + std::to_string(o.min_steps)};
+  return std::pair<std::string_view, std::string>{
+      "max_steps",
+      "must be >= min_steps (" + std::to_string(o.min_steps) + "), got " + std::to_string(o.max_steps)};
+}
+
+inline void PlannerOptions::validate() const {
+  for (const OptionSpec& s : planner_options()) {
+    const auto v = detail::numeric_value(s, *this);
+    if (!v) continue;
+    if (auto e = option_range_error(s, *v)) throw InvalidArgument(std::string(s.name) + " " + *e, "planner");
+  }
+  if (auto e = steps_order_error(*this, true))
+    throw InvalidArgument(std::string(e->first) + " " + e->second, "planner");
+}
+
+/// The table of docs/formats.md section 3.5, one row per option (generated: edit planner_options()).
+inline std::string planner_options_markdown() {
+  const PlannerOptions defaults;
+  std::string out = "| key | type | default | accepted | unit | meaning |\n|---|---|---|---|---|---|\n";
+  for (const OptionSpec& s : planner_options()) {
+    std::string type, value, accepted;
+    std::visit(
+        [&](auto field) {
+          using T = std::remove_cvref_t<decltype(defaults.*field)>;
+          if constexpr (std::is_same_v<T, bool>) {
+            type = "boolean";
+            value = defaults.*field ? "true" : "false";
+          } else if constexpr (detail::is_choice_v<T>) {
+            type = "string";
+            value = "`\"" + std::string(s.choices[static_cast<std::size_t>(defaults.*field)]) + "\"`";
+            accepted = "`\"" + std::string(s.choices[0]) + "\"`, `\"" + std::string(s.choices[1]) + "\"`";
+          } else {
+            type = std::is_same_v<T, double> ? "number" : "integer";
+            value = detail::value_text(s, static_cast<double>(defaults.*field));
+          }
+        },
+        s.field);
+    if (!s.default_note.empty()) value += " (" + std::string(s.default_note) + ")";
+    const OptionRange& r = s.range;
+    if (type == "integer" && std::isfinite(r.hi))
+      accepted = "`" + detail::bound_text(s, r.lo) + " .. " + detail::bound_text(s, r.hi) + "`";
+    else if (r.interval)
+      accepted = std::string("`") + (r.lo_open ? "(" : "[") + detail::bound_text(s, r.lo) + ", " +
+                 detail::bound_text(s, r.hi) + (r.hi_open ? ")" : "]") + "`";
+    else if (type == "number" || type == "integer") {
+      accepted = std::string("`") + (r.lo_open ? "> " : ">= ") + detail::bound_text(s, r.lo) + "`";
+      if (std::isfinite(r.hi))
+        accepted += std::string(", `") + (r.hi_open ? "< " : "<= ") + detail::bound_text(s, r.hi) + "`";
+    }
+    if (!s.extra.empty()) accepted += ", `" + std::string(s.extra) + "`";
+    out += "| `" + std::string(s.name) + "` | " + type + " | " + value + " | " + accepted + " | " +
+           std::string(s.unit) + " | " + std::string(s.meaning) + " |\n";
+  }
+  return out;
+}
 
 }  // namespace lgsst
