@@ -260,6 +260,7 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
       // bounds the time to first solution within a few milliseconds (see `first` below).
       lgsst::PlanHooks hooks;
       hooks.progress_period = kSamplePeriod;
+      hooks.diagnostics = true;  // the progress samples
       // Memory: the peak growth of the heap in use, sampled about every kProgressPeriod from the progress
       // hook (the planner thread calls it, the last time before the trees are freed).
       const double heap0 = heap_in_use();
@@ -279,23 +280,27 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
         throw lgsst::ProblemError("/" + (e.field().empty() ? std::string("planner") : e.field()), e.what());
       }
       double length = 0;
-      for (std::size_t k = 1; k < r.states.size(); ++k)
-        length += (dynamics.position(r.states[k]) - dynamics.position(r.states[k - 1])).norm();
-      const double rate =
-          r.planning_time > 0 ? static_cast<double>(r.iterations) / r.planning_time : std::nan("");
+      for (std::size_t k = 1; k < r.trajectory.states.size(); ++k)
+        length += (dynamics.position(r.trajectory.states[k]) - dynamics.position(r.trajectory.states[k - 1]))
+                      .norm();
+      const double rate = r.statistics.planning_time > 0
+                              ? static_cast<double>(r.statistics.iterations) / r.statistics.planning_time
+                              : std::nan("");
       // Time to first solution, as the planner measured it when the satisfying node was found.
-      const double first = r.time_to_first_solution >= 0 ? r.time_to_first_solution : lgsst::kInf;
-      const lgsst::io::LogStatus status = r.satisfied           ? lgsst::io::LogStatus::ExactSolution
-                                          : r.states.size() > 1 ? lgsst::io::LogStatus::ApproximateSolution
-                                                                : lgsst::io::LogStatus::Timeout;
+      const double first =
+          r.statistics.time_to_first_solution >= 0 ? r.statistics.time_to_first_solution : lgsst::kInf;
+      const lgsst::io::LogStatus status = r.satisfied ? lgsst::io::LogStatus::ExactSolution
+                                          : r.trajectory.states.size() > 1
+                                              ? lgsst::io::LogStatus::ApproximateSolution
+                                              : lgsst::io::LogStatus::Timeout;
       using C = lgsst::io::BenchColumn;
       using lgsst::io::at;
       std::vector<double> row = lgsst::io::bench_run_row();
-      at(row, C::Time) = r.planning_time;
+      at(row, C::Time) = r.statistics.planning_time;
       at(row, C::Solved) = r.satisfied ? 1 : 0;
       at(row, C::Status) = static_cast<double>(static_cast<int>(status));
-      at(row, C::GraphStates) = static_cast<double>(r.tree_states);
-      at(row, C::Iterations) = static_cast<double>(r.iterations);
+      at(row, C::GraphStates) = static_cast<double>(r.statistics.tree_states);
+      at(row, C::Iterations) = static_cast<double>(r.statistics.iterations);
       at(row, C::BestCost) = r.satisfied ? r.cost : lgsst::kInf;
       at(row, C::Robustness) = r.robustness;
       at(row, C::FirstSolution) = std::isfinite(first) ? first : std::nan("");
@@ -304,15 +309,15 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
       at(row, C::Seed) = static_cast<double>(i);
       at(row, C::Rate) = rate;
       at(row, C::TrajectoryCost) = r.cost;
-      at(row, C::Duration) = r.times.empty() ? 0.0 : r.times.back();
-      at(row, C::Segments) = static_cast<double>(r.controls.size());
-      at(row, C::Candidates) = static_cast<double>(r.candidates);
-      at(row, C::Tried) = static_cast<double>(r.tried);
+      at(row, C::Duration) = r.trajectory.times.empty() ? 0.0 : r.trajectory.times.back();
+      at(row, C::Segments) = static_cast<double>(r.trajectory.controls.size());
+      at(row, C::Candidates) = static_cast<double>(r.statistics.candidates);
+      at(row, C::Tried) = static_cast<double>(r.statistics.tried);
       planner.runs.push_back(std::move(row));
 
       std::vector<std::vector<double>> samples;
-      samples.reserve(r.progress.size());
-      for (const auto& s : r.progress) {
+      samples.reserve(r.diagnostics->progress.size());
+      for (const auto& s : r.diagnostics->progress) {
         if (!samples.empty() && !(s.time > samples.back()[0])) continue;
         samples.push_back({s.time, s.solved ? s.best_cost : lgsst::kInf, s.best_robustness,
                            static_cast<double>(s.tree_states), static_cast<double>(s.iterations)});
@@ -323,14 +328,14 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
       if (r.satisfied) ++summary.solved;
       summary.first.push_back(std::isfinite(first) ? first : std::nan(""));
       summary.rho.push_back(r.robustness);
-      summary.states.push_back(static_cast<double>(r.tree_states));
+      summary.states.push_back(static_cast<double>(r.statistics.tree_states));
       summary.rate.push_back(rate);
 
       std::fprintf(
           stderr, "[%s %d/%d] seed %d: %s, robustness %s, first solution %s s, %zu states, %s it/s, %.2f s\n",
           planner.name.c_str(), i, args.runs, i, r.satisfied ? "satisfied" : "NOT satisfied",
-          fmt(r.robustness).c_str(), std::isfinite(first) ? fmt(first, 3).c_str() : "-", r.tree_states,
-          fmt(rate, 3).c_str(), r.planning_time);
+          fmt(r.robustness).c_str(), std::isfinite(first) ? fmt(first, 3).c_str() : "-",
+          r.statistics.tree_states, fmt(rate, 3).c_str(), r.statistics.planning_time);
       if (std::isfinite(first) != r.satisfied)
         std::fprintf(
             stderr,

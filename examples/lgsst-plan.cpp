@@ -113,7 +113,7 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
   const lgsst::PlannerOptions& options = problem.planner;
 
   lgsst::PlanHooks hooks;
-  hooks.collect_tree = args.svg.has_value();
+  hooks.collect_tree = args.svg.has_value();  // the picture needs the diagnostics
   const bool progress = !args.quiet && isatty(STDERR_FILENO) != 0;
   double next_line = 0.0;
   if (progress) {
@@ -146,14 +146,15 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
                     std::to_string(options.seed) + (result.satisfied ? ", satisfied" : ", NOT satisfied") +
                     ", robustness " + fmt(result.robustness));
     scene.add_workspace(problem.workspace);
-    if (result.lead) scene.add_lead_path(*result.lead, options.sampler_radius, options.propagation_radius);
-    scene.set_tree_label("tree (" + std::to_string(result.tree_states) + " states)");
-    scene.add_tree(result.tree_edges);
-    scene.add_keep_out(result.keep_out);
-    scene.add_goals(result.goals);
+    if (result.diagnostics->lead)
+      scene.add_lead_path(*result.diagnostics->lead, options.sampler_radius, options.propagation_radius);
+    scene.set_tree_label("tree (" + std::to_string(result.statistics.tree_states) + " states)");
+    scene.add_tree(result.diagnostics->tree_edges);
+    scene.add_keep_out(result.diagnostics->keep_out);
+    scene.add_goals(result.diagnostics->goals);
     std::vector<lgsst::Vec2> points;
-    for (const auto& s : result.states) points.push_back(dynamics.position(s));
-    scene.add_trajectory(points, result.times);
+    for (const auto& s : result.trajectory.states) points.push_back(dynamics.position(s));
+    scene.add_trajectory(points, result.trajectory.times);
     scene.add_start(dynamics.position(start), start.size() > 2 ? start[2] : 0.0);
     try {
       scene.write(*args.svg);
@@ -168,9 +169,11 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
       problem.name.c_str(), lgsst::to_string(result.algorithm), static_cast<unsigned long long>(options.seed),
       result.satisfied ? "satisfied" : "NOT satisfied", fmt(result.robustness, 6).c_str(),
       fmt(result.cost, 6).c_str(),
-      result.time_to_first_solution >= 0 ? fmt(result.time_to_first_solution, 3).c_str() : "-",
-      result.planning_time, static_cast<unsigned long long>(result.iterations), result.tree_states,
-      format_order(result.chosen).c_str(), result.candidates, result.tried);
+      result.statistics.time_to_first_solution >= 0 ? fmt(result.statistics.time_to_first_solution, 3).c_str()
+                                                    : "-",
+      result.statistics.planning_time, static_cast<unsigned long long>(result.statistics.iterations),
+      result.statistics.tree_states, format_order(result.chosen).c_str(), result.statistics.candidates,
+      result.statistics.tried);
   if (!result.notes.empty() && !args.quiet) std::fprintf(stderr, "note: %s\n", result.notes.c_str());
   if (!args.quiet) {
     if (args.out) std::fprintf(stderr, "wrote result %s\n", args.out->c_str());

@@ -45,13 +45,13 @@ std::uint64_t trajectory_hash(const std::string& name, std::uint64_t seed) {
   const auto r = lgsst::plan(car, problem.workspace, lgsst::io::start_state(car, problem),
                              lgsst::io::parse_spec(car, problem), problem.planner);
   Fnv1a f;
-  f.integer(static_cast<std::int64_t>(r.controls.size()));
-  for (const auto& u : r.controls)
+  f.integer(static_cast<std::int64_t>(r.trajectory.controls.size()));
+  for (const auto& u : r.trajectory.controls)
     for (int i = 0; i < u.size(); ++i) f.number(u[i]);
-  for (int d : r.durations) f.integer(d);
-  f.integer(static_cast<std::int64_t>(r.states.size()));
-  for (double t : r.times) f.number(t);
-  for (const auto& x : r.states)
+  for (int d : r.trajectory.durations) f.integer(d);
+  f.integer(static_cast<std::int64_t>(r.trajectory.states.size()));
+  for (double t : r.trajectory.times) f.number(t);
+  for (const auto& x : r.trajectory.states)
     for (int i = 0; i < x.size(); ++i) f.number(x[i]);
   return f.h;
 }

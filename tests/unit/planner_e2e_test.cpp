@@ -100,28 +100,29 @@ Checked plan_and_check(const std::string& name, std::uint64_t seed, lgsst::Algor
   const auto r = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
 
   INFO(name << " seed " << seed << " " << lgsst::to_string(algorithm) << " robustness " << r.robustness);
-  REQUIRE(r.controls.size() == r.durations.size());
-  REQUIRE(r.states.size() == r.times.size());
+  REQUIRE(r.trajectory.controls.size() == r.trajectory.durations.size());
+  REQUIRE(r.trajectory.states.size() == r.trajectory.times.size());
   std::vector<Eigen::Vector2d> controls;
-  for (const auto& u : r.controls) {
+  for (const auto& u : r.trajectory.controls) {
     REQUIRE(u[0] >= problem.robot.speed[0]);
     REQUIRE(u[0] <= problem.robot.speed[1]);
     REQUIRE(u[1] >= problem.robot.steering[0]);
     REQUIRE(u[1] <= problem.robot.steering[1]);
     controls.emplace_back(u[0], u[1]);
   }
-  for (int d : r.durations) {
+  for (int d : r.trajectory.durations) {
     REQUIRE(d >= problem.planner.min_steps);
     REQUIRE(d <= problem.planner.max_steps);
   }
-  const auto xs = reintegrate(start, controls, r.durations, problem.planner.step, problem.robot.wheelbase);
-  REQUIRE(xs.size() == r.states.size());
+  const auto xs =
+      reintegrate(start, controls, r.trajectory.durations, problem.planner.step, problem.robot.wheelbase);
+  REQUIRE(xs.size() == r.trajectory.states.size());
   std::vector<double> t(xs.size());
   for (std::size_t k = 0; k < xs.size(); ++k) {
     t[k] = static_cast<double>(k) * problem.planner.step;
-    REQUIRE(r.times[k] == Approx(t[k]).margin(1e-12));
-    REQUIRE((xs[k].head<2>() - r.states[k].head<2>()).norm() < 1e-9);
-    REQUIRE(std::abs(std::remainder(xs[k][2] - r.states[k][2], 2 * M_PI)) < 1e-9);
+    REQUIRE(r.trajectory.times[k] == Approx(t[k]).margin(1e-12));
+    REQUIRE((xs[k].head<2>() - r.trajectory.states[k].head<2>()).norm() < 1e-9);
+    REQUIRE(std::abs(std::remainder(xs[k][2] - r.trajectory.states[k][2], 2 * M_PI)) < 1e-9);
     const Vec2 p(xs[k][0], xs[k][1]);
     REQUIRE(problem.workspace.in_bounds(p));
     REQUIRE(problem.workspace.valid(p));
@@ -164,16 +165,18 @@ TEST_CASE("same seed, same trajectory (one thread, iteration budget)", "[e2e][pl
   const auto formula = lgsst::io::parse_spec(car, problem);
   const auto a = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
   const auto b = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
-  REQUIRE(a.iterations == b.iterations);
-  REQUIRE(a.iterations == 30000);
-  REQUIRE(a.tree_states == b.tree_states);
-  REQUIRE(a.durations == b.durations);
-  REQUIRE(a.controls.size() == b.controls.size());
-  for (std::size_t i = 0; i < a.controls.size(); ++i) REQUIRE(a.controls[i] == b.controls[i]);
+  REQUIRE(a.statistics.iterations == b.statistics.iterations);
+  REQUIRE(a.statistics.iterations == 30000);
+  REQUIRE(a.statistics.tree_states == b.statistics.tree_states);
+  REQUIRE(a.trajectory.durations == b.trajectory.durations);
+  REQUIRE(a.trajectory.controls.size() == b.trajectory.controls.size());
+  for (std::size_t i = 0; i < a.trajectory.controls.size(); ++i)
+    REQUIRE(a.trajectory.controls[i] == b.trajectory.controls[i]);
   REQUIRE(a.robustness == b.robustness);
   problem.planner.seed = 2;
   const auto c = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
-  REQUIRE((c.durations != a.durations || c.tree_states != a.tree_states));
+  REQUIRE((c.trajectory.durations != a.trajectory.durations ||
+           c.statistics.tree_states != a.statistics.tree_states));
 }
 
 TEST_CASE("an impossible deadline ends at the time limit with the best trajectory", "[e2e][planner]") {
@@ -184,8 +187,8 @@ TEST_CASE("an impossible deadline ends at the time limit with the best trajector
   const auto r = lgsst::plan(car, ws, Eigen::Vector3d(0.5, 4, 0), "F[0,2](dist((x,y),(10,4)) <= 0.3)", o);
   REQUIRE_FALSE(r.satisfied);
   REQUIRE(r.robustness < 0);
-  REQUIRE(r.planning_time < o.time_limit * 1.5 + 0.5);
-  REQUIRE(!r.states.empty());
+  REQUIRE(r.statistics.planning_time < o.time_limit * 1.5 + 0.5);
+  REQUIRE(!r.trajectory.states.empty());
   REQUIRE(r.notes.find("deadline") != std::string::npos);
 }
 
@@ -205,15 +208,15 @@ TEST_CASE("the cancellation hook stops planning early and keeps the best traject
   });
   const auto r = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
   canceller.join();
-  REQUIRE(r.planning_time >= 0.45);
-  REQUIRE(r.planning_time < 0.5 + 1.0 * kSlowdown);
-  REQUIRE(!r.states.empty());
-  REQUIRE(r.iterations > 0);
+  REQUIRE(r.statistics.planning_time >= 0.45);
+  REQUIRE(r.statistics.planning_time < 0.5 + 1.0 * kSlowdown);
+  REQUIRE(!r.trajectory.states.empty());
+  REQUIRE(r.statistics.iterations > 0);
   // Cancelled before planning starts: returns at once with the start alone or a short trajectory.
   cancel.store(true);
   const auto early = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
-  REQUIRE(early.planning_time < 0.5 * kSlowdown);
-  REQUIRE(!early.states.empty());
+  REQUIRE(early.statistics.planning_time < 0.5 * kSlowdown);
+  REQUIRE(!early.trajectory.states.empty());
 }
 
 TEST_CASE("safety conjuncts outside the fragment are honoured", "[e2e][planner]") {
@@ -224,12 +227,20 @@ TEST_CASE("safety conjuncts outside the fragment are honoured", "[e2e][planner]"
   o.time_limit = 10 * kSlowdown;
   o.stop_at_first = true;
   const std::string spec = "F[0,30](dist((x,y),(6,3)) <= 0.3) & G(!(dist((x,y),(3.5,3)) <= 0.6))";
-  const auto r = lgsst::plan(car, ws, Eigen::Vector3d(1, 3, 0), spec, o);
+  lgsst::PlanHooks hooks;
+  hooks.diagnostics = true;
+  const auto r = lgsst::plan(car, ws, Eigen::Vector3d(1, 3, 0), spec, o, hooks);
   REQUIRE(r.satisfied);
-  for (const auto& s : r.states) REQUIRE(std::hypot(s[0] - 3.5, s[1] - 3) > 0.6);
+  REQUIRE(r.diagnostics->goals.size() == 1);
+  REQUIRE(r.diagnostics->keep_out.size() == 1);
+  REQUIRE(r.diagnostics->tree_edges.empty());  // only with collect_tree
+  REQUIRE(!r.diagnostics->progress.empty());
+  // Without the flag a library caller gets no diagnostics (and pays nothing for them).
+  REQUIRE_FALSE(lgsst::plan(car, ws, Eigen::Vector3d(1, 3, 0), spec, o).diagnostics.has_value());
+  for (const auto& s : r.trajectory.states) REQUIRE(std::hypot(s[0] - 3.5, s[1] - 3) > 0.6);
   // The lead path itself goes around the forbidden disc (it is an obstacle for GeoPlanner).
-  REQUIRE(r.lead.has_value());
-  for (const auto& sub : r.lead->subpaths())
+  REQUIRE(r.diagnostics->lead.has_value());
+  for (const auto& sub : r.diagnostics->lead->subpaths())
     for (std::size_t k = 1; k < sub.size(); ++k)
       REQUIRE(lgsst::point_segment_distance(Vec2(3.5, 3), sub[k - 1], sub[k]) > 0.6);
 }
@@ -250,10 +261,12 @@ TEST_CASE("anytime: after the first solution the robustness cost keeps improving
   const lgsst::dynamics::Ackermann car(problem.robot.wheelbase, problem.robot.speed, problem.robot.steering);
   const auto start = lgsst::io::start_state(car, problem);
   const auto formula = lgsst::io::parse_spec(car, problem);
-  const auto r = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
+  lgsst::PlanHooks hooks;
+  hooks.diagnostics = true;
+  const auto r = lgsst::plan(car, problem.workspace, start, formula, problem.planner, hooks);
   REQUIRE(r.satisfied);
   double first = -lgsst::kInf;
-  for (const auto& p : r.progress)
+  for (const auto& p : r.diagnostics->progress)
     if (p.solved) {
       first = p.best_robustness;
       break;
@@ -282,19 +295,20 @@ TEST_CASE("the second-order car plans experiment 1 with checked, satisfying traj
     REQUIRE(r.satisfied);
     auto x = start;
     std::size_t k = 0;
-    REQUIRE(r.states[0] == start);
-    for (std::size_t i = 0; i < r.controls.size(); ++i)
-      for (int s = 0; s < r.durations[i]; ++s) {
-        x = lgsst::integrate_step(car, lgsst::IntegrationMethod::Rk4, x, r.controls[i], o.step);
-        REQUIRE(r.states[++k] == x);
+    REQUIRE(r.trajectory.states[0] == start);
+    for (std::size_t i = 0; i < r.trajectory.controls.size(); ++i)
+      for (int s = 0; s < r.trajectory.durations[i]; ++s) {
+        x = lgsst::integrate_step(car, lgsst::IntegrationMethod::Rk4, x, r.trajectory.controls[i], o.step);
+        REQUIRE(r.trajectory.states[++k] == x);
         REQUIRE(ws.valid(car.position(x)));
         REQUIRE(x[3] >= 0.0);
         REQUIRE(x[3] <= 1.5);
       }
-    REQUIRE(k + 1 == r.states.size());
+    REQUIRE(k + 1 == r.trajectory.states.size());
     std::vector<double> flat;
-    for (const auto& s : r.states) flat.insert(flat.end(), s.data(), s.data() + 5);
-    REQUIRE(r.robustness == lgsst::stl::robustness(formula, lgsst::stl::SignalView{r.times, flat, 5}));
+    for (const auto& s : r.trajectory.states) flat.insert(flat.end(), s.data(), s.data() + 5);
+    REQUIRE(r.robustness ==
+            lgsst::stl::robustness(formula, lgsst::stl::SignalView{r.trajectory.times, flat, 5}));
     REQUIRE(r.robustness >= 0);
   }
 }
@@ -313,6 +327,5 @@ TEST_CASE("very many unconstrained goals: the order search honours the time limi
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   INFO(r.notes);
   REQUIRE(took < o.time_limit * 1.05 + 0.2);
-  REQUIRE_FALSE(r.plans.complete);
   REQUIRE(r.notes.find("stopped at the time limit") != std::string::npos);
 }

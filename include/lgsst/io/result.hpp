@@ -46,27 +46,29 @@ nlohmann::json result_json(const D& dynamics, const PlanResult<D>& r, const std:
   out["satisfied"] = r.satisfied;
   out["robustness"] = number(r.robustness);
   out["cost"] = number(r.cost);
+  const PlanStatistics& st = r.statistics;
+  const Trajectory<D>& tr = r.trajectory;
   out["time_to_first_solution"] =
-      r.time_to_first_solution >= 0 ? json(r.time_to_first_solution) : json(nullptr);
-  out["planning_time"] = r.planning_time;
-  out["iterations"] = r.iterations;
-  out["tree_states"] = r.tree_states;
-  out["orders"] = {{"candidates", r.candidates}, {"tried", r.tried}, {"chosen", r.chosen}};
-  out["integration"] = {{"method", to_string(r.integration)}, {"step", r.step}};
+      st.time_to_first_solution >= 0 ? json(st.time_to_first_solution) : json(nullptr);
+  out["planning_time"] = st.planning_time;
+  out["iterations"] = st.iterations;
+  out["tree_states"] = st.tree_states;
+  out["orders"] = {{"candidates", st.candidates}, {"tried", st.tried}, {"chosen", r.chosen}};
+  out["integration"] = {{"method", to_string(tr.integration)}, {"step", tr.step}};
   json controls = json::array();
-  for (std::size_t i = 0; i < r.controls.size(); ++i) {
+  for (std::size_t i = 0; i < tr.controls.size(); ++i) {
     json u = json::array();
-    for (int k = 0; k < D::kControlDim; ++k) u.push_back(r.controls[i][k]);
+    for (int k = 0; k < D::kControlDim; ++k) u.push_back(tr.controls[i][k]);
     controls.push_back(
-        {{"u", u}, {"duration", static_cast<double>(r.durations[i]) * r.step}, {"steps", r.durations[i]}});
+        {{"u", u}, {"duration", static_cast<double>(tr.durations[i]) * tr.step}, {"steps", tr.durations[i]}});
   }
   out["controls"] = std::move(controls);
   json names = json::array({"t"});
   for (const auto& n : dynamics.state_names()) names.push_back(std::string(n));
   json samples = json::array();
-  for (std::size_t k = 0; k < r.states.size(); ++k) {
-    json row = json::array({r.times[k]});
-    for (int i = 0; i < D::kStateDim; ++i) row.push_back(r.states[k][i]);
+  for (std::size_t k = 0; k < tr.states.size(); ++k) {
+    json row = json::array({tr.times[k]});
+    for (int i = 0; i < D::kStateDim; ++i) row.push_back(tr.states[k][i]);
     samples.push_back(std::move(row));
   }
   out["trajectory"] = {{"names", names}, {"samples", std::move(samples)}};

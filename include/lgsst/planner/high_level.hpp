@@ -64,26 +64,28 @@ inline kino::SstOptions sst_options(const PlannerOptions& o, double horizon) {
 template <Dynamics D, class Indexes>
 void report(const OrderSearch<D, Indexes>& search, int chosen, std::span<const task::CandidateOrder> orders,
             const PlanHooks& hooks, PlanResult<D>& result) {
+  PlanStatistics& stats = result.statistics;
   for (const auto& j : search.jobs()) {
     if (j.failed) result.notes += "order " + std::to_string(j.order) + ": " + j.failure + ". ";
     if (!j.planner) continue;
-    if (!orders.empty()) ++result.tried;
+    if (!orders.empty()) ++stats.tried;
     const auto st = j.planner->stats();
-    result.iterations += st.iterations;
-    result.tree_states += st.tree_states;
+    stats.iterations += st.iterations;
+    stats.tree_states += st.tree_states;
   }
   if (chosen < 0) return;
   const auto& job = search.jobs()[static_cast<std::size_t>(chosen)];
   const auto seq = job.planner->best();
-  result.controls = seq.controls;
-  result.durations = seq.durations;
+  result.trajectory.controls = seq.controls;
+  result.trajectory.durations = seq.durations;
   result.cost = seq.cost;
   result.monitor_robustness = seq.robustness;
   if (job.order >= 0) result.chosen = orders[static_cast<std::size_t>(job.order)].order;
-  if (job.lead) result.lead = *job.lead;
-  result.bytes_per_node = job.planner->bytes_per_node();
-  if (hooks.collect_tree) job.planner->edges(result.tree_edges);
-  result.time_to_first_solution = search.first_solution_time();
+  stats.bytes_per_node = job.planner->bytes_per_node();
+  stats.time_to_first_solution = search.first_solution_time();
+  if (!result.diagnostics) return;
+  if (job.lead) result.diagnostics->lead = *job.lead;
+  if (hooks.collect_tree) job.planner->edges(result.diagnostics->tree_edges);
 }
 
 /// The reported trajectory is re-integrated from the controls (none: the start alone) and its
@@ -91,13 +93,14 @@ void report(const OrderSearch<D, Indexes>& search, int chosen, std::span<const t
 template <Dynamics D>
 void recheck(const D& dynamics, const stl::Formula& spec, const PlannerOptions& options,
              const typename D::State& x0, PlanResult<D>& result) {
+  Trajectory<D>& tr = result.trajectory;
   kino::simulate(dynamics, options.integration, options.step, x0,
-                 std::span<const typename D::Control>(result.controls),
-                 std::span<const int>(result.durations), result.times, result.states);
+                 std::span<const typename D::Control>(tr.controls), std::span<const int>(tr.durations),
+                 tr.times, tr.states);
   std::vector<double> flat;
-  flat.reserve(result.states.size() * D::kStateDim);
-  for (const auto& s : result.states) flat.insert(flat.end(), s.data(), s.data() + D::kStateDim);
-  result.robustness = stl::robustness(spec, stl::SignalView{result.times, flat, D::kStateDim});
+  flat.reserve(tr.states.size() * D::kStateDim);
+  for (const auto& s : tr.states) flat.insert(flat.end(), s.data(), s.data() + D::kStateDim);
+  result.robustness = stl::robustness(spec, stl::SignalView{tr.times, flat, D::kStateDim});
   result.satisfied = result.robustness >= 0;
 }
 
@@ -119,19 +122,18 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   const Vec2 p0 = dynamics.position(x0);
   PlanResult<D> result;
   result.algorithm = options.algorithm;
-  result.integration = options.integration;
-  result.step = options.step;
+  result.trajectory.integration = options.integration;
+  result.trajectory.step = options.step;
   const stl::Monitor monitor(spec);
 
   // The task: goals of the fragment, keep-out regions, the lead path's world.
   const TaskWorld task = compile_task(dynamics, workspace, spec, p0);
-  result.goals = task.goals;
-  result.keep_out = task.keep_out;
+  if (hooks.diagnostics || hooks.collect_tree)
+    result.diagnostics = PlanDiagnostics{task.goals, task.keep_out, {}, {}, {}};
   // Alg. 2: candidate orders; their search gets a tenth of the time limit.
   const auto order_deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                                        std::chrono::duration<double>(0.1 * options.time_limit));
   OrderChoice choice = candidate_orders(task.goals, p0, dynamics.max_speed(), order_deadline);
-  result.plans = choice.plans;
   result.notes += choice.notes;
   const double horizon = options.horizon > 0
                              ? options.horizon
@@ -141,7 +143,7 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
     result.notes += "the specification has no goals of the paper's fragment: planning without a lead path. ";
   const std::span<const task::CandidateOrder> orders =
       guided ? std::span<const task::CandidateOrder>(choice.orders) : std::span<const task::CandidateOrder>();
-  result.candidates = orders.size();
+  result.statistics.candidates = orders.size();
 
   // Alg. 1 lines 2-8: per order a lead path (Alg. 3, lazily) and a tree (Alg. 4), scheduled in slices.
   const detail::SearchInputs<D> inputs{dynamics, workspace, task.lead_world,
@@ -155,11 +157,13 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   const int chosen = search.chosen();
   detail::report(search, chosen, orders, hooks, result);
   detail::recheck(dynamics, spec, options, x0, result);
-  result.planning_time = elapsed();
+  result.statistics.planning_time = elapsed();
   if (chosen < 0) return result;  // no tree could even start (every lead path failed)
-  result.progress = std::move(search.progress());
   const ProgressSample final_sample = search.final_sample();
-  result.progress.push_back(final_sample);
+  if (result.diagnostics) {
+    result.diagnostics->progress = std::move(search.progress());
+    result.diagnostics->progress.push_back(final_sample);
+  }
   if (hooks.on_progress) hooks.on_progress(final_sample);
   return result;
 }
