@@ -27,7 +27,7 @@ set(LGSST_HEADER_CHECK_SOURCES)
 foreach(header IN LISTS LGSST_CHECKED_HEADERS)
   string(REGEX REPLACE "\\.hpp$" ".cpp" tu "${header}")
   set(tu "${CMAKE_CURRENT_BINARY_DIR}/header_check/${tu}")
-  # Layering (STYLE.md): only io/ may pull in nlohmann_json; nanoflann enters through spatial/, so
+  # Layering (docs/architecture.md): only io/ may pull in nlohmann_json; nanoflann enters through spatial/, so
   # the layers below it (core, stl, dynamics, world) must not see it.
   set(layer_checks "")
   if(NOT header MATCHES "^lgsst/io/")

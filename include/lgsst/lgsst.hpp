@@ -1,5 +1,5 @@
 #pragma once
-/// \file Umbrella header: the whole lgsst core, layer by layer (STYLE.md), without io/.
+/// \file Umbrella header: the whole lgsst core, layer by layer (docs/architecture.md), without io/.
 /// JSON problem/result files, SVG and benchmark logs live in <lgsst/io/...> and need nlohmann_json.
 /// Each folder with an umbrella of its own is included through it, so a new header there is picked up.
 
@@ -21,9 +21,14 @@
 #include <lgsst/geometric/lead_path.hpp>
 #include <lgsst/geometric/rrt_star.hpp>
 #include <lgsst/geometric/timed_lead.hpp>
+#include <lgsst/kinodynamic/guidance.hpp>
 #include <lgsst/kinodynamic/layered_sst.hpp>
+#include <lgsst/kinodynamic/node_store.hpp>
+#include <lgsst/kinodynamic/simulate.hpp>
+#include <lgsst/kinodynamic/sst_options.hpp>
 #include <lgsst/kinodynamic/state_metric.hpp>
 #include <lgsst/kinodynamic/stl_cost.hpp>
+#include <lgsst/kinodynamic/witness_set.hpp>
 
 // Layer 4: the high-level planner (Alg. 1) and its options.
 #include <lgsst/planner.hpp>
@@ -31,6 +36,3 @@
 #include <lgsst/planner/order_search.hpp>
 #include <lgsst/planner/result.hpp>
 #include <lgsst/planner/task_world.hpp>
-
-// Still open for the lead: per-folder umbrellas for geometric/, kinodynamic/ and task/ (then include
-// those instead of the single files above), and any header added after this list was written.

@@ -1,5 +1,5 @@
 # Runs ONE row of tests/bad_inputs/cases.json against a program and checks what the row expects
-# (FORMATS.md section 5: exit status 2 and a message naming the JSON path or spec:L:C for bad input).
+# (docs/formats.md section 5: exit status 2 and a message naming the JSON path or spec:L:C for bad input).
 #
 #   cmake -DCASES=.../cases.json -DINDEX=<row> -DPROGRAM=<path of the program> -DSOURCE_DIR=.../tests/bad_inputs
 #         -DWORK_DIR=<empty scratch folder for this row> -P run_case.cmake

@@ -1,4 +1,4 @@
-// libFuzzer target: the problem loader (FORMATS.md section 3) must turn ANY byte string into either a
+// libFuzzer target: the problem loader (docs/formats.md section 3) must turn ANY byte string into either a
 // Problem or an lgsst::Error (ProblemError naming the JSON path) -- never a crash, a hang, an escaping
 // nlohmann exception or a sanitizer report. A problem it accepts is also checked the way the programs
 // use it: build the robot model, the start state and the parsed spec (models.hpp), which again may

@@ -1,4 +1,4 @@
-// libFuzzer target: the STL parser (FORMATS.md section 1) must turn ANY byte string into either a
+// libFuzzer target: the STL parser (docs/formats.md section 1) must turn ANY byte string into either a
 // Formula or an lgsst::Error (SpecError / InvalidArgument) -- never a crash, a hang, another exception
 // or a sanitizer report. For inputs that parse it also checks what the AST promises:
 //   * to_string() is re-parseable and preserves the structure exactly (same tree, same numbers/intervals),

@@ -39,6 +39,19 @@ struct Minimal {
 };
 static_assert(Dynamics<Minimal>);
 
+// The optional members, each probed by its named concept (dynamics/concepts.hpp).
+static_assert(!lgsst::HasSpeedControl<Minimal> && !lgsst::HasStateBounds<Minimal> &&
+              !lgsst::HasRk4Step<Minimal> && !lgsst::HasRk4Stepper<Minimal> &&
+              !lgsst::HasAngleCount<Minimal>);
+static_assert(lgsst::HasSpeedControl<lgsst::dynamics::Ackermann> &&
+              lgsst::HasRk4Step<lgsst::dynamics::Ackermann> &&
+              lgsst::HasRk4Stepper<lgsst::dynamics::Ackermann> &&
+              lgsst::HasAngleCount<lgsst::dynamics::Ackermann>);
+static_assert(lgsst::HasSpeedControl<lgsst::dynamics::Unicycle> &&
+              lgsst::HasRk4Stepper<lgsst::dynamics::Unicycle>);
+static_assert(lgsst::HasStateBounds<lgsst::dynamics::SecondOrderCar> &&
+              !lgsst::HasSpeedControl<lgsst::dynamics::SecondOrderCar>);
+
 /// Fixed-extent spans and std::array bounds also satisfy the concept.
 struct FixedSpans : Minimal {
   std::span<const std::string_view, 2> state_names() const { return kNames; }

@@ -1,4 +1,4 @@
-// Parser, AST and to_string of the specification language (FORMATS.md section 1).
+// Parser, AST and to_string of the specification language (docs/formats.md section 1).
 #include <lgsst/stl/parser.hpp>
 #include <lgsst/stl/robustness.hpp>
 
@@ -77,7 +77,7 @@ TEST_CASE("every spelling and alias parses to the canonical form", "[stl]") {
   }
 }
 
-TEST_CASE("precedence and associativity follow FORMATS.md", "[stl]") {
+TEST_CASE("precedence and associativity follow docs/formats.md", "[stl]") {
   // Loosest first: -> (right), |, &, U (left), prefix, comparisons, arithmetic.
   REQUIRE(canon("F[0,2] x >= 1 & y <= 4") == "F[0,2](x >= 1) & y <= 4");
   REQUIRE(canon("(x + 1) >= 3") == "x + 1 >= 3");

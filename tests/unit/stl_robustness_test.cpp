@@ -1,4 +1,4 @@
-// Offline robustness (FORMATS.md section 2) against a brute-force oracle and hand-worked cases.
+// Offline robustness (docs/formats.md section 2) against a brute-force oracle and hand-worked cases.
 #include <lgsst/stl/parser.hpp>
 #include <lgsst/stl/robustness.hpp>
 

@@ -1,6 +1,6 @@
 #pragma once
 // Shared helpers of the [stl] tests: random formula text, random signals, and a brute-force
-// robustness oracle written straight from FORMATS.md section 2 (independent of robustness.hpp).
+// robustness oracle written straight from docs/formats.md section 2 (independent of robustness.hpp).
 
 #include <algorithm>
 #include <cmath>
@@ -134,7 +134,7 @@ inline Signal gen_signal(lgsst::Rng& rng, std::size_t n) {
   return s;
 }
 
-/// Brute-force rho(node, k) for all k, straight from FORMATS.md section 2 (O(n^2) F/G, O(n^3) U).
+/// Brute-force rho(node, k) for all k, straight from docs/formats.md section 2 (O(n^2) F/G, O(n^3) U).
 inline std::vector<double> brute(const lgsst::stl::Formula& f, int id, const std::vector<double>& t,
                                  const std::vector<double>& v, std::size_t dim) {
   using lgsst::stl::Kind;

@@ -66,6 +66,49 @@ concept Dynamics = detail::HasStaticDims<D> && requires {
   { d.max_speed() } -> std::convertible_to<double>;
 };
 
+// Optional members of a model. A Dynamics type may declare any of these; each is probed by the named
+// concept below, and what it buys is:
+// - HasSpeedControl (`static constexpr int kSpeedControl`: the control index that sets the forward
+//   speed): the lead path's schedule paces that control (kinodynamic/guidance.hpp, speed_bias).
+// - HasStateBounds (`state_lower()` / `state_upper()`: finite bounds of non-angle components beyond
+//   x, y, e.g. a second-order car's speed and steering): the SST sampler draws those components over
+//   their range instead of leaving them 0 (kinodynamic/guidance.hpp).
+// - HasRk4Step (`rk4_step(x, u, h)`): integrate_step() uses the model's own RK4 (the same method with
+//   less redundant work) instead of the generic one (dynamics/integrators.hpp).
+// - HasRk4Stepper (`Rk4Stepper(d, x0, u, h).next()`): EdgeIntegrator integrates a whole edge with it,
+//   doing the work that is constant along the edge once (dynamics/integrators.hpp).
+// - HasAngleCount (`static constexpr int kAngleCount`: how many coordinates are angles): the SST
+//   metric embeds states in kStateDim + kAngleCount dimensions instead of 2 kStateDim
+//   (kinodynamic/state_metric.hpp; smaller points, faster neighbour queries).
+
+template <class D>
+concept HasSpeedControl = requires {
+  { D::kSpeedControl } -> std::convertible_to<int>;
+};
+
+template <class D>
+concept HasStateBounds = requires(const D& d) {
+  { d.state_lower() } -> std::convertible_to<typename D::State>;
+  { d.state_upper() } -> std::convertible_to<typename D::State>;
+};
+
+template <class D>
+concept HasRk4Step = requires(const D& d, const typename D::State& x, const typename D::Control& u,
+                              double h) {
+  { d.rk4_step(x, u, h) } -> std::convertible_to<typename D::State>;
+};
+
+template <class D>
+concept HasRk4Stepper = requires(const D& d, const typename D::State& x, const typename D::Control& u,
+                                 double h) {
+  { typename D::Rk4Stepper(d, x, u, h).next() } -> std::convertible_to<typename D::State>;
+};
+
+template <class D>
+concept HasAngleCount = requires {
+  { D::kAngleCount } -> std::convertible_to<int>;
+};
+
 namespace dynamics {
 using lgsst::Dynamics;
 }  // namespace dynamics

@@ -31,9 +31,7 @@ typename D::State integrate_step(const D& d, IntegrationMethod method, const typ
   if (method == IntegrationMethod::Euler) {
     const State k1 = d.derivative(x, u);
     next = x + h * k1;
-  } else if constexpr (requires {
-                         { d.rk4_step(x, u, h) } -> std::convertible_to<State>;
-                       }) {
+  } else if constexpr (HasRk4Step<D>) {
     next = d.rk4_step(x, u, h);  // a model's own RK4 (same method, less redundant work)
   } else {
     const State k1 = d.derivative(x, u);
@@ -53,10 +51,7 @@ template <class D>
 struct Rk4StepperOf {
   using type = NoStepper;
 };
-template <class D>
-requires requires(const D& d, const typename D::State& x, const typename D::Control& u, double h) {
-  { typename D::Rk4Stepper(d, x, u, h).next() } -> std::convertible_to<typename D::State>;
-}
+template <HasRk4Stepper D>
 struct Rk4StepperOf<D> {
   using type = typename D::Rk4Stepper;
 };

@@ -1,5 +1,5 @@
 #pragma once
-/// \file The problem file of FORMATS.md section 3 (nlohmann_json; the core never includes io/).
+/// \file The problem file of docs/formats.md section 3 (nlohmann_json; the core never includes io/).
 ///
 /// Strict: every key is checked (unknown and duplicate keys are errors everywhere), every number must be
 /// finite and in range, and every error is a ProblemError whose message starts with the RFC 6901 JSON

@@ -1,5 +1,5 @@
 #pragma once
-/// \file The result file of FORMATS.md section 4 (nlohmann_json; the core never includes io/).
+/// \file The result file of docs/formats.md section 4 (nlohmann_json; the core never includes io/).
 
 #include <cmath>
 #include <cstdio>
@@ -14,7 +14,7 @@
 
 namespace lgsst::io {
 
-/// A number as FORMATS.md writes it: finite numbers as JSON numbers (nlohmann writes the shortest
+/// A number as docs/formats.md writes it: finite numbers as JSON numbers (nlohmann writes the shortest
 /// text that reads back to the same double), infinities as the strings "inf" / "-inf", NaN as null.
 inline nlohmann::json number(double v) {
   if (std::isnan(v)) return nullptr;
@@ -34,7 +34,7 @@ inline double read_number(const nlohmann::json& j) {
   throw Error("expected a number or \"inf\"/\"-inf\", got " + j.dump());
 }
 
-/// The result document of a plan (FORMATS.md section 4, plus optional extra keys).
+/// The result document of a plan (docs/formats.md section 4, plus optional extra keys).
 template <Dynamics D>
 nlohmann::json result_json(const D& dynamics, const PlanResult<D>& r, const std::string& problem_name,
                            std::uint64_t seed) {

@@ -80,7 +80,7 @@ class Guidance {
     const Control lo = dyn_.control_lower();
     const Control hi = dyn_.control_upper();
     for (int i = 0; i < D::kControlDim; ++i) u[i] = rng.uniform(lo[i], hi[i]);
-    if constexpr (requires { D::kSpeedControl; }) {
+    if constexpr (HasSpeedControl<D>) {
       if (schedule_ != nullptr && opt_.speed_bias > 0 && rng.bernoulli(opt_.speed_bias)) {
         constexpr int k = D::kSpeedControl;
         const double v = schedule_->desired_speed(parent_layer, parent_position, parent_time);
@@ -171,10 +171,7 @@ class Guidance {
   void sample_other_components(Rng& rng, State& out) const {
     for (int i = 2; i < D::kStateDim; ++i)
       if (dyn_.is_angle(i)) out[i] = rng.uniform(-std::numbers::pi, std::numbers::pi);
-    if constexpr (requires {
-                    { dyn_.state_lower() } -> std::convertible_to<State>;
-                    { dyn_.state_upper() } -> std::convertible_to<State>;
-                  }) {
+    if constexpr (HasStateBounds<D>) {
       const State lo = dyn_.state_lower(), hi = dyn_.state_upper();
       for (int i = 2; i < D::kStateDim; ++i)
         if (!dyn_.is_angle(i) && std::isfinite(lo[i]) && std::isfinite(hi[i]) && lo[i] < hi[i])

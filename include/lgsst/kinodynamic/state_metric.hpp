@@ -16,7 +16,7 @@ namespace detail {
 /// given one slot per state component (always enough, a little slower).
 template <class D>
 constexpr int angle_slots() {
-  if constexpr (requires { D::kAngleCount; }) {
+  if constexpr (HasAngleCount<D>) {
     return D::kAngleCount;
   } else {
     return D::kStateDim;

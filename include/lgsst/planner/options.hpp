@@ -97,7 +97,7 @@ struct OptionRange {
   bool interval = false;
 };
 
-/// One planner option: the problem-file key under "planner" (FORMATS section 3.5) and its rules.
+/// One planner option: the problem-file key under "planner" (docs/formats.md section 3.5) and its rules.
 struct OptionSpec {
   std::string_view name;
   OptionField field;

@@ -33,7 +33,8 @@ namespace lgsst::spatial {
 
 /// Points in R^Dim under caller ids, each with a tag, bucketed in cubic cells of edge `cell` over the
 /// G coordinates `dims`. Radius queries cost the cells the ball overlaps; nearest() looks one cell
-/// around the query and falls back to a linear scan when nothing is that close.
+/// around the query, then walks the other occupied cells, skipping those whose box is farther than
+/// the best point so far (its cost grows with the number of cells, not of points).
 template <int Dim, int G = (Dim < 3 ? Dim : 3)>
 class GridIndex {
   static_assert(Dim >= 1 && G >= 1 && G <= Dim, "GridIndex needs 1 <= G <= Dim");
@@ -81,7 +82,6 @@ class GridIndex {
     const std::uint32_t c = find_or_add_cell(k);
     pts_.push_back(p);
     ids_.push_back(id);
-    tags_.push_back(tag);
     cell_of_.push_back(c);
     prev_.push_back(kNil);
     next_.push_back(cells_[c].head);
@@ -101,7 +101,6 @@ class GridIndex {
     if (s != last) {  // move the last slot into the hole, re-pointing its list neighbours
       pts_[s] = pts_[last];
       ids_[s] = ids_[last];
-      tags_[s] = tags_[last];
       cell_of_[s] = cell_of_[last];
       prev_[s] = prev_[last];
       next_[s] = next_[last];
@@ -114,7 +113,6 @@ class GridIndex {
     }
     pts_.pop_back();
     ids_.pop_back();
-    tags_.pop_back();
     cell_of_.pop_back();
     prev_.pop_back();
     next_.pop_back();
@@ -250,7 +248,6 @@ class GridIndex {
   void clear() {
     pts_.clear();
     ids_.clear();
-    tags_.clear();
     cell_of_.clear();
     prev_.clear();
     next_.clear();
@@ -390,7 +387,6 @@ class GridIndex {
   // Slots (dense: removal moves the last slot into the hole).
   std::vector<Point> pts_;
   std::vector<std::size_t> ids_;
-  std::vector<std::uint64_t> tags_;
   std::vector<std::uint32_t> cell_of_;
   std::vector<std::uint32_t> prev_, next_;  // the slot's neighbours in its cell's list
   // Cells and their open-addressing table (linear probing, load <= 1/2, cells never removed).

@@ -1,7 +1,7 @@
 #pragma once
-/// \file The one place lgsst includes <nanoflann.hpp> (STYLE.md): Debian's 1.4.3 header trips GCC 12's
-/// -Wmaybe-uninitialized (copying an index whose root_bbox is unset) under -O2/-O3 -Werror, so the
-/// include is fenced with the warnings it is known to raise. Version-dependent spellings live here too.
+/// \file The one place lgsst includes <nanoflann.hpp> (docs/architecture.md, layering): Debian's 1.4.3 header
+/// trips GCC 12's -Wmaybe-uninitialized (copying an index whose root_bbox is unset) under -O2/-O3 -Werror, so
+/// the include is fenced with the warnings it is known to raise. Version-dependent spellings live here too.
 
 #if defined(__GNUC__)
 #pragma GCC diagnostic push

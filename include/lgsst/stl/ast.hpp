@@ -1,5 +1,5 @@
 #pragma once
-/// \file STL abstract syntax tree (FORMATS.md section 1) stored as flat arrays.
+/// \file STL abstract syntax tree (docs/formats.md section 1) stored as flat arrays.
 ///
 /// A Formula is a vector of nodes plus one vector of child ids; every node's children are added
 /// before the node itself, so ids are a topological order (children < parent) and every routine
@@ -78,7 +78,7 @@ struct Interval {
   double b = std::numeric_limits<double>::infinity();
   /// True for [0, inf], the interval of `F phi` written without one.
   bool is_default() const noexcept { return a == 0.0 && b == std::numeric_limits<double>::infinity(); }
-  /// Whether a time offset d lies in [a, b] (closed at both ends, FORMATS.md section 2).
+  /// Whether a time offset d lies in [a, b] (closed at both ends, docs/formats.md section 2).
   bool contains(double d) const noexcept { return d >= a && d <= b; }
   friend bool operator==(const Interval&, const Interval&) = default;
 };

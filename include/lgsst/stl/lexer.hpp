@@ -1,5 +1,5 @@
 #pragma once
-/// \file Tokenizer of the specification language (FORMATS.md section 1).
+/// \file Tokenizer of the specification language (docs/formats.md section 1).
 
 #include <algorithm>
 #include <charconv>

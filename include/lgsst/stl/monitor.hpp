@@ -27,7 +27,7 @@
 ///   (t_last >= b, or F's max is +inf, G's min -inf, U's P <= V). U evaluates phi before its window
 ///   (its prefix-min matters) and psi only inside it.
 /// * verdict() runs the skeleton (O(formula size)) with four numbers per operand:
-///     value = offline robustness of the samples so far (FORMATS.md section 2, windows cut at the
+///     value = offline robustness of the samples so far (docs/formats.md section 2, windows cut at the
 ///             last sample): bit-for-bit the same operations as robustness();
 ///     [lo, hi] = sound bounds on the offline value of every extension (new samples at later times),
 ///             including no extension: F leaf [M, +inf] (M if decided), G leaf [-inf, m], U leaf

@@ -1,5 +1,5 @@
 #pragma once
-/// \file Recursive-descent parser of the specification language (FORMATS.md section 1).
+/// \file Recursive-descent parser of the specification language (docs/formats.md section 1).
 ///
 /// Grammar, loosest first (left-assoc unless noted):
 ///   formula := or ('->' formula)?                       (right-assoc)

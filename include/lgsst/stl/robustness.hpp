@@ -1,5 +1,5 @@
 #pragma once
-/// \file Offline robustness of a sampled signal, exactly per FORMATS.md section 2.
+/// \file Offline robustness of a sampled signal, exactly per docs/formats.md section 2.
 ///
 /// Each node is evaluated at every sample in one postorder sweep (one buffer per live subtree, no
 /// recursion). Costs per operator, n samples: predicates and Boolean operators O(n); F and G O(n)
@@ -270,7 +270,7 @@ inline std::vector<double> robustness_trace(const Formula& f, const SignalView& 
   return detail::trace_unchecked(f, s, node);
 }
 
-/// rho(phi, k) at every sample k (FORMATS.md section 2); throws InvalidArgument for a bad signal.
+/// rho(phi, k) at every sample k (docs/formats.md section 2); throws InvalidArgument for a bad signal.
 inline std::vector<double> robustness_trace(const Formula& f, const SignalView& s) {
   detail::validate(f, s);
   return detail::trace_unchecked(f, s, f.root());
