@@ -1,4 +1,4 @@
-// lgsst-bench: runs planners on a problem file N times and writes an OMPL benchmark log (FORMATS.md section
+// lgsst-bench: runs planners on a problem file N times and writes an OMPL benchmark log (docs/formats.md section
 // 5).
 //   lgsst-bench PROBLEM.json [--runs N] [--time-limit S] [--algorithms A,B] [--log FILE.log]
 // Runs every chosen algorithm with seeds 1..N, one thread each, the time limit per run; writes the log
@@ -148,7 +148,7 @@ std::string cpu_info() {
   return out;
 }
 
-/// Every planner parameter, with the problem file's key names (FORMATS.md section 3).
+/// Every planner parameter, with the problem file's key names (docs/formats.md section 3).
 std::vector<std::pair<std::string, std::string>> common_properties(const lgsst::PlannerOptions& o, int runs,
                                                                    bool kdtree) {
   auto b = [](bool v) { return std::string(v ? "true" : "false"); };

@@ -1,4 +1,4 @@
-// lgsst-plan: plans a problem file (FORMATS.md sections 3-5).
+// lgsst-plan: plans a problem file (docs/formats.md sections 3-5).
 //   lgsst-plan PROBLEM.json [--out RESULT.json] [--svg PICTURE.svg] [--seed N] [--time-limit S]
 //              [--algorithm A] [--threads N] [--quiet]
 // Exit status: 0 satisfied, 1 not satisfied within the limit (result still written), 2 bad input.
