@@ -1,5 +1,5 @@
-// lgsst-bench: runs planners on a problem file N times and writes an OMPL benchmark log (docs/formats.md section
-// 5).
+// lgsst-bench: runs planners on a problem file N times and writes an OMPL benchmark log (docs/formats.md
+// section 5).
 //   lgsst-bench PROBLEM.json [--runs N] [--time-limit S] [--algorithms A,B] [--log FILE.log]
 // Runs every chosen algorithm with seeds 1..N, one thread each, the time limit per run; writes the log
 // that OMPL's ompl_benchmark_statistics.py turns into its SQLite database (and Planner Arena into plots),

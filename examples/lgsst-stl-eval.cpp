@@ -2,7 +2,8 @@
 //
 // Robustness (docs/formats.md section 2) of a CSV signal at t = 0, printed with 17 significant digits
 // (`inf`, `-inf` for infinities). The CSV header `t,<names>` names the signals the spec binds to.
-// `--trace` prints a `t,rho` header, then rho at every sample. Exit 0 ok, 2 bad input (docs/formats.md section 5).
+// `--trace` prints a `t,rho` header, then rho at every sample. Exit 0 ok, 2 bad input (docs/formats.md
+// section 5).
 
 #include <cerrno>
 #include <charconv>
