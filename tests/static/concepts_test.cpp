@@ -41,10 +41,8 @@ static_assert(Dynamics<Minimal>);
 
 // The optional members, each probed by its named concept (dynamics/concepts.hpp).
 static_assert(!lgsst::HasSpeedControl<Minimal> && !lgsst::HasStateBounds<Minimal> &&
-              !lgsst::HasRk4Step<Minimal> && !lgsst::HasRk4Stepper<Minimal> &&
-              !lgsst::HasAngleCount<Minimal>);
+              !lgsst::HasRk4Stepper<Minimal> && !lgsst::HasAngleCount<Minimal>);
 static_assert(lgsst::HasSpeedControl<lgsst::dynamics::Ackermann> &&
-              lgsst::HasRk4Step<lgsst::dynamics::Ackermann> &&
               lgsst::HasRk4Stepper<lgsst::dynamics::Ackermann> &&
               lgsst::HasAngleCount<lgsst::dynamics::Ackermann>);
 static_assert(lgsst::HasSpeedControl<lgsst::dynamics::Unicycle> &&

@@ -284,7 +284,21 @@ TEST_CASE("IntegrationMethod spells like the problem file", "[dynamics]") {
   CHECK(std::string(lgsst::to_string(IntegrationMethod::Euler)) == "euler");
 }
 
-TEMPLATE_TEST_CASE("Constant-turn RK4 edge steppers follow the RK4 step for long edges", "[dynamics]",
+/// The classical RK4 step written out from derivative() (independent of the models' steppers).
+template <class D>
+typename D::State generic_rk4(const D& d, const typename D::State& x, const typename D::Control& u,
+                              double h) {
+  using State = typename D::State;
+  const State k1 = d.derivative(x, u);
+  const State k2 = d.derivative(State(x + (0.5 * h) * k1), u);
+  const State k3 = d.derivative(State(x + (0.5 * h) * k2), u);
+  const State k4 = d.derivative(State(x + h * k3), u);
+  State next = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  d.normalize(next);
+  return next;
+}
+
+TEMPLATE_TEST_CASE("Constant-turn RK4 edge steppers follow the generic RK4 for long edges", "[dynamics]",
                    Ackermann, Unicycle) {
   const auto car = make_model<TestType>();
   using State = typename TestType::State;
@@ -301,14 +315,17 @@ TEMPLATE_TEST_CASE("Constant-turn RK4 edge steppers follow the RK4 step for long
     lgsst::EdgeIntegrator<TestType> edge(car, IntegrationMethod::Rk4, x0, u, h);
     State x = x0;
     for (int k = 0; k < 1000; ++k) {
-      x = lgsst::integrate_step(car, IntegrationMethod::Rk4, x, u, h);
+      // integrate_step() is the stepper's first step: one RK4 path per model.
+      REQUIRE(lgsst::integrate_step(car, IntegrationMethod::Rk4, x, u, h) ==
+              typename TestType::Rk4Stepper(car, x, u, h).next());
+      x = generic_rk4(car, x, u, h);
       const State y = edge.next();
-      REQUIRE(y[2] == x[2]);  // the heading is summed exactly as by the step
+      REQUIRE(std::abs(std::remainder(y[2] - x[2], 2 * M_PI)) < 1e-10);
       worst = std::max(worst, (y.template head<2>() - x.template head<2>()).norm());
     }
   }
   INFO("worst position difference " << worst);
-  REQUIRE(worst < 1e-10);  // seen: 1.4e-11 m after 1000 steps from |x|, |y| <= 50 m
+  REQUIRE(worst < 1e-9);  // rounding only, after 1000 steps from |x|, |y| <= 50 m
   // Euler never uses the stepper: bit-identical to single steps.
   const State x0(1, 2, 3);
   const Control u = hi;

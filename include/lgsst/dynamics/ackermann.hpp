@@ -48,24 +48,9 @@ class Ackermann {
     const double v = u[0];
     return State(v * std::cos(x[2]), v * std::sin(x[2]), v * std::tan(u[1]) / wheelbase_);
   }
-  /// One classical RK4 step, the same arithmetic as the generic one in integrators.hpp but with
-  /// its redundancy removed: theta' does not depend on the state, so stages 2 and 3 see the same
-  /// heading and tan(steer) is needed once (3 sincos + 1 tan instead of 4 + 4).
-  State rk4_step(const State& x, const Control& u, double h) const noexcept {
-    const double v = u[0];
-    const double w = v * std::tan(u[1]) / wheelbase_;
-    const double th_mid = x[2] + (0.5 * h) * w;
-    const double th_end = x[2] + h * w;
-    const double c1 = std::cos(x[2]), s1 = std::sin(x[2]);
-    const double cm = std::cos(th_mid), sm = std::sin(th_mid);
-    const double ce = std::cos(th_end), se = std::sin(th_end);
-    const double k2x = v * cm, k2y = v * sm;
-    return State(x[0] + (h / 6.0) * (v * c1 + 2.0 * k2x + 2.0 * k2x + v * ce),
-                 x[1] + (h / 6.0) * (v * s1 + 2.0 * k2y + 2.0 * k2y + v * se),
-                 x[2] + (h / 6.0) * (w + 2.0 * w + 2.0 * w + w));
-  }
-  /// RK4 along one edge for lgsst::EdgeIntegrator: rk4_step() after rk4_step() without the sincos
-  /// (see detail/constant_turn_rk4.hpp).
+  /// Classical RK4 along one edge (lgsst::EdgeIntegrator, and integrate_step() for one step): theta'
+  /// does not depend on the state, so stages 2 and 3 share a heading and tan(steer) is needed once;
+  /// along an edge the headings are rotated instead of recomputed (see detail/constant_turn_rk4.hpp).
   struct Rk4Stepper : detail::ConstantTurnRk4 {
     Rk4Stepper(const Ackermann& car, const State& x0, const Control& u, double h) noexcept
         : ConstantTurnRk4(x0, u[0], u[0] * std::tan(u[1]) / car.wheelbase_, h) {}

@@ -73,10 +73,9 @@ concept Dynamics = detail::HasStaticDims<D> && requires {
 // - HasStateBounds (`state_lower()` / `state_upper()`: finite bounds of non-angle components beyond
 //   x, y, e.g. a second-order car's speed and steering): the SST sampler draws those components over
 //   their range instead of leaving them 0 (kinodynamic/guidance.hpp).
-// - HasRk4Step (`rk4_step(x, u, h)`): integrate_step() uses the model's own RK4 (the same method with
-//   less redundant work) instead of the generic one (dynamics/integrators.hpp).
-// - HasRk4Stepper (`Rk4Stepper(d, x0, u, h).next()`): EdgeIntegrator integrates a whole edge with it,
-//   doing the work that is constant along the edge once (dynamics/integrators.hpp).
+// - HasRk4Stepper (`Rk4Stepper(d, x0, u, h).next()`: the model's own RK4, step after step along an
+//   edge): EdgeIntegrator and integrate_step() use it instead of the generic RK4, doing the work that
+//   is constant along the edge once (dynamics/integrators.hpp).
 // - HasAngleCount (`static constexpr int kAngleCount`: how many coordinates are angles): the SST
 //   metric embeds states in kStateDim + kAngleCount dimensions instead of 2 kStateDim
 //   (kinodynamic/state_metric.hpp; smaller points, faster neighbour queries).
@@ -90,12 +89,6 @@ template <class D>
 concept HasStateBounds = requires(const D& d) {
   { d.state_lower() } -> std::convertible_to<typename D::State>;
   { d.state_upper() } -> std::convertible_to<typename D::State>;
-};
-
-template <class D>
-concept HasRk4Step = requires(const D& d, const typename D::State& x, const typename D::Control& u,
-                              double h) {
-  { d.rk4_step(x, u, h) } -> std::convertible_to<typename D::State>;
 };
 
 template <class D>

@@ -31,8 +31,10 @@ typename D::State integrate_step(const D& d, IntegrationMethod method, const typ
   if (method == IntegrationMethod::Euler) {
     const State k1 = d.derivative(x, u);
     next = x + h * k1;
-  } else if constexpr (HasRk4Step<D>) {
-    next = d.rk4_step(x, u, h);  // a model's own RK4 (same method, less redundant work)
+  } else if constexpr (HasRk4Stepper<D>) {
+    // The model's own RK4 (the same method, less redundant work), as EdgeIntegrator runs it: one
+    // RK4 path per model.
+    next = typename D::Rk4Stepper(d, x, u, h).next();
   } else {
     const State k1 = d.derivative(x, u);
     const State k2 = d.derivative(State(x + (0.5 * h) * k1), u);
