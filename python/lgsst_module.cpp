@@ -222,29 +222,29 @@ PlanOutput convert(const D& dynamics, const lgsst::PlanResult<D>& r, const lgsst
   o.problem = problem.name;
   o.seed = problem.planner.seed;
   o.algorithm = lgsst::to_string(r.algorithm);
-  o.integration = lgsst::to_string(r.integration);
+  o.integration = lgsst::to_string(r.trajectory.integration);
   o.notes = r.notes;
   for (const auto& n : dynamics.state_names()) o.state_names.emplace_back(n);
   for (const auto& n : dynamics.control_names()) o.control_names.emplace_back(n);
-  o.times = r.times;
-  for (const auto& s : r.states)
+  o.times = r.trajectory.times;
+  for (const auto& s : r.trajectory.states)
     for (int i = 0; i < D::kStateDim; ++i) o.states.push_back(s[i]);
-  for (const auto& u : r.controls)
+  for (const auto& u : r.trajectory.controls)
     for (int i = 0; i < D::kControlDim; ++i) o.controls.push_back(u[i]);
-  o.steps = r.durations;
+  o.steps = r.trajectory.durations;
   // The result file's duration: the same double (steps * step) lgsst::io::result_json writes.
-  for (int n : r.durations) o.durations.push_back(static_cast<double>(n) * r.step);
+  for (int n : r.trajectory.durations) o.durations.push_back(static_cast<double>(n) * r.trajectory.step);
   o.satisfied = r.satisfied;
   o.robustness = r.robustness;
   o.monitor_robustness = r.monitor_robustness;
   o.cost = r.cost;
-  o.time_to_first_solution = r.time_to_first_solution;
-  o.planning_time = r.planning_time;
-  o.step = r.step;
-  o.iterations = r.iterations;
-  o.tree_states = r.tree_states;
-  o.candidates = r.candidates;
-  o.tried = r.tried;
+  o.time_to_first_solution = r.statistics.time_to_first_solution;
+  o.planning_time = r.statistics.planning_time;
+  o.step = r.trajectory.step;
+  o.iterations = r.statistics.iterations;
+  o.tree_states = r.statistics.tree_states;
+  o.candidates = r.statistics.candidates;
+  o.tried = r.statistics.tried;
   o.chosen = r.chosen;
   o.json_text =
       lgsst::io::result_text(lgsst::io::result_json(dynamics, r, problem.name, problem.planner.seed));

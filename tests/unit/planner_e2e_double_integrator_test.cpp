@@ -95,24 +95,24 @@ TEST_CASE(
       const auto r = lgsst::plan(di, problem.workspace, start, formula, problem.planner);
       INFO(name << " seed " << seed << " robustness " << r.robustness);
       CHECK(r.satisfied);
-      REQUIRE(r.integration == lgsst::IntegrationMethod::Exact);
-      for (const auto& u : r.controls)
+      REQUIRE(r.trajectory.integration == lgsst::IntegrationMethod::Exact);
+      for (const auto& u : r.trajectory.controls)
         for (int i = 0; i < 2; ++i) {
           REQUIRE(u[i] >= problem.robot.acceleration[0]);
           REQUIRE(u[i] <= problem.robot.acceleration[1]);
         }
-      for (int d : r.durations) {
+      for (int d : r.trajectory.durations) {
         REQUIRE(d >= problem.planner.min_steps);
         REQUIRE(d <= problem.planner.max_steps);
       }
-      const auto xs =
-          closed_form(start, r.controls, r.durations, problem.planner.step, problem.robot.velocity);
-      REQUIRE(xs.size() == r.states.size());
+      const auto xs = closed_form(start, r.trajectory.controls, r.trajectory.durations, problem.planner.step,
+                                  problem.robot.velocity);
+      REQUIRE(xs.size() == r.trajectory.states.size());
       std::vector<double> t(xs.size());
       for (std::size_t k = 0; k < xs.size(); ++k) {
         t[k] = static_cast<double>(k) * problem.planner.step;
-        REQUIRE(r.times[k] == Approx(t[k]).margin(1e-12));
-        REQUIRE((xs[k] - r.states[k]).cwiseAbs().maxCoeff() < 1e-9);
+        REQUIRE(r.trajectory.times[k] == Approx(t[k]).margin(1e-12));
+        REQUIRE((xs[k] - r.trajectory.states[k]).cwiseAbs().maxCoeff() < 1e-9);
         REQUIRE(xs[k][2] >= problem.robot.velocity[0]);
         REQUIRE(xs[k][3] <= problem.robot.velocity[1]);
         const Vec2 p(xs[k][0], xs[k][1]);

@@ -66,10 +66,10 @@ typename D::State integrate_step(const D& d, IntegrationMethod method, const typ
   } else if (method == IntegrationMethod::Euler) {
     const State k1 = d.derivative(x, u);
     next = x + h * k1;
-  } else if constexpr (requires {
-                         { d.rk4_step(x, u, h) } -> std::convertible_to<State>;
-                       }) {
-    next = d.rk4_step(x, u, h);  // a model's own RK4 (same method, less redundant work)
+  } else if constexpr (HasRk4Stepper<D>) {
+    // The model's own RK4 (the same method, less redundant work), as EdgeIntegrator runs it: one
+    // RK4 path per model.
+    next = typename D::Rk4Stepper(d, x, u, h).next();
   } else {
     const State k1 = d.derivative(x, u);
     const State k2 = d.derivative(State(x + (0.5 * h) * k1), u);
@@ -88,10 +88,7 @@ template <class D>
 struct Rk4StepperOf {
   using type = NoStepper;
 };
-template <class D>
-requires requires(const D& d, const typename D::State& x, const typename D::Control& u, double h) {
-  { typename D::Rk4Stepper(d, x, u, h).next() } -> std::convertible_to<typename D::State>;
-}
+template <HasRk4Stepper D>
 struct Rk4StepperOf<D> {
   using type = typename D::Rk4Stepper;
 };

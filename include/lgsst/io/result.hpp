@@ -1,5 +1,5 @@
 #pragma once
-/// \file The result file of FORMATS.md section 4 (nlohmann_json; the core never includes io/).
+/// \file The result file of docs/formats.md section 4 (nlohmann_json; the core never includes io/).
 
 #include <cmath>
 #include <cstdio>
@@ -14,7 +14,7 @@
 
 namespace lgsst::io {
 
-/// A number as FORMATS.md writes it: finite numbers as JSON numbers (nlohmann writes the shortest
+/// A number as docs/formats.md writes it: finite numbers as JSON numbers (nlohmann writes the shortest
 /// text that reads back to the same double), infinities as the strings "inf" / "-inf", NaN as null.
 inline nlohmann::json number(double v) {
   if (std::isnan(v)) return nullptr;
@@ -34,7 +34,7 @@ inline double read_number(const nlohmann::json& j) {
   throw Error("expected a number or \"inf\"/\"-inf\", got " + j.dump());
 }
 
-/// The result document of a plan (FORMATS.md section 4, plus optional extra keys).
+/// The result document of a plan (docs/formats.md section 4, plus optional extra keys).
 template <Dynamics D>
 nlohmann::json result_json(const D& dynamics, const PlanResult<D>& r, const std::string& problem_name,
                            std::uint64_t seed) {
@@ -46,27 +46,29 @@ nlohmann::json result_json(const D& dynamics, const PlanResult<D>& r, const std:
   out["satisfied"] = r.satisfied;
   out["robustness"] = number(r.robustness);
   out["cost"] = number(r.cost);
+  const PlanStatistics& st = r.statistics;
+  const Trajectory<D>& tr = r.trajectory;
   out["time_to_first_solution"] =
-      r.time_to_first_solution >= 0 ? json(r.time_to_first_solution) : json(nullptr);
-  out["planning_time"] = r.planning_time;
-  out["iterations"] = r.iterations;
-  out["tree_states"] = r.tree_states;
-  out["orders"] = {{"candidates", r.candidates}, {"tried", r.tried}, {"chosen", r.chosen}};
-  out["integration"] = {{"method", to_string(r.integration)}, {"step", r.step}};
+      st.time_to_first_solution >= 0 ? json(st.time_to_first_solution) : json(nullptr);
+  out["planning_time"] = st.planning_time;
+  out["iterations"] = st.iterations;
+  out["tree_states"] = st.tree_states;
+  out["orders"] = {{"candidates", st.candidates}, {"tried", st.tried}, {"chosen", r.chosen}};
+  out["integration"] = {{"method", to_string(tr.integration)}, {"step", tr.step}};
   json controls = json::array();
-  for (std::size_t i = 0; i < r.controls.size(); ++i) {
+  for (std::size_t i = 0; i < tr.controls.size(); ++i) {
     json u = json::array();
-    for (int k = 0; k < D::kControlDim; ++k) u.push_back(r.controls[i][k]);
+    for (int k = 0; k < D::kControlDim; ++k) u.push_back(tr.controls[i][k]);
     controls.push_back(
-        {{"u", u}, {"duration", static_cast<double>(r.durations[i]) * r.step}, {"steps", r.durations[i]}});
+        {{"u", u}, {"duration", static_cast<double>(tr.durations[i]) * tr.step}, {"steps", tr.durations[i]}});
   }
   out["controls"] = std::move(controls);
   json names = json::array({"t"});
   for (const auto& n : dynamics.state_names()) names.push_back(std::string(n));
   json samples = json::array();
-  for (std::size_t k = 0; k < r.states.size(); ++k) {
-    json row = json::array({r.times[k]});
-    for (int i = 0; i < D::kStateDim; ++i) row.push_back(r.states[k][i]);
+  for (std::size_t k = 0; k < tr.states.size(); ++k) {
+    json row = json::array({tr.times[k]});
+    for (int i = 0; i < D::kStateDim; ++i) row.push_back(tr.states[k][i]);
     samples.push_back(std::move(row));
   }
   out["trajectory"] = {{"names", names}, {"samples", std::move(samples)}};
