@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -352,4 +353,114 @@ TEST_CASE("touching an obstacle is a collision, touching a wall is not", "[world
   CHECK(!ws.segment_valid(Vec2(1, 2), Vec2(2, 2)));       // touches the box corner
   CHECK(ws.segment_valid(Vec2(1, 1.99), Vec2(4, 1.99)));  // passes just below
   CHECK(!ws.segment_valid(Vec2(7, 7), Vec2(7.1, 7.1)));   // inside the triangle, crossing no edge
+}
+
+namespace {
+
+/// A map for the index tests: n shapes of size up to `size` (boxes, circles, star polygons) over [0, 10]^2,
+/// some sticking out of the walls.
+Workspace random_index_world(Rng& rng, int n, double size, double r) {
+  Workspace ws(Vec2(0, 0), Vec2(10, 10), r);
+  for (int i = 0; i < n; ++i) {
+    const Vec2 c(rng.uniform(-0.5, 10.5), rng.uniform(-0.5, 10.5));
+    switch (rng.uniform_int(0, 2)) {
+      case 0: {
+        const Vec2 h(rng.uniform(0.01, size), rng.uniform(0.01, size));
+        ws.add(Box{c - h, c + h});
+        break;
+      }
+      case 1:
+        ws.add(Circle{c, rng.uniform(0.01, size)});
+        break;
+      default:
+        try {
+          ws.add(random_star(rng, c, rng.uniform(0.05, size)));
+        } catch (const lgsst::InvalidArgument&) {
+          // The star generator can fold a polygon onto itself; such shapes are refused, skip it.
+        }
+    }
+  }
+  return ws;
+}
+
+/// A query point: uniform (also outside the walls), or on / near an obstacle's boundary or box corner.
+Vec2 index_query_point(Rng& rng, const Workspace& ws) {
+  const auto& obs = ws.obstacles();
+  if (obs.empty() || rng.bernoulli(0.4)) return Vec2(rng.uniform(-0.5, 10.5), rng.uniform(-0.5, 10.5));
+  const Shape& s =
+      obs[static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(obs.size()) - 1))];
+  Vec2 q;
+  if (const auto* b = std::get_if<Box>(&s)) {
+    q = Vec2(rng.bernoulli(0.5) ? b->min.x() : b->max.x(), rng.uniform(b->min.y(), b->max.y()));
+  } else if (const auto* c = std::get_if<Circle>(&s)) {
+    const double t = rng.uniform(0, 2 * kPi);
+    q = c->center + c->radius * Vec2(std::cos(t), std::sin(t));
+  } else {
+    q = std::get<Polygon>(s).points.front();
+  }
+  // On the shape, at the robot radius from it (the collision boundary), or a little off.
+  const double off = rng.bernoulli(0.3) ? ws.robot_radius() : rng.uniform(-0.3, 0.3);
+  return q + Vec2(off, rng.bernoulli(0.5) ? 0.0 : rng.uniform(-0.05, 0.05));
+}
+
+}  // namespace
+
+TEST_CASE("the obstacle grid gives the linear scan's answers to the bit", "[world][index]") {
+  Rng rng(20261215);
+  int grid_worlds = 0;
+  for (int w = 0; w < 24; ++w) {
+    const int n = std::array<int, 6>{0, 15, 16, 60, 400, 2500}[static_cast<std::size_t>(w % 6)];
+    const double size = std::array<double, 4>{0.05, 0.3, 1.0, 3.0}[static_cast<std::size_t>(w % 4)];
+    const double r = w % 5 == 0 ? 0.0 : rng.uniform(0.0, 0.5);
+    const Workspace ws = random_index_world(rng, n, size, r);
+    grid_worlds += n >= 16;
+    INFO("world " << w << ", " << n << " obstacles of size " << size << ", robot radius " << r);
+    for (int k = 0; k < 3000; ++k) {
+      const Vec2 p = index_query_point(rng, ws);
+      INFO("p = (" << p.x() << ", " << p.y() << ")");
+      REQUIRE(ws.valid(p) == ws.valid_scan(p));
+      const double c = ws.clearance(p);
+      const double cs = ws.clearance_scan(p);
+      REQUIRE(std::memcmp(&c, &cs, sizeof c) == 0);  // identical bits, not just close
+    }
+    for (int k = 0; k < 1500; ++k) {
+      const Vec2 a = index_query_point(rng, ws);
+      // Short, long, axis-parallel and zero-length segments.
+      Vec2 b = a;
+      switch (k % 4) {
+        case 0:
+          b = a + Vec2(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5));
+          break;
+        case 1:
+          b = index_query_point(rng, ws);
+          break;
+        case 2:
+          b = a + (rng.bernoulli(0.5) ? Vec2(rng.uniform(-4, 4), 0.0) : Vec2(0.0, rng.uniform(-4, 4)));
+          break;
+        default:
+          break;
+      }
+      INFO("a = (" << a.x() << ", " << a.y() << "), b = (" << b.x() << ", " << b.y() << ")");
+      REQUIRE(ws.segment_valid(a, b) == ws.segment_valid_scan(a, b));
+      const double req = rng.uniform(-0.05, 0.4);
+      REQUIRE(ws.segment_clear(a, b, req) == ws.segment_clear_scan(a, b, req));
+    }
+  }
+  CHECK(grid_worlds == 16);
+}
+
+TEST_CASE("the obstacle grid finds a far nearest obstacle and obstacles outside the walls",
+          "[world][index]") {
+  // 20 tiny boxes in a row, the query 31 m away (several rings of cells): the ring search must reach them.
+  Workspace ws(Vec2(0, 0), Vec2(100, 100), 0.1);
+  for (int i = 0; i < 20; ++i) ws.add(Box{Vec2(20.5 + i, 20.5), Vec2(20.7 + i, 20.7)});
+  ws.add(Circle{Vec2(150, 150), 75.0});  // centre outside the walls: reaches into the far corner
+  const Vec2 p(50, 50);
+  CHECK(ws.clearance(p) == ws.clearance_scan(p));
+  CHECK(ws.clearance(p) == Approx(std::hypot(50 - 39.7, 50 - 20.7) - 0.1));  // the last box, not a wall
+  CHECK(!ws.valid(Vec2(99, 99)));
+  CHECK(ws.valid_scan(Vec2(99, 99)) == ws.valid(Vec2(99, 99)));
+  CHECK(!ws.segment_valid(Vec2(60, 99), Vec2(99, 99)));
+  CHECK(ws.segment_valid(Vec2(60, 99), Vec2(70, 99)));
+  CHECK(ws.segment_valid(Vec2(50, 50), Vec2(60, 50)));
 }

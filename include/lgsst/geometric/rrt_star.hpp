@@ -46,76 +46,24 @@ inline std::string point_text(const Vec2& p) {
   return buf;
 }
 
-/// Exact clearance tests of points and segments against a workspace, with bounding-box rejection.
+/// Exact clearance tests of points and segments against a workspace (its spatial index does the
+/// rejection of far obstacles).
 class ClearanceChecker {
  public:
-  explicit ClearanceChecker(const world::Workspace& ws) : ws_(ws) {
-    boxes_.reserve(ws.obstacles().size());
-    for (const auto& s : ws.obstacles()) {
-      Vec2 lo, hi;
-      if (const auto* b = std::get_if<world::Box>(&s)) {
-        lo = b->min;
-        hi = b->max;
-      } else if (const auto* c = std::get_if<world::Circle>(&s)) {
-        lo = c->center.array() - c->radius;
-        hi = c->center.array() + c->radius;
-      } else {
-        const auto& pts = std::get<world::Polygon>(s).points;
-        lo = hi = pts.empty() ? Vec2::Zero() : pts[0];
-        for (const auto& p : pts) {
-          lo = lo.cwiseMin(p);
-          hi = hi.cwiseMax(p);
-        }
-      }
-      boxes_.push_back({lo, hi});
-    }
-  }
+  explicit ClearanceChecker(const world::Workspace& ws) : ws_(ws) {}
 
   /// Point valid and clearance >= req.
-  bool point(const Vec2& p, double req) const { return ws_.valid(p) && ws_.clearance(p) >= req; }
+  bool point(const Vec2& p, double req) const { return ws_.point_clear(p, req); }
 
   /// Every point of [a, b] valid and at clearance >= req.
   bool segment(const Vec2& a, const Vec2& b, double req) const {
-    if (!ws_.segment_valid(a, b)) return false;
-    const double r = ws_.robot_radius();
-    // Distance to the walls from inside the rectangle is concave along a segment: its minimum is at an end.
-    const Vec2& lo = ws_.lo();
-    const Vec2& hi = ws_.hi();
-    for (const Vec2* p : {&a, &b}) {
-      const double wall =
-          std::min(std::min(p->x() - lo.x(), hi.x() - p->x()), std::min(p->y() - lo.y(), hi.y() - p->y()));
-      if (wall - r < req) return false;
-    }
-    const double reach = req + r;
-    const Vec2 slo = a.cwiseMin(b).array() - reach;
-    const Vec2 shi = a.cwiseMax(b).array() + reach;
-    const auto& obs = ws_.obstacles();
-    for (std::size_t i = 0; i < obs.size(); ++i) {
-      const auto& bb = boxes_[i];
-      if (shi.x() < bb.min.x() || slo.x() > bb.max.x() || shi.y() < bb.min.y() || slo.y() > bb.max.y())
-        continue;
-      if (world::distance(obs[i], a, b) - r < req) return false;
-    }
-    return true;
-  }
-
-  /// Exact clearance of the whole segment (min over its points of Workspace::clearance).
-  double segment_clearance(const Vec2& a, const Vec2& b) const {
-    const Vec2& lo = ws_.lo();
-    const Vec2& hi = ws_.hi();
-    double best = kInf;
-    for (const Vec2* p : {&a, &b})
-      best = std::min(best, std::min(std::min(p->x() - lo.x(), hi.x() - p->x()),
-                                     std::min(p->y() - lo.y(), hi.y() - p->y())));
-    for (const auto& s : ws_.obstacles()) best = std::min(best, world::distance(s, a, b));
-    return best - ws_.robot_radius();
+    return ws_.segment_valid(a, b) && ws_.segment_clear(a, b, req);
   }
 
   const world::Workspace& workspace() const noexcept { return ws_; }
 
  private:
   const world::Workspace& ws_;
-  std::vector<world::Box> boxes_;
 };
 
 /// Length of a polyline.

@@ -4,12 +4,15 @@
 
 #include <lgsst/core/error.hpp>
 #include <lgsst/core/geometry.hpp>
+#include <lgsst/world/obstacle_grid.hpp>
+#include <lgsst/world/occupancy_grid.hpp>
 #include <lgsst/world/shapes.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -93,6 +96,7 @@ class Workspace {
     if (!std::isfinite(r_) || r_ < 0.0)
       throw InvalidArgument("robot radius must be finite and >= 0, got " + detail::fmt_num(r_));
     r2_ = r_ * r_;
+    grid_.reset(lo_, hi_, 0);
   }
 
   /// Add an obstacle; throws InvalidArgument for a non-finite value, a box with min >= max, a circle with
@@ -142,6 +146,15 @@ class Workspace {
     p.ihi = p.hi.array() + r_;
     shapes_.push_back(std::move(s));
     prepared_.push_back(p);
+    // Re-lay the grid whenever the count doubles (amortised O(1) per add), else register the new one.
+    if (prepared_.size() >= 2 * grid_count_ && prepared_.size() >= detail::ObstacleGrid::kLinear) {
+      grid_.reset(lo_, hi_, prepared_.size());
+      for (std::size_t i = 0; i < prepared_.size(); ++i)
+        grid_.insert(static_cast<std::uint32_t>(i), prepared_[i].ilo, prepared_[i].ihi);
+      grid_count_ = prepared_.size();
+    } else {
+      grid_.insert(static_cast<std::uint32_t>(prepared_.size() - 1), p.ilo, p.ihi);
+    }
   }
 
   /// Lower corner of the workspace rectangle.
@@ -153,92 +166,113 @@ class Workspace {
   /// The obstacles in the order they were added.
   const std::vector<Shape>& obstacles() const noexcept { return shapes_; }
 
+  /// Adds an occupancy grid (FORMATS.md `workspace.map`): its non-free cells are obstacles as well. Cells
+  /// are looked up where the grid lies; the workspace bounds normally are its extent. Replaces any earlier
+  /// one.
+  void set_map(std::shared_ptr<const OccupancyGrid> map) { map_ = std::move(map); }
+  /// The occupancy grid, nullptr when there is none.
+  const OccupancyGrid* map() const noexcept { return map_.get(); }
+
   /// p lies in [lo + r, hi - r]: the robot disc stays inside the walls (touching them is allowed).
   bool in_bounds(const Vec2& p) const noexcept {
     return p.x() >= lo_.x() + r_ && p.x() <= hi_.x() - r_ && p.y() >= lo_.y() + r_ && p.y() <= hi_.y() - r_;
   }
 
   /// in_bounds(p) and every obstacle is at distance > robot_radius (distance <= r is a collision).
-  /// Called for every integration sample: bounding-box reject, squared distances, no allocation.
+  /// Called for every integration sample: only the obstacles listed in p's grid cell are tested (bounding-box
+  /// reject, squared distances, no allocation); the same answer as valid_scan().
   bool valid(const Vec2& p) const noexcept {
     if (!in_bounds(p)) return false;  // also rejects NaN
-    for (const auto& o : prepared_) {
-      if (p.x() < o.ilo.x() || p.x() > o.ihi.x() || p.y() < o.ilo.y() || p.y() > o.ihi.y()) continue;
-      switch (o.kind) {
-        case detail::Prepared::Kind::Box:
-          if (detail::box_distance_sq(o.lo, o.hi, p) <= r2_) return false;
-          break;
-        case detail::Prepared::Kind::Circle:
-          if ((p - o.center).squaredNorm() <= o.reach_sq) return false;
-          break;
-        case detail::Prepared::Kind::Polygon:
-          if (polygon_hit(o, p)) return false;
-          break;
-      }
-    }
-    return true;
+    for (const std::uint32_t i : grid_.cell_of(p))
+      if (point_hits(prepared_[i], p)) return false;
+    return !(map_ && map_->hits(p, r_));
   }
 
-  /// Every point of the segment [a, b] is valid (exact: segment-shape distances, no sampling).
+  /// valid() by a linear scan of every obstacle (the reference the grid is tested against).
+  bool valid_scan(const Vec2& p) const noexcept {
+    if (!in_bounds(p)) return false;
+    for (const auto& o : prepared_)
+      if (point_hits(o, p)) return false;
+    return !(map_ && map_->hits(p, r_));
+  }
+
+  /// Every point of the segment [a, b] is valid (exact: segment-shape distances, no sampling). Tests the
+  /// obstacles of the grid cells along the segment; the same answer as segment_valid_scan().
   bool segment_valid(const Vec2& a, const Vec2& b) const noexcept {
     // The inflated bounds are convex, so both endpoints inside means the whole segment is.
     if (!in_bounds(a) || !in_bounds(b)) return false;
     const Vec2 slo = a.cwiseMin(b);
     const Vec2 shi = a.cwiseMax(b);
-    for (const auto& o : prepared_) {
-      if (shi.x() < o.ilo.x() || slo.x() > o.ihi.x() || shi.y() < o.ilo.y() || slo.y() > o.ihi.y()) continue;
-      switch (o.kind) {
-        case detail::Prepared::Kind::Box:
-          if (detail::segment_box_distance(o.lo, o.hi, a, b) <= r_) return false;
-          break;
-        case detail::Prepared::Kind::Circle:
-          if (point_segment_distance(o.center, a, b) <= o.radius + r_) return false;
-          break;
-        case detail::Prepared::Kind::Polygon: {
-          if (polygon_contains(o, a)) return false;
-          for (std::size_t i = o.edge_begin; i < o.edge_end; ++i) {
-            const auto& e = edges_[i];
-            if (detail::segment_segment_distance(a, b, e.a, e.a + e.d) <= r_) return false;
-          }
-          break;
-        }
-      }
-    }
-    return true;
+    const bool shapes_ok = grid_.nx() * grid_.ny() == 1
+                               ? segment_valid_in(grid_.cell(0, 0), a, b, slo, shi)
+                               : grid_.visit_segment(a, b, 0.0, [&](const std::vector<std::uint32_t>& cell) {
+                                   return segment_valid_in(cell, a, b, slo, shi);
+                                 });
+    return shapes_ok && map_segment_valid(a, b);
+  }
+
+  /// segment_valid() by a linear scan of every obstacle.
+  bool segment_valid_scan(const Vec2& a, const Vec2& b) const noexcept {
+    if (!in_bounds(a) || !in_bounds(b)) return false;
+    const Vec2 slo = a.cwiseMin(b);
+    const Vec2 shi = a.cwiseMax(b);
+    for (const auto& o : prepared_)
+      if (segment_hits(o, a, b, slo, shi)) return false;
+    return map_segment_valid(a, b);
+  }
+
+  /// Every point of [a, b] keeps clearance >= req from the walls and from every obstacle (distance to
+  /// the shape minus robot_radius >= req); the obstacle part of the lead planner's edge test. Does not
+  /// test segment_valid(). Same answer as segment_clear_scan().
+  bool segment_clear(const Vec2& a, const Vec2& b, double req) const noexcept {
+    if (!walls_clear(a, b, req)) return false;
+    const double reach = req + r_;
+    const Vec2 slo = a.cwiseMin(b).array() - reach;
+    const Vec2 shi = a.cwiseMax(b).array() + reach;
+    auto in = [&](const std::vector<std::uint32_t>& cell) {
+      for (const std::uint32_t i : cell)
+        if (!obstacle_clear(i, a, b, slo, shi, req)) return false;
+      return true;
+    };
+    const bool shapes_ok = grid_.nx() * grid_.ny() == 1 ? in(grid_.cell(0, 0))
+                                                        : grid_.visit_segment(a, b, std::max(req, 0.0), in);
+    return shapes_ok && map_segment_clear(a, b, req);
+  }
+
+  /// segment_clear() by a linear scan of every obstacle.
+  bool segment_clear_scan(const Vec2& a, const Vec2& b, double req) const noexcept {
+    if (!walls_clear(a, b, req)) return false;
+    const double reach = req + r_;
+    const Vec2 slo = a.cwiseMin(b).array() - reach;
+    const Vec2 shi = a.cwiseMax(b).array() + reach;
+    for (std::size_t i = 0; i < prepared_.size(); ++i)
+      if (!obstacle_clear(static_cast<std::uint32_t>(i), a, b, slo, shi, req)) return false;
+    return map_segment_clear(a, b, req);
   }
 
   /// Signed margin: min over obstacles and the four walls of (distance - robot_radius).
   /// Negative means invalid; positive means valid (exactly 0 is a touch: invalid at an obstacle, valid at a
-  /// wall).
+  /// wall). Searches the grid in rings of cells around p until no farther ring can hold a closer obstacle;
+  /// the exact minimum, as clearance_scan(). With a map, the map's term is exact while it is <= 0 and a
+  /// lower bound (from the distance transform, at most 2.2 cells low) beyond: the sign is always exact, the
+  /// value always safe for "no collision within this distance".
   double clearance(const Vec2& p) const noexcept {
-    double best =
-        std::min(std::min(p.x() - lo_.x(), hi_.x() - p.x()), std::min(p.y() - lo_.y(), hi_.y() - p.y()));
-    for (const auto& o : prepared_) {
-      // The bounding-box distance is a lower bound on the exact one: skip obstacles that cannot win.
-      const double lb2 = detail::box_distance_sq(o.lo, o.hi, p);
-      if (lb2 >= best * best && best >= 0.0) continue;
-      double d = 0.0;
-      switch (o.kind) {
-        case detail::Prepared::Kind::Box:
-          d = std::sqrt(lb2);
-          break;
-        case detail::Prepared::Kind::Circle:
-          d = std::max(0.0, (p - o.center).norm() - o.radius);
-          break;
-        case detail::Prepared::Kind::Polygon:
-          if (polygon_contains(o, p)) {
-            d = 0.0;
-          } else {
-            double d2 = kInf;
-            for (std::size_t i = o.edge_begin; i < o.edge_end; ++i)
-              d2 = std::min(d2, detail::edge_distance_sq(edges_[i], p));
-            d = std::sqrt(d2);
-          }
-          break;
-      }
-      best = std::min(best, d);
-    }
-    return best - r_;
+    const double c = shapes_clearance(p);
+    // The map's distance is exact up to the robot radius (so the sign is), a lower bound beyond it.
+    return map_ ? std::min(c, map_->distance(p, r_) - r_) : c;
+  }
+
+  /// valid(p) and clearance(p) >= req, exact also with a map (whose term clearance() only bounds from
+  /// below beyond the robot radius): the lead planner's point test.
+  bool point_clear(const Vec2& p, double req) const noexcept {
+    if (!valid(p) || !(shapes_clearance(p) >= req)) return false;
+    return !map_ || map_->distance(p, exact_need(req)) - r_ >= req;
+  }
+
+  /// clearance() by a linear scan of every obstacle.
+  double clearance_scan(const Vec2& p) const noexcept {
+    const double c = shapes_clearance_scan(p);
+    return map_ ? std::min(c, map_->distance(p, r_) - r_) : c;
   }
 
   /// Batch check of an edge's samples: index of the first point that is not valid(), or -1 if all are.
@@ -266,6 +300,139 @@ class Workspace {
   }
 
  private:
+  double shapes_clearance(const Vec2& p) const noexcept {
+    double best = wall_distance(p);
+    // Outside the walls (or NaN): no obstacle can lower the (negative) wall term; NaN keeps the scan's value.
+    if (!(best >= 0.0) || !p.allFinite()) return shapes_clearance_scan(p);
+    if (prepared_.empty()) return best - r_;
+    const double side = grid_.min_side();
+    auto scan = [&](const std::vector<std::uint32_t>& cell) {
+      for (const std::uint32_t i : cell) {
+        const auto& o = prepared_[i];
+        const double lb2 = detail::box_distance_sq(o.lo, o.hi, p);
+        if (lb2 > prune_bound_sq(best)) continue;
+        best = std::min(best, obstacle_distance(o, p, lb2));
+      }
+    };
+    for (int k = 0;; ++k) {
+      // Ring k lies at least (k - 1) cell sides away from p: once that is beyond best, stop.
+      if (k >= 1 && (k - 1) * side * (1.0 - 1e-9) > best) break;
+      if (!grid_.visit_ring(p, k, scan)) break;
+    }
+    return best - r_;
+  }
+
+  double shapes_clearance_scan(const Vec2& p) const noexcept {
+    double best = wall_distance(p);
+    for (const auto& o : prepared_) {
+      // The bounding-box distance is a lower bound on the exact one: skip obstacles that cannot win.
+      const double lb2 = detail::box_distance_sq(o.lo, o.hi, p);
+      if (lb2 >= best * best && best >= 0.0) continue;
+      best = std::min(best, obstacle_distance(o, p, lb2));
+    }
+    return best - r_;
+  }
+
+  /// A distance threshold just above robot_radius + req (rounding of "d - r < req" is absorbed).
+  double exact_need(double req) const noexcept { return (req + r_) * (1.0 + 1e-12) + 1e-12; }
+
+  bool map_segment_valid(const Vec2& a, const Vec2& b) const {
+    return !(map_ && map_->segment_hits(a, b, r_, [&](double d) { return d <= r_; }));
+  }
+
+  bool map_segment_clear(const Vec2& a, const Vec2& b, double req) const {
+    return !(map_ && map_->segment_hits(a, b, exact_need(req), [&](double d) { return d - r_ < req; }));
+  }
+
+  /// Distance from p to the nearest wall (negative outside the rectangle).
+  double wall_distance(const Vec2& p) const noexcept {
+    return std::min(std::min(p.x() - lo_.x(), hi_.x() - p.x()), std::min(p.y() - lo_.y(), hi_.y() - p.y()));
+  }
+
+  /// Distance to the walls from inside the rectangle is concave along a segment: its minimum is at an end.
+  bool walls_clear(const Vec2& a, const Vec2& b, double req) const noexcept {
+    for (const Vec2* p : {&a, &b})
+      if (wall_distance(*p) - r_ < req) return false;
+    return true;
+  }
+
+  /// Squared lower-bound distance beyond which an obstacle cannot lower `best`, widened by a relative
+  /// 1e-9 so that rounding of a shape's exact distance below its box distance never drops the minimum.
+  static double prune_bound_sq(double best) noexcept {
+    const double b = best * (1.0 + 1e-9) + 1e-12;
+    return b * b;
+  }
+
+  /// The robot at p collides with obstacle o (bounding-box reject first).
+  bool point_hits(const detail::Prepared& o, const Vec2& p) const noexcept {
+    if (p.x() < o.ilo.x() || p.x() > o.ihi.x() || p.y() < o.ilo.y() || p.y() > o.ihi.y()) return false;
+    switch (o.kind) {
+      case detail::Prepared::Kind::Box:
+        return detail::box_distance_sq(o.lo, o.hi, p) <= r2_;
+      case detail::Prepared::Kind::Circle:
+        return (p - o.center).squaredNorm() <= o.reach_sq;
+      case detail::Prepared::Kind::Polygon:
+        return polygon_hit(o, p);
+    }
+    return false;
+  }
+
+  /// Some point of [a, b] (bounding box [slo, shi]) collides with obstacle o.
+  bool segment_hits(const detail::Prepared& o, const Vec2& a, const Vec2& b, const Vec2& slo,
+                    const Vec2& shi) const noexcept {
+    if (shi.x() < o.ilo.x() || slo.x() > o.ihi.x() || shi.y() < o.ilo.y() || slo.y() > o.ihi.y())
+      return false;
+    switch (o.kind) {
+      case detail::Prepared::Kind::Box:
+        return detail::segment_box_distance(o.lo, o.hi, a, b) <= r_;
+      case detail::Prepared::Kind::Circle:
+        return point_segment_distance(o.center, a, b) <= o.radius + r_;
+      case detail::Prepared::Kind::Polygon: {
+        if (polygon_contains(o, a)) return true;
+        for (std::size_t i = o.edge_begin; i < o.edge_end; ++i) {
+          const auto& e = edges_[i];
+          if (detail::segment_segment_distance(a, b, e.a, e.a + e.d) <= r_) return true;
+        }
+        return false;
+      }
+    }
+    return false;
+  }
+
+  bool segment_valid_in(const std::vector<std::uint32_t>& cell, const Vec2& a, const Vec2& b, const Vec2& slo,
+                        const Vec2& shi) const noexcept {
+    for (const std::uint32_t i : cell)
+      if (segment_hits(prepared_[i], a, b, slo, shi)) return false;
+    return true;
+  }
+
+  /// Obstacle i keeps distance - robot_radius >= req from [a, b]; [slo, shi] is the segment's box widened
+  /// by req + robot_radius (a shape box outside it is farther than that).
+  bool obstacle_clear(std::uint32_t i, const Vec2& a, const Vec2& b, const Vec2& slo, const Vec2& shi,
+                      double req) const {
+    const auto& o = prepared_[i];
+    if (shi.x() < o.lo.x() || slo.x() > o.hi.x() || shi.y() < o.lo.y() || slo.y() > o.hi.y()) return true;
+    return !(world::distance(shapes_[i], a, b) - r_ < req);
+  }
+
+  /// Exact distance from p to obstacle o, given lb2 = squared distance to its bounding box.
+  double obstacle_distance(const detail::Prepared& o, const Vec2& p, double lb2) const noexcept {
+    switch (o.kind) {
+      case detail::Prepared::Kind::Box:
+        return std::sqrt(lb2);
+      case detail::Prepared::Kind::Circle:
+        return std::max(0.0, (p - o.center).norm() - o.radius);
+      case detail::Prepared::Kind::Polygon: {
+        if (polygon_contains(o, p)) return 0.0;
+        double d2 = kInf;
+        for (std::size_t i = o.edge_begin; i < o.edge_end; ++i)
+          d2 = std::min(d2, detail::edge_distance_sq(edges_[i], p));
+        return std::sqrt(d2);
+      }
+    }
+    return 0.0;
+  }
+
   /// Point-in-polygon by crossing number over the prepared edges.
   bool polygon_contains(const detail::Prepared& o, const Vec2& p) const noexcept {
     if (p.x() < o.lo.x() || p.x() > o.hi.x() || p.y() < o.lo.y() || p.y() > o.hi.y()) return false;
@@ -339,6 +506,9 @@ class Workspace {
   std::vector<Shape> shapes_;
   std::vector<detail::Prepared> prepared_;
   std::vector<detail::Edge> edges_;
+  detail::ObstacleGrid grid_;   ///< obstacles by cell (a single cell below ObstacleGrid::kLinear obstacles)
+  std::size_t grid_count_ = 0;  ///< obstacle count when the grid was last laid out
+  std::shared_ptr<const OccupancyGrid> map_;  ///< the occupancy grid, if any (shared by copies)
 };
 
 }  // namespace lgsst::world
