@@ -10,6 +10,7 @@
 
 #include <lgsst/core/error.hpp>
 #include <lgsst/core/geometry.hpp>
+#include <lgsst/io/map.hpp>
 #include <lgsst/planner/options.hpp>
 #include <lgsst/world/shapes.hpp>
 #include <lgsst/world/workspace.hpp>
@@ -26,8 +27,10 @@
 #include <fstream>
 #include <initializer_list>
 #include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -352,13 +355,40 @@ inline world::Shape parse_obstacle(const json& j, const std::string& path) {
        "unknown obstacle type " + quote_text(type) + " (expected box, circle or polygon)");
 }
 
-inline world::Workspace parse_workspace(const json& j, const std::string& path, double robot_radius) {
+/// The problem's `workspace`: x and y bounds, or `map` (a map_server YAML file relative to `base_dir`, whose
+/// extent gives the bounds), plus optional `obstacles`.
+inline world::Workspace parse_workspace(const json& j, const std::string& path, double robot_radius,
+                                        const std::string& base_dir) {
   as_object(j, path);
-  check_keys(j, path, {"x", "y", "obstacles"});
-  const auto x = interval(require(j, path, "x"), child(path, "x"), true);
-  const auto y = interval(require(j, path, "y"), child(path, "y"), true);
-  world::Workspace ws(Vec2(x[0], y[0]), Vec2(x[1], y[1]), robot_radius);
-  if (2 * robot_radius >= x[1] - x[0] || 2 * robot_radius >= y[1] - y[0])
+  check_keys(j, path, {"x", "y", "obstacles", "map"});
+  std::optional<world::Workspace> made;
+  if (const json* m = find(j, "map")) {
+    const std::string mp = child(path, "map");
+    for (const char* k : {"x", "y"})
+      if (find(j, k) != nullptr)
+        fail(child(path, k),
+             std::string("not allowed together with ") + mp + " (the map's extent is the workspace)");
+    const std::string file = string(*m, mp);
+    if (file.empty()) fail(mp, "expected the path of a map_server YAML file, got an empty string");
+    const std::filesystem::path rel(file);
+    const std::string full =
+        rel.is_absolute() || base_dir.empty() ? file : (std::filesystem::path(base_dir) / rel).string();
+    std::shared_ptr<const world::OccupancyGrid> grid;
+    try {
+      grid = std::make_shared<const world::OccupancyGrid>(load_map(full).grid);
+    } catch (const Error& e) {
+      fail(mp, e.what());
+    }
+    const Vec2 hi = grid->extent_hi();
+    made.emplace(grid->origin(), hi, robot_radius);
+    made->set_map(std::move(grid));
+  } else {
+    const auto x = interval(require(j, path, "x"), child(path, "x"), true);
+    const auto y = interval(require(j, path, "y"), child(path, "y"), true);
+    made.emplace(Vec2(x[0], y[0]), Vec2(x[1], y[1]), robot_radius);
+  }
+  world::Workspace& ws = *made;
+  if (2 * robot_radius >= ws.hi().x() - ws.lo().x() || 2 * robot_radius >= ws.hi().y() - ws.lo().y())
     fail("/robot/radius", "the robot (radius " + num(robot_radius) + ") does not fit in the workspace");
   if (const json* obs = find(j, "obstacles")) {
     const std::string op = child(path, "obstacles");
@@ -378,7 +408,7 @@ inline world::Workspace parse_workspace(const json& j, const std::string& path, 
       }
     }
   }
-  return ws;
+  return std::move(*made);
 }
 
 inline PlannerOptions parse_planner(const json& j, const std::string& path) {
@@ -538,6 +568,13 @@ inline std::vector<double> parse_start(const json& j, const std::string& path, c
     if (world::distance(obs[i], p) <= ws.robot_radius())
       fail(path,
            where + " is in collision with obstacle " + std::to_string(i) + " (" + shape_name(obs[i]) + ")");
+  if (const world::OccupancyGrid* map = ws.map(); map != nullptr && map->hits(p, ws.robot_radius())) {
+    const int c = map->col(p.x()), r = map->row(p.y());
+    fail(path, where + " is in collision with /workspace/map" + " (robot radius " + num(ws.robot_radius()) +
+                   "; the start lies in cell column " + std::to_string(c) + ", row " +
+                   std::to_string(map->height() - 1 - r) + " of the image, " +
+                   (map->blocked(c, r) ? "a non-free cell" : "next to a non-free cell") + ")");
+  }
   if (robot.model == "second-order-car") {
     if (s[3] < robot.speed[0] || s[3] > robot.speed[1])
       fail(child(path, std::size_t{3}), "initial speed " + num(s[3]) + " is outside robot speed [" +
@@ -603,14 +640,15 @@ class DuplicateKeyCheck {
 }  // namespace detail
 
 /// Builds a Problem from a parsed JSON document; throws ProblemError naming the offending value.
-inline Problem parse_problem(const nlohmann::json& j) {
+/// `base_dir`: the folder `workspace.map` is relative to (the problem file's; empty = the current one).
+inline Problem parse_problem(const nlohmann::json& j, const std::string& base_dir = "") {
   using namespace detail;
   as_object(j, "");
   check_keys(j, "", {"name", "workspace", "robot", "start", "spec", "planner"});
   std::string name;
   if (const json* v = find(j, "name")) name = string(*v, "/name");
   RobotSpec robot = parse_robot(require(j, "", "robot"), "/robot");
-  world::Workspace ws = parse_workspace(require(j, "", "workspace"), "/workspace", robot.radius);
+  world::Workspace ws = parse_workspace(require(j, "", "workspace"), "/workspace", robot.radius, base_dir);
   std::vector<double> start = parse_start(require(j, "", "start"), "/start", robot, ws);
   std::string spec = string(require(j, "", "spec"), "/spec");
   if (spec.find_first_not_of(" \t\r\n") == std::string::npos) fail("/spec", "the specification is empty");
@@ -621,7 +659,7 @@ inline Problem parse_problem(const nlohmann::json& j) {
 }
 
 /// Parses problem text (JSON); errors as parse_problem, syntax errors at `/` with line and column.
-inline Problem parse_problem_text(std::string_view text) {
+inline Problem parse_problem_text(std::string_view text, const std::string& base_dir = "") {
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
     throw ProblemError("", "empty file (expected a JSON object)");
   nlohmann::json j;
@@ -636,7 +674,7 @@ inline Problem parse_problem_text(std::string_view text) {
     }
     throw ProblemError("", "not valid JSON: " + m);
   }
-  return parse_problem(j);
+  return parse_problem(j, base_dir);
 }
 
 /// Reads and parses a problem file; `name` defaults to the file name without its extension.
@@ -650,7 +688,7 @@ inline Problem load_problem(const std::string& path) {
   std::ostringstream ss;
   ss << f.rdbuf();
   if (f.bad()) throw ProblemError("", "cannot read " + path + ": " + std::strerror(errno));
-  Problem p = parse_problem_text(ss.str());
+  Problem p = parse_problem_text(ss.str(), std::filesystem::path(path).parent_path().string());
   if (p.name.empty()) {
     std::string stem =
         path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);

@@ -156,10 +156,37 @@ class SvgScene {
       legend(Z::Inflated, "<path d=\"M0 0 h22\" stroke=\"#616161\" stroke-dasharray=\"4 3\"/>",
              "inflated by robot radius " + svg_detail::label_num(r) + " m");
     }
+    if (const world::OccupancyGrid* map = ws.map()) add_map(*map);
     if (!ws.obstacles().empty())
       legend(Z::Obstacles,
              "<rect x=\"0\" y=\"-6\" width=\"22\" height=\"12\" fill=\"#9e9e9e\" stroke=\"#616161\"/>",
              "obstacle");
+  }
+
+  /// The non-free cells of an occupancy grid, filled grey: one path of run-length rectangles per image row.
+  void add_map(const world::OccupancyGrid& map) {
+    using svg_detail::f;
+    std::string& g = layer(Z::Obstacles);
+    std::string d;
+    const double s = map.resolution();
+    for (int j = 0; j < map.height(); ++j) {
+      for (int c = 0; c < map.width();) {
+        if (!map.blocked(c, j)) {
+          ++c;
+          continue;
+        }
+        int e = c;
+        while (e < map.width() && map.blocked(e, j)) ++e;
+        const double x0 = map.origin().x() + c * s, y1 = map.origin().y() + (j + 1) * s;
+        d += "M" + f(px(x0)) + " " + f(py(y1)) + "h" + f((e - c) * s * scale_) + "v" + f(s * scale_) + "h" +
+             f(-(e - c) * s * scale_) + "z";
+        c = e;
+      }
+    }
+    if (!d.empty()) g += "<path d=\"" + d + "\" fill=\"#9e9e9e\" stroke=\"none\"/>\n";
+    legend(Z::Obstacles, "<rect x=\"0\" y=\"-6\" width=\"22\" height=\"12\" fill=\"#9e9e9e\"/>",
+           "map: non-free cells (" + std::to_string(map.blocked_count()) + " of " +
+               std::to_string(map.width()) + " x " + std::to_string(map.height()) + ")");
   }
 
   /// Goal regions with labels "G<i> [a,b]" (or the given labels), placed where they do not overlap.
