@@ -98,8 +98,8 @@ def plan(problem: Union[Mapping[str, Any], str, os.PathLike[str]], **overrides: 
 
     Keyword arguments set keys of the problem's "planner" object (seed=2, max_iterations=20000,
     stop_at_first=True, ...), validated like the file's. Relative paths inside a problem resolve
-    against the current directory for a dict (and for a path given with overrides), against the
-    file's folder for a path. The GIL is released while planning. Ctrl-C (in the main thread)
+    against the current directory for a dict, against the file's folder for a path (with or
+    without overrides). The GIL is released while planning. Ctrl-C (in the main thread)
     stops the planner and plan() RETURNS the best trajectory so far with `interrupted == True`.
 
     Raises ProblemError (with the JSON path; a bad spec at /spec with spec:L:C) or TypeError.

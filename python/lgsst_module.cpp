@@ -12,6 +12,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <filesystem>
 
 #include <atomic>
 #include <chrono>
@@ -193,7 +194,8 @@ lgsst::io::Problem load(py::handle problem, const py::kwargs& overrides) {
   if (overrides.empty()) return loaded;
   json doc = read_problem_json(path);
   merge_overrides(doc, overrides);
-  lgsst::io::Problem p = lgsst::io::parse_problem(doc);
+  // Relative paths inside the file (workspace.map) resolve against the file's folder, as without overrides.
+  lgsst::io::Problem p = lgsst::io::parse_problem(doc, std::filesystem::path(path).parent_path().string());
   if (p.name.empty()) p.name = loaded.name;
   return p;
 }
@@ -578,8 +580,8 @@ PYBIND11_MODULE(lgsst, m) {
         "Keyword arguments set keys of the problem's 'planner' object (seed=2, time_limit=5,\n"
         "max_iterations=20000, stop_at_first=True, ...) and are validated like the file's keys.\n"
         "A dict's 'name' defaults to ''; a file's to its name without extension. Relative paths inside\n"
-        "a problem resolve against the current directory for a dict (and for a path given with\n"
-        "overrides), against the file's folder for a path.\n\n"
+        "a problem resolve against the current directory for a dict, against the file's folder for a\n"
+        "path (with or without overrides).\n\n"
         "The GIL is released while planning. Ctrl-C (KeyboardInterrupt, in the main thread) stops the\n"
         "planner within about 50 ms and plan() RETURNS the best trajectory found so far with\n"
         "result.interrupted == True (no exception: check it to stop a loop). An exception another\n"
