@@ -171,6 +171,12 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
       result.time_to_first_solution >= 0 ? fmt(result.time_to_first_solution, 3).c_str() : "-",
       result.planning_time, static_cast<unsigned long long>(result.iterations), result.tree_states,
       format_order(result.chosen).c_str(), result.candidates, result.tried);
+  if (!result.unguided_conjuncts.empty()) {
+    std::string line = "unguided conjuncts (no task template; planned by the cost and the unguided job):";
+    for (std::size_t i = 0; i < result.unguided_conjuncts.size(); ++i)
+      line += (i ? " ; " : " ") + result.unguided_conjuncts[i];
+    std::printf("%s\n", line.c_str());
+  }
   if (!result.notes.empty() && !args.quiet) std::fprintf(stderr, "note: %s\n", result.notes.c_str());
   if (!args.quiet) {
     if (args.out) std::fprintf(stderr, "wrote result %s\n", args.out->c_str());

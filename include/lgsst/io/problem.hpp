@@ -397,6 +397,7 @@ inline PlannerOptions parse_planner(const json& j, const std::string& path) {
               "goal_bias",
               "threads",
               "stop_at_first",
+              "unguided_job",
               "cost",
               "prune",
               "time_weight",
@@ -458,6 +459,7 @@ inline PlannerOptions parse_planner(const json& j, const std::string& path) {
   }
   if (const json* v = find(j, "threads")) o.threads = static_cast<int>(integer(*v, at("threads"), 1, 1024));
   if (const json* v = find(j, "stop_at_first")) o.stop_at_first = boolean(*v, at("stop_at_first"));
+  if (const json* v = find(j, "unguided_job")) o.unguided_job = boolean(*v, at("unguided_job"));
   if (const json* v = find(j, "cost")) {
     const std::string c = string(*v, at("cost"));
     if (c == "paper")

@@ -74,6 +74,7 @@ nlohmann::json result_json(const D& dynamics, const PlanResult<D>& r, const std:
   for (const auto& n : dynamics.control_names()) names_u.push_back(std::string(n));
   out["control_names"] = names_u;
   out["monitor_robustness"] = number(r.monitor_robustness);
+  if (!r.unguided_conjuncts.empty()) out["unguided_conjuncts"] = r.unguided_conjuncts;
   if (!r.notes.empty()) out["notes"] = r.notes;
   return out;
 }

@@ -62,17 +62,18 @@ struct PlanResult {
   std::size_t tree_states = 0;         ///< nodes in the trees at the end, over every order tried
   std::size_t candidates = 0;          ///< candidate orders (after pruning)
   std::size_t tried = 0;               ///< orders whose tree was grown
-  std::vector<int> chosen;             ///< goal indices of the winning order (empty for sst-stl)
+  std::vector<int> chosen;             ///< goal indices of the winning order (empty: an unguided job won)
   Algorithm algorithm = Algorithm::LgSstStl;
   IntegrationMethod integration = IntegrationMethod::Rk4;
   double step = 0.05;
   std::vector<Control> controls;
-  std::vector<int> durations;               ///< steps of each control
-  std::vector<double> times;                ///< t of every sample (t_k = k step)
-  std::vector<State> states;                ///< state after every integration step, starting with the start
-  std::vector<TimedGoal> goals;             ///< the fragment's goals (for pictures)
-  std::vector<Region> keep_out;             ///< regions of the spec's G(!region) conjuncts (for pictures)
-  std::optional<geometric::LeadPath> lead;  ///< the chosen order's lead path
+  std::vector<int> durations;    ///< steps of each control
+  std::vector<double> times;     ///< t of every sample (t_k = k step)
+  std::vector<State> states;     ///< state after every integration step, starting with the start
+  std::vector<TimedGoal> goals;  ///< the fragment's goals (for pictures)
+  std::vector<Region> keep_out;  ///< regions of the spec's G(!region) conjuncts (for pictures)
+  std::vector<std::string> unguided_conjuncts;    ///< top-level conjuncts the task layer could not guide
+  std::optional<geometric::LeadPath> lead;        ///< the chosen order's lead path
   std::vector<std::pair<Vec2, Vec2>> tree_edges;  ///< filled when PlanHooks::collect_tree
   std::vector<ProgressSample> progress;           ///< every PlanHooks::progress_period seconds
   std::string notes;                              ///< why orders were pruned, fallbacks taken
@@ -174,19 +175,38 @@ inline void check_goals_meet_workspace(std::span<const TimedGoal> goals, const s
   }
 }
 
+/// Iterations of one slice of the deterministic interleaving of jobs (doubling each round).
+inline constexpr std::uint64_t kSlice = 20000;
+
+/// Guidance never hurts (beyond the paper): LG-SST-STL is a portfolio. Besides one job per candidate
+/// order it runs one unguided SST-STL job, the very tree plain SST-STL grows for the same seed, last in
+/// every round of the interleaving. Its weight (slices per round) is one order's when every top-level
+/// conjunct is guided, and the guided orders' sum (half of all iterations) when some conjunct is not:
+/// then every lead path ignores that conjunct and may contradict it. So, per iteration budget,
+/// LG-SST-STL finds what SST-STL finds with at most (orders + 1) / weight times its iterations.
+inline std::uint64_t unguided_weight(std::size_t guided_orders, bool some_conjunct_unguided) {
+  return some_conjunct_unguided ? std::max<std::uint64_t>(guided_orders, 1) : 1;
+}
+
+/// Iterations of a job's slice in `round` (0 = no cap: a job that runs alone).
+inline std::uint64_t slice_budget(std::size_t jobs, std::uint64_t weight, int round) {
+  return jobs == 1 ? 0 : (kSlice << std::min(round, 20)) * weight;
+}
+
 }  // namespace detail
 
 /// The default horizon (latest time of any tree node) when PlannerOptions::horizon is 0: the latest
 /// finite window end, or three times the straight-line travel time of the best order plus 10 s if
-/// that is later (unbounded goals), 30 s without goals.
+/// that is later (unbounded goals), 30 s without goals; never shorter than `spec_extent` (the
+/// specification's own time extent, stl::time_extent), which a trajectory needs to decide it.
 inline double planning_horizon(std::span<const TimedGoal> goals, std::span<const task::CandidateOrder> orders,
-                               double max_speed) {
-  if (goals.empty()) return 30.0;
+                               double max_speed, double spec_extent = 0.0) {
+  if (goals.empty()) return std::max(30.0, spec_extent);
   double latest = 0;
   for (const auto& g : goals)
     if (g.bounded()) latest = std::max(latest, g.b);
   const double travel = orders.empty() ? 0.0 : orders.front().lower_bound / std::max(max_speed, 1e-9);
-  return std::max(latest, 3.0 * travel + 10.0);
+  return std::max({latest, 3.0 * travel + 10.0, spec_extent});
 }
 
 /// Algorithm 1. Plans a trajectory of `dynamics` from `start` in `workspace` satisfying `spec`.
@@ -233,6 +253,8 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
     const auto fragment =
         stl::extract_fragment(spec, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
     result.goals = fragment.goals;
+    result.unguided_conjuncts =
+        stl::unguided_conjuncts(spec, fragment, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
     result.keep_out =
         stl::keep_out_regions(spec, fragment, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
     for (const Region& r : result.keep_out) {
@@ -248,6 +270,8 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
         // a degenerate region (zero radius, empty box) blocks nothing
       }
     }
+  } else {
+    result.unguided_conjuncts = stl::top_level_conjuncts(spec);
   }
   const std::vector<TimedGoal>& goals = result.goals;
   detail::check_goals_meet_workspace(goals, spec, workspace);
@@ -273,8 +297,9 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
       orders = task::candidate_plans(goals, p0, dynamics.max_speed(), relaxed).orders;
     }
   }
-  const double horizon =
-      options.horizon > 0 ? options.horizon : planning_horizon(goals, orders, dynamics.max_speed());
+  const double horizon = options.horizon > 0
+                             ? options.horizon
+                             : planning_horizon(goals, orders, dynamics.max_speed(), stl::time_extent(spec));
   const kino::SstOptions sopt = detail::sst_options(options, horizon);
 
   std::mutex mutex;  // guards published counters, progress samples and hooks when threads > 1
@@ -288,13 +313,18 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
     std::unique_ptr<Planner> planner;
     bool failed = false;  // lead path could not be planned
     std::string failure;
-    double started_at = -1;  // seconds since plan() started, when its tree first grew
+    double started_at = -1;    // seconds since plan() started, when its tree first grew
+    std::uint64_t weight = 1;  // slices per round
   };
   const bool guided = options.algorithm == Algorithm::LgSstStl && !orders.empty();
   if (options.algorithm == Algorithm::LgSstStl && goals.empty())
     result.notes += "the specification has no goals of the paper's fragment: planning without a lead path. ";
-  std::vector<Job> jobs(guided ? orders.size() : 1);
-  for (std::size_t i = 0; i < jobs.size(); ++i) jobs[i].order = guided ? static_cast<int>(i) : -1;
+  // Guided: one job per order, then (unless disabled) the unguided SST-STL job of the portfolio.
+  std::vector<Job> jobs(guided ? orders.size() + (options.unguided_job ? 1 : 0) : 1);
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    jobs[i].order = guided && i < orders.size() ? static_cast<int>(i) : -1;
+  if (guided && options.unguided_job)
+    jobs.back().weight = detail::unguided_weight(orders.size(), !result.unguided_conjuncts.empty());
   result.candidates = guided ? orders.size() : 0;
 
   // Aggregate statistics over all jobs, for progress. A running planner publishes its counters
@@ -329,8 +359,8 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   std::deque<std::pair<std::size_t, int>> queue;  // (job, round)
   for (std::size_t i = 0; i < jobs.size(); ++i) queue.emplace_back(i, 0);
   std::mutex queue_mutex;
-  // Deterministic interleaving: a job runs for a number of iterations, not seconds, doubling each round.
-  constexpr std::uint64_t kSlice = 20000;
+  // Deterministic interleaving: a job runs for a number of iterations, not seconds, doubling each round
+  // (detail::slice_budget).
   const double progress_period = hooks.progress_period > 0 ? hooks.progress_period : 0.05;
   double next_progress = 0.0;  // guarded by `mutex`
   auto make_progress = [&](std::size_t ji) {
@@ -405,7 +435,7 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
       if (Clock::now() >= deadline || cancelled()) return;
       Job& job = jobs[ji];
       if (!ensure_planner(job)) continue;  // a job is owned by one worker at a time
-      std::uint64_t budget = jobs.size() == 1 ? 0 : (kSlice << std::min(round, 20));
+      std::uint64_t budget = detail::slice_budget(jobs.size(), job.weight, round);
       if (const std::uint64_t left = iterations_left(); left != 0) {
         if (left == kExhausted) return;
         budget = budget == 0 ? left : std::min(budget, left);
@@ -476,7 +506,7 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   for (const auto& j : jobs) {
     if (j.failed) result.notes += "order " + std::to_string(j.order) + ": " + j.failure + ". ";
     if (!j.planner) continue;
-    if (guided) ++result.tried;
+    if (j.order >= 0) ++result.tried;
     const auto st = j.planner->stats();
     result.iterations += st.iterations;
     result.tree_states += st.tree_states;
@@ -498,6 +528,8 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   result.cost = seq.cost;
   result.monitor_robustness = seq.robustness;
   if (best_job.order >= 0) result.chosen = orders[static_cast<std::size_t>(best_job.order)].order;
+  if (guided && best_job.order < 0 && winner.load() >= 0)
+    result.notes += "found by the portfolio's unguided SST-STL job. ";
   if (best_job.lead) result.lead = *best_job.lead;
   result.bytes_per_node = best_job.planner->bytes_per_node();
   if (hooks.collect_tree) best_job.planner->edges(result.tree_edges);

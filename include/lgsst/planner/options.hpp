@@ -33,6 +33,9 @@ struct PlannerOptions {
   double goal_bias = 0.05;          ///< key "goal_bias": probability of sampling inside a goal
   int threads = 1;                  ///< key "threads": candidate orders planned in parallel
   bool stop_at_first = false;       ///< key "stop_at_first": return the first satisfying plan
+  /// key "unguided_job" (LG only, beyond the paper): besides the orders, run plain SST-STL's tree as one
+  /// more job, so that guidance never does worse than none (planner/high_level.hpp, unguided_weight).
+  bool unguided_job = true;
 
   // Beyond the paper (optional keys; the defaults reproduce the paper's method).
   CostMode cost = CostMode::Paper;  ///< key "cost": "paper" | "robustness"

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "lgsst/core/geometry.hpp"
@@ -183,20 +184,70 @@ inline Fragment extract_fragment(const Formula& f, std::size_t x_index, std::siz
   return out;
 }
 
+/// The region of a safety conjunct `G(!region)` (interval [0, inf]), region as for goals; nullopt for
+/// any other conjunct.
+inline std::optional<Region> keep_out_region(const Formula& f, int id, std::size_t x_index,
+                                             std::size_t y_index) {
+  const Node& n = f.node(id);
+  if (n.kind != Kind::Always || n.interval.a != 0.0 || !std::isinf(n.interval.b)) return std::nullopt;
+  const int inner = f.child(id, 0);
+  if (f.node(inner).kind != Kind::Not) return std::nullopt;
+  return detail::region_of(f, f.child(inner, 0), x_index, y_index);
+}
+
 /// Regions a safety conjunct keeps the robot out of for the whole trajectory: the other conjuncts of
 /// the form `G(!region)` (interval [0, inf]), region as for goals. The planner hands them to the lead
 /// path planner as obstacles (beyond the paper); the STL cost and goal test still enforce them.
 inline std::vector<Region> keep_out_regions(const Formula& f, const Fragment& fragment, std::size_t x_index,
                                             std::size_t y_index) {
   std::vector<Region> out;
-  for (int id : fragment.other_conjuncts) {
-    const Node& n = f.node(id);
-    if (n.kind != Kind::Always || n.interval.a != 0.0 || !std::isinf(n.interval.b)) continue;
-    const int inner = f.child(id, 0);
-    if (f.node(inner).kind != Kind::Not) continue;
-    if (auto r = detail::region_of(f, f.child(inner, 0), x_index, y_index)) out.push_back(*r);
-  }
+  for (int id : fragment.other_conjuncts)
+    if (auto r = keep_out_region(f, id, x_index, y_index)) out.push_back(*r);
   return out;
+}
+
+/// The top-level conjuncts the task layer cannot turn into guidance (neither a goal nor a keep-out),
+/// as the parser prints them, in source order (FORMATS.md section 4, `unguided_conjuncts`).
+inline std::vector<std::string> unguided_conjuncts(const Formula& f, const Fragment& fragment,
+                                                   std::size_t x_index, std::size_t y_index) {
+  std::vector<std::string> out;
+  for (int id : fragment.other_conjuncts)
+    if (!keep_out_region(f, id, x_index, y_index)) out.push_back(f.to_string(id));
+  return out;
+}
+
+/// Every top-level conjunct of `f`, as the parser prints them (a model without x and y: nothing is
+/// guided).
+inline std::vector<std::string> top_level_conjuncts(const Formula& f) {
+  std::vector<std::string> out;
+  if (f.empty() || f.root() < 0) return out;
+  for_each_postorder(
+      f, f.root(),
+      [&](int v) {
+        if (f.node(v).kind != Kind::And) out.push_back(f.to_string(v));
+      },
+      [&](int v) { return f.node(v).kind == Kind::And; });
+  return out;
+}
+
+/// The latest time any finite part of `f` looks at: a temporal operator adds its interval's end b to
+/// its operand's extent (Until: the larger of both operands'), a predicate looks at t = 0 only;
+/// unbounded intervals (b = inf) count as their start a. Sizes the planning horizon: a trajectory
+/// shorter than this cannot decide e.g. `G[0,30] F[0,20] A`.
+inline double time_extent(const Formula& f) {
+  if (f.empty() || f.root() < 0) return 0.0;
+  std::vector<double> extent(f.size(), 0.0);
+  for_each_postorder(
+      f, f.root(),
+      [&](int v) {
+        const Node& n = f.node(v);
+        double inner = 0.0;
+        for (int c : f.children(v)) inner = std::max(inner, extent[static_cast<std::size_t>(c)]);
+        if (is_temporal(n.kind)) inner += std::isfinite(n.interval.b) ? n.interval.b : n.interval.a;
+        extent[static_cast<std::size_t>(v)] = inner;
+      },
+      [](int) { return true; });
+  return extent[static_cast<std::size_t>(f.root())];
 }
 
 }  // namespace lgsst::stl
