@@ -24,8 +24,7 @@ TEST_CASE("unguided conjuncts: every top-level conjunct that is neither a goal n
       "F[0,10](dist((x,y),(5,5)) <= 0.5) & G(!(x >= 1 & x <= 2 & y >= 1 & y <= 2)) & G[0,10](theta <= 1) & "
       "(x >= 0 | y >= 0)",
       {"x", "y", "theta"});
-  const auto fragment = lgsst::stl::extract_fragment(f, 0, 1);
-  const auto unguided = lgsst::stl::unguided_conjuncts(f, fragment, 0, 1);
+  const auto unguided = lgsst::stl::guidance(f, 0, 1).unguided;
   REQUIRE(unguided.size() == 2);
   // As the parser prints them, and re-parseable to the same text.
   CHECK(unguided[0] == "G[0,10](theta <= 1)");
@@ -50,11 +49,11 @@ TEST_CASE("time extent of a specification sizes the horizon", "[portfolio][stl]"
 
 TEST_CASE("LG-SST-STL finds what SST-STL finds, within a bounded multiple of its iterations",
           "[portfolio][planner]") {
-  // The issue's first example: a bounded keep-out (not a template of the paper's fragment) between
-  // start and goal. The guided order's lead path runs through it; the portfolio's unguided job is the
+  // The issue's second example: a reach of A | B (not a template of the paper's fragment) before
+  // the goal C. The guided order's lead path goes to C alone; the portfolio's unguided job is the
   // very tree plain SST-STL grows, so with one order (weight 1) it has solved by 3 N + one slice
   // iterations if SST-STL solves in N.
-  auto problem = lgsst::io::load_problem(problem_path("issue-keepout"));
+  auto problem = lgsst::io::load_problem(problem_path("issue-disjunction"));
   REQUIRE(problem.robot.model == "unicycle");
   lgsst::io::visit_model(problem.robot, [&](const auto& robot) {
     const auto start = lgsst::io::start_state(robot, problem);

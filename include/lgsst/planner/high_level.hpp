@@ -250,13 +250,12 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   // (beyond the paper): a lead through a forbidden region would guide the tree into it.
   world::Workspace lead_world = workspace;
   if (xi >= 0 && yi >= 0) {
-    const auto fragment =
-        stl::extract_fragment(spec, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
+    // Goals, keep-outs and the unguided rest (normalised: stl/normalize.hpp; issue 10).
+    const auto task = stl::guidance(spec, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
+    const stl::Fragment& fragment = task.fragment;
     result.goals = fragment.goals;
-    result.unguided_conjuncts =
-        stl::unguided_conjuncts(spec, fragment, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
-    result.keep_out =
-        stl::keep_out_regions(spec, fragment, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
+    result.unguided_conjuncts = task.unguided;
+    result.keep_out = task.lead_obstacles;
     for (const Region& r : result.keep_out) {
       bool blocks_task = r.contains(p0);  // the start or a goal inside: leave it to the cost
       for (const auto& g : fragment.goals) blocks_task = blocks_task || r.contains(g.region.center);

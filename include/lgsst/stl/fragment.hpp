@@ -11,6 +11,7 @@
 
 #include "lgsst/core/geometry.hpp"
 #include "lgsst/stl/ast.hpp"
+#include "lgsst/stl/normalize.hpp"
 #include "lgsst/stl/robustness.hpp"
 
 namespace lgsst::stl {
@@ -84,10 +85,12 @@ inline int axis_of(const Formula& f, int id, std::size_t xi, std::size_t yi) {
 }
 
 /// Add one atom of a box (`x >= c`, `c >= x`, `abs(x - c) <= e`, ... ) to `box`; false if it is not one.
-inline bool add_box_atom(const Formula& f, int id, std::size_t xi, std::size_t yi, BoxBounds& box) {
+/// `flip`: the atom is read negated (`x > c` as `x <= c`: one side of the outside of a box).
+inline bool add_box_atom(const Formula& f, int id, std::size_t xi, std::size_t yi, BoxBounds& box,
+                         bool flip = false) {
   const Node& n = f.node(id);
   if (!is_comparison(n.kind)) return false;
-  const bool le = n.kind == Kind::Le || n.kind == Kind::Lt;
+  const bool le = (n.kind == Kind::Le || n.kind == Kind::Lt) != flip;
   const int l = f.child(id, 0), r = f.child(id, 1);
   // Linear: signal on one side, constant on the other.
   if (const int ax = axis_of(f, l, xi, yi); ax >= 0) {
@@ -124,11 +127,15 @@ inline bool add_box_atom(const Formula& f, int id, std::size_t xi, std::size_t y
 }
 
 /// The region of a goal's operand: `dist((x,y),(cx,cy)) <= r` (or `<`, `r >= dist`, `r > dist`),
-/// or a conjunction of bounds on x and y giving a bounded non-empty box.
-inline std::optional<Region> region_of(const Formula& f, int id, std::size_t xi, std::size_t yi) {
+/// or a conjunction of bounds on x and y giving a bounded non-empty box. With `complement`, the
+/// region whose outside the operand is: `dist(...) > r`, or a disjunction of negated bounds such as
+/// `x < 4 | x > 6 | y < 3 | y > 7` (the normal form of `!(box)`), in any order and on either side.
+inline std::optional<Region> region_of(const Formula& f, int id, std::size_t xi, std::size_t yi,
+                                       bool complement = false) {
   const Node& n = f.node(id);
+  const Kind junction = complement ? Kind::Or : Kind::And;
   if (is_comparison(n.kind)) {
-    const bool le = n.kind == Kind::Le || n.kind == Kind::Lt;
+    const bool le = (n.kind == Kind::Le || n.kind == Kind::Lt) != complement;
     const int d = le ? f.child(id, 0) : f.child(id, 1);
     const int rn = le ? f.child(id, 1) : f.child(id, 0);
     if (f.node(d).kind == Kind::Dist && f.node(d).child_count == 4) {
@@ -139,15 +146,15 @@ inline std::optional<Region> region_of(const Formula& f, int id, std::size_t xi,
       return std::nullopt;
     }
   }
-  if (!is_comparison(n.kind) && n.kind != Kind::And) return std::nullopt;
+  if (!is_comparison(n.kind) && n.kind != junction) return std::nullopt;
   BoxBounds box;
   bool ok = true;
   for_each_postorder(
       f, id,
       [&](int v) {
-        if (ok && f.node(v).kind != Kind::And) ok = add_box_atom(f, v, xi, yi, box);
+        if (ok && f.node(v).kind != junction) ok = add_box_atom(f, v, xi, yi, box, complement);
       },
-      [&](int v) { return ok && f.node(v).kind == Kind::And; });
+      [&](int v) { return ok && f.node(v).kind == junction; });
   if (!ok) return std::nullopt;
   for (int ax = 0; ax < 2; ++ax)
     if (!std::isfinite(box.lo[ax]) || !std::isfinite(box.hi[ax]) || box.lo[ax] > box.hi[ax])
@@ -206,14 +213,69 @@ inline std::vector<Region> keep_out_regions(const Formula& f, const Fragment& fr
   return out;
 }
 
-/// The top-level conjuncts the task layer cannot turn into guidance (neither a goal nor a keep-out),
-/// as the parser prints them, in source order (FORMATS.md section 4, `unguided_conjuncts`).
-inline std::vector<std::string> unguided_conjuncts(const Formula& f, const Fragment& fragment,
-                                                   std::size_t x_index, std::size_t y_index) {
-  std::vector<std::string> out;
-  for (int id : fragment.other_conjuncts)
-    if (!keep_out_region(f, id, x_index, y_index)) out.push_back(f.to_string(id));
+/// A keep-out of the normalised specification: `G[a,b]` of the outside of a region.
+struct KeepOut {
+  Region region;
+  Interval interval;
+  int origin = -1;  ///< node id of the original top-level conjunct
+};
+
+/// The keep-outs among the normalised conjuncts: `G_I(outside of a disc or box)`, which covers
+/// `G_I !(region)` as well as the outside written out (`x <= x0 | x >= x1 | y <= y0 | y >= y1`).
+inline std::vector<KeepOut> keep_outs(const Normalized& nf, std::size_t x_index, std::size_t y_index) {
+  std::vector<KeepOut> out;
+  const Formula& f = nf.formula;
+  for (std::size_t i = 0; i < nf.conjuncts.size(); ++i) {
+    const int id = nf.conjuncts[i];
+    if (f.node(id).kind != Kind::Always) continue;
+    if (auto r = detail::region_of(f, f.child(id, 0), x_index, y_index, /*complement=*/true))
+      out.push_back(KeepOut{*r, f.node(id).interval, nf.origin[i]});
+  }
   return out;
+}
+
+/// Whether a keep-out holds while the lead path is followed: from t = 0 until every goal's window
+/// has closed (or for ever). Such a keep-out is an obstacle for every lead path; a keep-out active
+/// only part of the time (a time-varying obstacle) is left to the cost.
+inline bool covers_lead(const Interval& i, std::span<const TimedGoal> goals) {
+  if (i.a != 0.0) return false;
+  if (std::isinf(i.b)) return true;
+  if (goals.empty()) return false;
+  for (const auto& g : goals)
+    if (!(g.b <= i.b)) return false;
+  return true;
+}
+
+/// What the task layer takes from a specification for the lead path.
+struct Guidance {
+  Fragment fragment;                   ///< goals (from the original formula, as before)
+  std::vector<KeepOut> keep_outs;      ///< every keep-out of the normalised formula
+  std::vector<Region> lead_obstacles;  ///< the keep-outs that hold for every lead path (covers_lead)
+  std::vector<std::string> unguided;   ///< original top-level conjuncts not (wholly) turned into guidance
+};
+
+/// Goals, keep-outs and the unguided rest of `f` over signals x_index, y_index. An original top-level
+/// conjunct is guided when it is a goal, or when every piece of its normal form is a keep-out that
+/// holds for the whole lead path (`G(!A & !B)` is two of them); otherwise it is listed, as the parser
+/// prints it (FORMATS.md section 4, `unguided_conjuncts`).
+inline Guidance guidance(const Formula& f, std::size_t x_index, std::size_t y_index) {
+  Guidance g;
+  if (f.empty() || f.root() < 0) return g;
+  g.fragment = extract_fragment(f, x_index, y_index);
+  const Normalized nf = normalize(f);
+  g.keep_outs = keep_outs(nf, x_index, y_index);
+  std::vector<int> pieces(f.size(), 0), guided(f.size(), 0);
+  for (int o : nf.origin) ++pieces[static_cast<std::size_t>(o)];
+  for (const auto& k : g.keep_outs)
+    if (covers_lead(k.interval, g.fragment.goals)) {
+      ++guided[static_cast<std::size_t>(k.origin)];
+      g.lead_obstacles.push_back(k.region);
+    }
+  for (int id : g.fragment.other_conjuncts) {
+    const auto i = static_cast<std::size_t>(id);
+    if (guided[i] == 0 || guided[i] != pieces[i]) g.unguided.push_back(f.to_string(id));
+  }
+  return g;
 }
 
 /// Every top-level conjunct of `f`, as the parser prints them (a model without x and y: nothing is
