@@ -1,6 +1,7 @@
 // Guidance never hurts (issue 10): LG-SST-STL is a portfolio of the guided orders and plain SST-STL's
 // own tree, and it says which conjuncts its task layer left unguided.
 
+#include <cmath>
 #include <lgsst/io/models.hpp>
 #include <lgsst/io/problem.hpp>
 #include <lgsst/io/result.hpp>
@@ -11,6 +12,8 @@
 #include "catch.hpp"
 
 namespace {
+
+using lgsst::Vec2;
 
 std::string problem_path(const std::string& name) {
   return std::string(LGSST_SOURCE_DIR) + "/examples/problems/" + name + ".json";
@@ -124,4 +127,90 @@ TEST_CASE("the unguided job leaves the paper's experiments alone when their guid
       }
     }
   });
+}
+
+namespace {
+
+// Independent unicycle integration: the exact arc of a constant (v, w) control (not the library's RK4).
+std::vector<Eigen::Vector3d> unicycle_arcs(const Eigen::Vector3d& start,
+                                           const std::vector<Eigen::Vector2d>& u,
+                                           const std::vector<int>& steps, double h) {
+  std::vector<Eigen::Vector3d> out{start};
+  Eigen::Vector3d x = start;
+  for (std::size_t i = 0; i < u.size(); ++i)
+    for (int s = 0; s < steps[i]; ++s) {
+      const double v = u[i][0], w = u[i][1];
+      if (std::abs(w) < 1e-9) {
+        x[0] += v * h * std::cos(x[2]);
+        x[1] += v * h * std::sin(x[2]);
+      } else {
+        x[0] += v / w * (std::sin(x[2] + w * h) - std::sin(x[2]));
+        x[1] -= v / w * (std::cos(x[2] + w * h) - std::cos(x[2]));
+        x[2] = std::remainder(x[2] + w * h, 2 * M_PI);
+      }
+      out.push_back(x);
+    }
+  return out;
+}
+
+bool in_box(const Eigen::Vector3d& p, double x0, double x1, double y0, double y1) {
+  return p[0] >= x0 && p[0] <= x1 && p[1] >= y0 && p[1] <= y1;
+}
+
+}  // namespace
+
+TEST_CASE("templates end to end: keep-out and key-door problems re-integrate and re-evaluate",
+          "[portfolio][planner][e2e]") {
+  // Short budgets, stop at the first solution; each trajectory is re-integrated independently and
+  // checked by hand against its specification, and its offline robustness recomputed.
+  for (const char* name : {"issue-keepout", "issue-key-door"}) {
+    auto problem = lgsst::io::load_problem(problem_path(name));
+    const lgsst::dynamics::Unicycle robot(problem.robot.speed, problem.robot.turn_rate);
+    const auto start = lgsst::io::start_state(robot, problem);
+    const auto formula = lgsst::io::parse_spec(robot, problem);
+    int solved = 0;
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      lgsst::PlannerOptions o = problem.planner;
+      o.seed = seed;
+      o.stop_at_first = true;
+      o.time_limit = 60;
+      o.max_iterations = 400000;
+      const auto r = lgsst::plan(robot, problem.workspace, start, formula, o);
+      INFO(name << " seed " << seed << ": " << r.notes);
+      CHECK(r.unguided_conjuncts.empty());
+      if (!r.satisfied) continue;
+      ++solved;
+      std::vector<Eigen::Vector2d> u;
+      for (const auto& c : r.controls) u.emplace_back(c[0], c[1]);
+      const auto x = unicycle_arcs(start, u, r.durations, o.step);
+      REQUIRE(x.size() == r.states.size());
+      for (std::size_t k = 0; k < x.size(); ++k) {
+        REQUIRE((x[k].head<2>() - r.states[k].head<2>()).norm() < 1e-4);
+        REQUIRE(problem.workspace.valid(Vec2(x[k][0], x[k][1])));
+      }
+      std::vector<double> flat;
+      for (const auto& s : r.states) flat.insert(flat.end(), s.data(), s.data() + 3);
+      REQUIRE(r.robustness == lgsst::stl::robustness(formula, lgsst::stl::SignalView{r.times, flat, 3}));
+      // By hand, on the independent samples.
+      bool goal = false, door_before_key = false, key = false;
+      for (std::size_t k = 0; k < x.size(); ++k) {
+        const double t = r.times[k];
+        if (std::string(name) == "issue-keepout") {
+          if (t <= 12) REQUIRE(!in_box(x[k], 4 - 1e-3, 6 + 1e-3, 3 - 1e-3, 7 + 1e-3));
+          goal = goal || (t <= 12 && in_box(x[k], 8 + 1e-3, 9 - 1e-3, 4.5 + 1e-3, 5.5 - 1e-3));
+        } else {
+          key = key || (t <= 40 && std::hypot(x[k][0] - 2, x[k][1] - 8.5) < 0.5 - 1e-3);
+          if (!key) door_before_key = door_before_key || in_box(x[k], 4.8, 5.2, 4, 6);
+          goal = goal || (t <= 60 && std::hypot(x[k][0] - 8.5, x[k][1] - 5) < 0.5 - 1e-3);
+        }
+      }
+      CHECK(goal);
+      if (std::string(name) == "issue-key-door") {
+        CHECK(key);
+        CHECK(!door_before_key);
+      }
+    }
+    INFO(name);
+    CHECK(solved >= 3);
+  }
 }

@@ -32,6 +32,7 @@
 #include "lgsst/planner/options.hpp"
 #include "lgsst/stl/stl.hpp"
 #include "lgsst/task/candidate_plans.hpp"
+#include "lgsst/task/templates.hpp"
 #include "lgsst/world/workspace.hpp"
 
 namespace lgsst {
@@ -251,7 +252,8 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   world::Workspace lead_world = workspace;
   if (xi >= 0 && yi >= 0) {
     // Goals, keep-outs and the unguided rest (normalised: stl/normalize.hpp; issue 10).
-    const auto task = stl::guidance(spec, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
+    const auto tasks = task::compile(spec, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
+    const stl::Guidance& task = tasks.guidance;
     const stl::Fragment& fragment = task.fragment;
     result.goals = fragment.goals;
     result.unguided_conjuncts = task.unguided;

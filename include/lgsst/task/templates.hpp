@@ -1,0 +1,141 @@
+#pragma once
+/// \file Task templates beyond the paper's fragment (issue 10): top-level conjuncts that become timed
+/// goals of the lead path, besides the paper's reach `F[a,b] R`:
+///
+/// - reach-and-stay `F[a,b] G[c,d] R`: a goal R with window [a+c, b+c] (the stay must start then) and
+///   a dwell of d - c (recorded; the schedule does not hold the robot there yet: partly guided);
+/// - precedence `phi U[a,b] K`: K is a goal with window [a,b] (until needs K then); the door phi is
+///   left to the cost (partly guided);
+/// - bounded recurrence `G[a,b] F[0,c] R`: unrolled into the fewest visits of R with fixed windows
+///   such that every t in [a,b] has a visit in [t, t+c] (a sufficient condition, so fully guided).
+///
+/// Goals only guide: the formula planned and checked stays the original one.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "lgsst/core/geometry.hpp"
+#include "lgsst/stl/fragment.hpp"
+
+namespace lgsst::task {
+
+/// Which template a goal comes from.
+enum class Template { Reach, ReachAndStay, Precedence, Recurrence };
+
+inline const char* to_string(Template t) {
+  switch (t) {
+    case Template::Reach:
+      return "reach";
+    case Template::ReachAndStay:
+      return "reach-and-stay";
+    case Template::Precedence:
+      return "precedence";
+    default:
+      return "recurrence";
+  }
+}
+
+/// A goal compiled from one template.
+struct TemplateGoal {
+  TimedGoal goal;  ///< goal.formula_node: the original top-level conjunct
+  Template kind = Template::Reach;
+  double dwell = 0.0;  ///< reach-and-stay: seconds to stay in the region
+};
+
+/// The planner's trees track at most 32 goals (kino::LayeredSst): templates that would exceed it stay
+/// unguided.
+inline constexpr std::size_t kMaxTemplateGoals = 32;
+
+/// Visit windows of bounded recurrence `G[a,b] F[0,c] R`: m = floor((b - a) / c) + 1 visits (the
+/// fewest with room to spare; one more when that leaves windows narrower than c / 2), visit k
+/// (0-based) in [L_k, L_k + w] with w = c - (b - a) / m,
+/// L_k = a + c - w + k (c - w). Consecutive visits are at most c apart, the first by a + c, the last
+/// from b on, so every t in [a, b] sees a visit within [t, t + c]. Empty when c <= 0 or more than
+/// `max_visits` would be needed.
+inline std::vector<std::pair<double, double>> recurrence_windows(double a, double b, double c,
+                                                                 std::size_t max_visits = kMaxTemplateGoals) {
+  std::vector<std::pair<double, double>> out;
+  if (!(c > 0) || !std::isfinite(b) || b < a || (b - a) / c >= static_cast<double>(max_visits)) return out;
+  auto m = static_cast<std::size_t>(std::floor((b - a) / c)) + 1;
+  // Windows narrower than c / 2 are hard to meet, above all for two recurrences at once (both
+  // regions in the same narrow windows): one more visit widens them.
+  if (c - (b - a) / static_cast<double>(m) < 0.5 * c) ++m;
+  const double w = c - (b - a) / static_cast<double>(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const double lo = a + c - w + static_cast<double>(k) * (c - w);
+    out.emplace_back(lo, lo + w);
+  }
+  return out;
+}
+
+/// The goals of top-level conjunct `id` of `f` (one of the templates above), empty if it is none.
+inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, std::size_t xi,
+                                                std::size_t yi) {
+  using stl::Kind;
+  std::vector<TemplateGoal> out;
+  const stl::Node& n = f.node(id);
+  auto add = [&](const Region& r, double a, double b, Template kind, double dwell) {
+    TemplateGoal g;
+    g.goal.region = r;
+    g.goal.a = a;
+    g.goal.b = b;
+    g.goal.formula_node = id;
+    g.kind = kind;
+    g.dwell = dwell;
+    out.push_back(g);
+  };
+  if (n.kind == Kind::Eventually) {
+    const int inner = f.child(id, 0);
+    const stl::Node& m = f.node(inner);
+    if (m.kind != Kind::Always || !std::isfinite(m.interval.b)) return out;
+    if (const auto r = stl::detail::region_of(f, f.child(inner, 0), xi, yi))
+      add(*r, n.interval.a + m.interval.a, n.interval.b + m.interval.a, Template::ReachAndStay,
+          m.interval.b - m.interval.a);
+  } else if (n.kind == Kind::Until) {
+    if (const auto r = stl::detail::region_of(f, f.child(id, 1), xi, yi))
+      add(*r, n.interval.a, n.interval.b, Template::Precedence, 0.0);
+  } else if (n.kind == Kind::Always && std::isfinite(n.interval.b)) {
+    const int inner = f.child(id, 0);
+    const stl::Node& m = f.node(inner);
+    if (m.kind != Kind::Eventually || m.interval.a != 0.0) return out;
+    if (const auto r = stl::detail::region_of(f, f.child(inner, 0), xi, yi))
+      for (const auto& [lo, hi] : recurrence_windows(n.interval.a, n.interval.b, m.interval.b))
+        add(*r, lo, hi, Template::Recurrence, 0.0);
+  }
+  return out;
+}
+
+/// What the task layer compiles a specification into: the guidance of stl::guidance plus the goals of
+/// the templates, appended to the fragment's goals (in conjunct order).
+struct Tasks {
+  stl::Guidance guidance;           ///< guidance.fragment.goals: every goal, the templates' included
+  std::vector<TemplateGoal> extra;  ///< the goals the templates added (for pictures and lgsst-lead)
+};
+
+/// Compiles `f` over signals xi, yi; a conjunct turned into template goals leaves the unguided list.
+inline Tasks compile(const stl::Formula& f, std::size_t xi, std::size_t yi) {
+  Tasks t;
+  t.guidance = stl::guidance(f, xi, yi);
+  if (f.empty() || f.root() < 0) return t;
+  std::vector<std::string> still;
+  std::vector<std::string> guided_text;
+  for (int id : t.guidance.fragment.other_conjuncts) {
+    auto goals = template_goals(f, id, xi, yi);
+    if (goals.empty() || t.guidance.fragment.goals.size() + goals.size() > kMaxTemplateGoals) continue;
+    guided_text.push_back(f.to_string(id));
+    for (auto& g : goals) {
+      t.guidance.fragment.goals.push_back(g.goal);
+      t.extra.push_back(std::move(g));
+    }
+  }
+  for (auto& u : t.guidance.unguided)
+    if (std::find(guided_text.begin(), guided_text.end(), u) == guided_text.end())
+      still.push_back(std::move(u));
+  t.guidance.unguided = std::move(still);
+  return t;
+}
+
+}  // namespace lgsst::task

@@ -1,0 +1,104 @@
+// Task templates (task/templates.hpp): which conjuncts become goals, with which windows.
+
+#include <lgsst/core/random.hpp>
+#include <lgsst/stl/stl.hpp>
+#include <lgsst/task/templates.hpp>
+#include <string>
+#include <vector>
+
+#include "catch.hpp"
+
+namespace {
+
+const std::vector<std::string> kNames{"x", "y", "theta"};
+
+lgsst::task::Tasks compile(const std::string& text) {
+  return lgsst::task::compile(lgsst::stl::parse(text, kNames), 0, 1);
+}
+
+}  // namespace
+
+TEST_CASE("recurrence windows: fewest visits, every t in [a,b] sees one within c", "[task][templates]") {
+  lgsst::Rng rng(5);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double a = rng.uniform(0, 10), b = a + rng.uniform(0, 60), c = rng.uniform(2, 25);
+    const auto w = lgsst::task::recurrence_windows(a, b, c);
+    INFO("a " << a << " b " << b << " c " << c);
+    // The fewest visits m0 = floor((b - a) / c) + 1 (m0 - 1 visits cannot span [a, b] with gaps of at
+    // most c), one more only when m0 would leave windows narrower than c / 2.
+    const auto m0 = static_cast<std::size_t>(std::floor((b - a) / c)) + 1;
+    REQUIRE(static_cast<double>(m0 - 1) * c <= b - a);
+    const bool narrow = c - (b - a) / static_cast<double>(m0) < 0.5 * c;
+    REQUIRE(w.size() == m0 + (narrow ? 1 : 0));
+    REQUIRE(w.front().second - w.front().first > 0);
+    // Any visit times inside the windows satisfy the recurrence (checked on a fine grid of t).
+    std::vector<double> visits;
+    for (const auto& [lo, hi] : w) {
+      REQUIRE(lo <= hi);
+      visits.push_back(rng.uniform(lo, hi));
+    }
+    for (double t = a; t <= b; t += (b - a) / 200 + 1e-9) {
+      bool seen = false;
+      for (double v : visits) seen = seen || (v >= t - 1e-9 && v <= t + c + 1e-9);
+      REQUIRE(seen);
+    }
+  }
+  CHECK(lgsst::task::recurrence_windows(0, 30, 20) ==
+        std::vector<std::pair<double, double>>{{10, 20}, {20, 30}, {30, 40}});
+  CHECK(lgsst::task::recurrence_windows(0, 10, 20) == std::vector<std::pair<double, double>>{{10, 20}});
+  CHECK(lgsst::task::recurrence_windows(0, 50, 20) ==  // 3 visits would leave 3.3 s windows
+        std::vector<std::pair<double, double>>{{12.5, 20}, {25, 32.5}, {37.5, 45}, {50, 57.5}});
+  CHECK(lgsst::task::recurrence_windows(0, 100, 1).empty());  // more than 32 visits: left unguided
+  CHECK(lgsst::task::recurrence_windows(0, 10, 0).empty());
+}
+
+TEST_CASE("reach-and-stay: goal window shifted by the stay's start, dwell recorded", "[task][templates]") {
+  for (const char* text : {"F[5,25](G[0,3](x >= 6 & x <= 8 & y >= 6 & y <= 8))",
+                           "F[5,25] G[0,3] (abs(x - 7) <= 1 & abs(y - 7) <= 1)"}) {
+    INFO(text);
+    const auto t = compile(text);
+    REQUIRE(t.extra.size() == 1);
+    CHECK(t.extra[0].kind == lgsst::task::Template::ReachAndStay);
+    CHECK(t.extra[0].dwell == 3.0);
+    CHECK(t.extra[0].goal.a == 5.0);
+    CHECK(t.extra[0].goal.b == 25.0);
+    CHECK(t.extra[0].goal.region.min == lgsst::Vec2(6, 6));
+    CHECK(t.guidance.fragment.goals.size() == 1);
+    CHECK(t.guidance.unguided.empty());
+  }
+  const auto t = compile("F[1,4](G[2,5](dist((x,y),(1,2)) <= 0.5))");
+  REQUIRE(t.extra.size() == 1);
+  CHECK(t.extra[0].goal.a == 3.0);
+  CHECK(t.extra[0].goal.b == 6.0);
+  CHECK(t.extra[0].dwell == 3.0);
+}
+
+TEST_CASE("precedence: the key is a goal with the until's window", "[task][templates]") {
+  for (const char* text : {"(!(x >= 4.8 & x <= 5.2 & y >= 4 & y <= 6)) U[0,40] (dist((x,y),(2,8.5)) <= 0.5)",
+                           "(theta <= 1) U[2,40] (x >= 1 & x <= 2 & y >= 8 & y <= 9)"}) {
+    INFO(text);
+    const auto t = compile(std::string(text) + " & F[0,60](dist((x,y),(8.5,5)) <= 0.5)");
+    REQUIRE(t.extra.size() == 1);
+    CHECK(t.extra[0].kind == lgsst::task::Template::Precedence);
+    CHECK(t.extra[0].goal.b == 40.0);
+    CHECK(t.guidance.fragment.goals.size() == 2);  // E (reach) then K
+    CHECK(t.guidance.fragment.goals[1].b == 40.0);
+    CHECK(t.guidance.unguided.empty());
+  }
+}
+
+TEST_CASE("bounded recurrence: unrolled visits; non-templates stay unguided", "[task][templates]") {
+  const auto t =
+      compile("G[0,30](F[0,20](dist((x,y),(2,8)) <= 0.6)) & G[0,30](F[0,20](dist((x,y),(8,2)) <= 0.6))");
+  REQUIRE(t.extra.size() == 6);
+  for (const auto& g : t.extra) CHECK(g.kind == lgsst::task::Template::Recurrence);
+  CHECK(t.extra[0].goal.a == 10.0);
+  CHECK(t.extra[1].goal.a == 20.0);
+  CHECK(t.extra[3].goal.region.center == lgsst::Vec2(8, 2));
+  CHECK(t.guidance.unguided.empty());
+  const auto u = compile(
+      "G[0,30](F[1,20](x >= 1 & x <= 2 & y >= 1 & y <= 2)) & G[0,10](F[0,5](theta <= 1)) & "
+      "F[0,5](G(x >= 1 & x <= 2 & y >= 1 & y <= 2))");
+  CHECK(u.extra.empty());
+  CHECK(u.guidance.unguided.size() == 3);
+}
