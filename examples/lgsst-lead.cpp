@@ -15,9 +15,11 @@
 #include <lgsst/io/svg.hpp>
 #include <lgsst/stl/stl.hpp>
 #include <lgsst/task/candidate_plans.hpp>
+#include <lgsst/task/templates.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
@@ -166,26 +168,42 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
     if (names[i] == "x") xi = static_cast<int>(i);
     if (names[i] == "y") yi = static_cast<int>(i);
   }
-  std::vector<lgsst::TimedGoal> goals;
+  // The compiled tasks (task/templates.hpp): the fragment's goals, then the templates' goals.
+  lgsst::task::Tasks tasks;
   if (xi >= 0 && yi >= 0)
-    goals = lgsst::stl::extract_fragment(formula, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi))
-                .goals;
+    tasks = lgsst::task::compile(formula, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
+  const std::vector<lgsst::TimedGoal>& goals = tasks.guidance.fragment.goals;
+  const std::size_t first_template = goals.size() - tasks.extra.size();
   const Vec2 start(problem.start[0], problem.start[1]);
   const double heading = problem.start.size() > 2 ? problem.start[2] : 0.0;
   const auto& popt = problem.planner;
   const std::uint64_t seed = args.seed ? *args.seed : popt.seed;
 
-  std::printf("%s: %zu goal%s of the fragment, max speed %g m/s\n", problem.name.c_str(), goals.size(),
+  std::printf("%s: %zu goal%s (compiled tasks), max speed %g m/s\n", problem.name.c_str(), goals.size(),
               goals.size() == 1 ? "" : "s", model.max_speed());
   for (std::size_t i = 0; i < goals.size(); ++i) {
     const auto& r = goals[i].region;
+    std::string what = "reach";
+    if (i >= first_template) {
+      const auto& t = tasks.extra[i - first_template];
+      what = lgsst::task::to_string(t.kind);
+      if (t.dwell > 0) what += ", dwell " + lgsst::cli::fmt(t.dwell) + " s";
+    }
     if (r.kind == lgsst::Region::Kind::Circle)
-      std::printf("  G%zu: disc centre (%g, %g) radius %g, window %s\n", i, r.center.x(), r.center.y(),
-                  r.radius, window(goals[i]).c_str());
+      std::printf("  G%zu: disc centre (%g, %g) radius %g, window %s (%s)\n", i, r.center.x(), r.center.y(),
+                  r.radius, window(goals[i]).c_str(), what.c_str());
     else
-      std::printf("  G%zu: box [%g, %g] x [%g, %g], window %s\n", i, r.min.x(), r.max.x(), r.min.y(),
-                  r.max.y(), window(goals[i]).c_str());
+      std::printf("  G%zu: box [%g, %g] x [%g, %g], window %s (%s)\n", i, r.min.x(), r.max.x(), r.min.y(),
+                  r.max.y(), window(goals[i]).c_str(), what.c_str());
   }
+  for (const auto& k : tasks.guidance.keep_outs) {
+    const auto& r = k.region;
+    std::printf("  keep-out during [%g, %s]: %s centre (%g, %g) size %g x %g\n", k.interval.a,
+                std::isinf(k.interval.b) ? "inf" : lgsst::cli::fmt(k.interval.b).c_str(),
+                r.kind == lgsst::Region::Kind::Circle ? "disc" : "box", r.center.x(), r.center.y(),
+                r.max.x() - r.min.x(), r.max.y() - r.min.y());
+  }
+  for (const auto& u : tasks.guidance.unguided) std::printf("  unguided: %s\n", u.c_str());
 
   lgsst::io::SvgScene scene(problem.workspace);
   scene.add_workspace(problem.workspace);
