@@ -194,6 +194,33 @@ inline std::uint64_t slice_budget(std::size_t jobs, std::uint64_t weight, int ro
   return jobs == 1 ? 0 : (kSlice << std::min(round, 20)) * weight;
 }
 
+/// Index of the job whose best trajectory has the highest offline robustness (re-integrated from its
+/// controls), -1 if no job has a planner. For formulas the incremental monitor decides only at the
+/// end, so a satisfying trajectory in any job is found (whichever job's tree holds it).
+template <Dynamics D, class Jobs>
+int best_offline(const D& dynamics, const PlannerOptions& options, const typename D::State& x0,
+                 const stl::Formula& spec, const Jobs& jobs) {
+  int chosen = -1;
+  double best = -kInf;
+  std::vector<double> times, flat;
+  std::vector<typename D::State> states;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (!jobs[i].planner) continue;
+    const auto seq = jobs[i].planner->best();
+    kino::simulate(dynamics, options.integration, options.step, x0,
+                   std::span<const typename D::Control>(seq.controls), std::span<const int>(seq.durations),
+                   times, states);
+    flat.clear();
+    for (const auto& s : states) flat.insert(flat.end(), s.data(), s.data() + D::kStateDim);
+    const double rho = stl::robustness(spec, stl::SignalView{times, flat, D::kStateDim});
+    if (chosen < 0 || rho > best) {
+      chosen = static_cast<int>(i);
+      best = rho;
+    }
+  }
+  return chosen;
+}
+
 }  // namespace detail
 
 /// The default horizon (latest time of any tree node) when PlannerOptions::horizon is 0: the latest
@@ -491,6 +518,11 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
 
   // Choose the trajectory: the winner's, else the best partial one over all jobs.
   int chosen = winner.load();
+  if (chosen < 0 && !monitor.exact()) {
+    // The monitor cannot recognise a solution of this formula (nested temporal operators, e.g.
+    // reach-and-stay or recurrence): rank the jobs' best trajectories by their offline robustness.
+    chosen = detail::best_offline(dynamics, options, x0, spec, jobs);
+  }
   if (chosen < 0) {
     int best_met = -1;
     double best_rho = -kInf;

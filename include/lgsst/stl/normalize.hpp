@@ -13,6 +13,7 @@
 /// feeds the guidance (the keep-outs of the lead path, the list of unguided conjuncts).
 
 #include <cstddef>
+#include <string>
 #include <utility>
 #include <vector>
 

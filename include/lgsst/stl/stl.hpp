@@ -6,5 +6,6 @@
 #include "lgsst/stl/fragment.hpp"
 #include "lgsst/stl/lexer.hpp"
 #include "lgsst/stl/monitor.hpp"
+#include "lgsst/stl/normalize.hpp"
 #include "lgsst/stl/parser.hpp"
 #include "lgsst/stl/robustness.hpp"
