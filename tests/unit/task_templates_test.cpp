@@ -87,7 +87,7 @@ TEST_CASE("precedence: the key is a goal with the until's window", "[task][templ
   }
 }
 
-TEST_CASE("bounded recurrence: unrolled visits; non-templates stay unguided", "[task][templates]") {
+TEST_CASE("bounded recurrence: unrolled visits, and non-templates stay unguided", "[task][templates]") {
   const auto t =
       compile("G[0,30](F[0,20](dist((x,y),(2,8)) <= 0.6)) & G[0,30](F[0,20](dist((x,y),(8,2)) <= 0.6))");
   REQUIRE(t.extra.size() == 6);
