@@ -167,6 +167,12 @@ int report(const D& dynamics, const typename D::State& start, const lgsst::PlanR
       result.statistics.planning_time, static_cast<unsigned long long>(result.statistics.iterations),
       result.statistics.tree_states, format_order(result.chosen).c_str(), result.statistics.candidates,
       result.statistics.tried);
+  if (!result.unguided_conjuncts.empty() && !args.quiet) {
+    std::string line = "unguided conjuncts (no task template; planned by the cost and the unguided job):";
+    for (std::size_t i = 0; i < result.unguided_conjuncts.size(); ++i)
+      line += (i ? " ; " : " ") + result.unguided_conjuncts[i];
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
   if (!result.notes.empty() && !args.quiet) std::fprintf(stderr, "note: %s\n", result.notes.c_str());
   if (const char* sig = lgsst::cli::stop_signal_name(); sig != nullptr && !args.quiet)
     std::fprintf(stderr, "stopped by %s after %.3f s: the best trajectory so far was written\n", sig,

@@ -577,7 +577,7 @@ TEST_CASE("io: the loader reads every option of planner_options(), with its type
       ++strings;
     }
   }
-  REQUIRE(lgsst::planner_options().size() == 33);
+  REQUIRE(lgsst::planner_options().size() == 34);
   REQUIRE(strings == 7);
 }
 

@@ -73,7 +73,8 @@ TEST_CASE("the paper's experiments give bit-identical trajectories (hashes from 
       {"paper-exp2", 4, 0xc2e869b4ac76b772ULL}, {"paper-exp2", 5, 0x71249446591c36c8ULL},
       {"paper-exp3", 1, 0x4ef32578fb631dbcULL}, {"paper-exp3", 2, 0x933aff4b58fa7212ULL},
       {"paper-exp3", 3, 0x5d91f12c341635deULL}, {"paper-exp3", 4, 0x00472d61e2e29d35ULL},
-      {"paper-exp3", 5, 0x6c5a4b475a4b2227ULL},
+      {"paper-exp3", 5, 0x5abd0f28a9deac02ULL},  // changed by the merge of issue-10 (the portfolio's unguided
+                                                 // job takes a slice in round 0)
   };
 
   const bool print = std::getenv("LGSST_PRINT_HASHES") != nullptr;

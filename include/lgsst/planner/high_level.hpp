@@ -69,7 +69,7 @@ void report(const OrderSearch<D, Indexes>& search, int chosen, std::span<const t
   for (const auto& j : search.jobs()) {
     if (j.failed) result.notes += "order " + std::to_string(j.order) + ": " + j.failure + ". ";
     if (!j.planner) continue;
-    if (!orders.empty()) ++stats.tried;
+    if (j.order >= 0) ++stats.tried;
     const auto st = j.planner->stats();
     stats.iterations += st.iterations;
     stats.tree_states += st.tree_states;
@@ -82,11 +82,42 @@ void report(const OrderSearch<D, Indexes>& search, int chosen, std::span<const t
   result.cost = seq.cost;
   result.monitor_robustness = seq.robustness;
   if (job.order >= 0) result.chosen = orders[static_cast<std::size_t>(job.order)].order;
+  if (!orders.empty() && job.order < 0 && search.solved())
+    result.notes += "found by the portfolio's unguided SST-STL job. ";
   stats.bytes_per_node = job.planner->bytes_per_node();
   stats.time_to_first_solution = search.first_solution_time();
   if (!result.diagnostics) return;
   if (job.lead) result.diagnostics->lead = *job.lead;
   if (hooks.collect_tree) job.planner->edges(result.diagnostics->tree_edges);
+}
+
+/// Index of the job whose best trajectory has the highest offline robustness (re-integrated from its
+/// controls), -1 if no job has a planner. For formulas the incremental monitor decides only at the
+/// end (nested temporal operators: reach-and-stay, recurrence), so a satisfying trajectory in any
+/// job is found, whichever job's tree holds it.
+template <Dynamics D, class Indexes>
+int best_offline(const D& dynamics, const PlannerOptions& options, const typename D::State& x0,
+                 const stl::Formula& spec, const OrderSearch<D, Indexes>& search) {
+  int chosen = -1;
+  double best = -kInf;
+  std::vector<double> times, flat;
+  std::vector<typename D::State> states;
+  const auto& jobs = search.jobs();
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (!jobs[i].planner) continue;
+    const auto seq = jobs[i].planner->best();
+    kino::simulate(dynamics, options.integration, options.step, x0,
+                   std::span<const typename D::Control>(seq.controls), std::span<const int>(seq.durations),
+                   times, states);
+    flat.clear();
+    for (const auto& st : states) flat.insert(flat.end(), st.data(), st.data() + D::kStateDim);
+    const double rho = stl::robustness(spec, stl::SignalView{times, flat, D::kStateDim});
+    if (chosen < 0 || rho > best) {
+      chosen = static_cast<int>(i);
+      best = rho;
+    }
+  }
+  return chosen;
 }
 
 /// The reported trajectory is re-integrated from the controls (none: the start alone) and its
@@ -130,6 +161,7 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
 
   // The task: goals of the fragment, keep-out regions, the lead path's world.
   const TaskWorld task = compile_task(dynamics, workspace, spec, p0);
+  result.unguided_conjuncts = task.unguided;
   if (hooks.diagnostics || hooks.collect_tree)
     result.diagnostics = PlanDiagnostics{task.goals, task.keep_out, {}, {}, {}};
   // Alg. 2: candidate orders; their search gets a tenth of the time limit.
@@ -137,9 +169,9 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
                                        std::chrono::duration<double>(0.1 * options.time_limit));
   OrderChoice choice = candidate_orders(task.goals, p0, dynamics.max_speed(), order_deadline);
   result.notes += choice.notes;
-  const double horizon = options.horizon > 0
-                             ? options.horizon
-                             : planning_horizon(task.goals, choice.orders, dynamics.max_speed());
+  const double horizon = options.horizon > 0 ? options.horizon
+                                             : planning_horizon(task.goals, choice.orders,
+                                                                dynamics.max_speed(), stl::time_extent(spec));
   const bool guided = options.algorithm == Algorithm::LgSstStl && !choice.orders.empty();
   if (options.algorithm == Algorithm::LgSstStl && task.goals.empty())
     result.notes += "the specification has no goals of the paper's fragment: planning without a lead path. ";
@@ -151,12 +183,15 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   const detail::SearchInputs<D> inputs{dynamics, workspace, task.lead_world,
                                        x0,       monitor,   task.goals,
                                        orders,   options,   detail::sst_options(options, horizon),
-                                       t0,       hooks};
+                                       t0,       hooks,     !task.unguided.empty()};
   detail::OrderSearch<D, Indexes> search(inputs);
   search.run();
 
   // The winner (or the best partial trajectory), re-simulated and re-evaluated offline.
-  const int chosen = search.chosen();
+  const int chosen =
+      !search.solved() && !monitor.exact()
+          ? detail::best_offline(dynamics, options, x0, spec, search)  // decided only at the end
+          : search.chosen();
   detail::report(search, chosen, orders, hooks, result);
   detail::recheck(dynamics, spec, options, x0, result);
   result.statistics.planning_time = elapsed();

@@ -70,6 +70,9 @@ struct PlannerOptions {
   bool sst_star = false;
   std::uint64_t sst_star_iterations = 100000;
   double sst_star_factor = 0.8;
+  /// LG only, beyond the paper: besides the orders, plain SST-STL's tree runs as one more job of the
+  /// schedule, so that guidance never does worse than none (planner/order_search.hpp, unguided_weight).
+  bool unguided_job = true;
 
   /// Cancellation hook (no problem-file key): while planning, `*cancel` is polled about every 32
   /// iterations; once it is true, plan() stops as at the time limit and returns the best trajectory
@@ -133,7 +136,7 @@ constexpr OptionRange unit_interval() {
 inline std::span<const OptionSpec> planner_options() {
   using P = PlannerOptions;
   using namespace detail;
-  static const std::array<OptionSpec, 33> table{{
+  static const std::array<OptionSpec, 34> table{{
       {"algorithm",
        &P::algorithm,
        {},
@@ -242,6 +245,11 @@ inline std::span<const OptionSpec> planner_options() {
        {0, 1, true, true, true},
        "",
        "xi, SST*'s shrink factor per phase"},
+      {"unguided_job",
+       &P::unguided_job,
+       {},
+       "",
+       "LG only: plain SST-STL's tree runs as one more job, so guidance never does worse than none"},
   }};
   return table;
 }

@@ -64,13 +64,26 @@ inline int best_partial(std::span<const PartialCandidate> jobs) {
   return chosen;
 }
 
-/// Budget of a job's run in round `round`: kSlice iterations doubling each round (0 = no slice, a
-/// single job runs until it stops), capped by what is left of max_iterations (`left`, 0 = no cap).
-inline std::uint64_t slice_budget(std::size_t jobs, int round, std::uint64_t left) {
-  constexpr std::uint64_t kSlice = 20000;
-  std::uint64_t budget = jobs == 1 ? 0 : (kSlice << std::min(round, 20));
+/// Iterations of one slice of the deterministic interleaving of jobs (doubling each round).
+inline constexpr std::uint64_t kSlice = 20000;
+
+/// Budget of a job's run in round `round`: `weight` times kSlice iterations doubling each round (0 =
+/// no slice, a single job runs until it stops), capped by what is left of max_iterations (`left`, 0 =
+/// no cap).
+inline std::uint64_t slice_budget(std::size_t jobs, int round, std::uint64_t left, std::uint64_t weight = 1) {
+  std::uint64_t budget = jobs == 1 ? 0 : (kSlice << std::min(round, 20)) * weight;
   if (left != 0) budget = budget == 0 ? left : std::min(budget, left);
   return budget;
+}
+
+/// Guidance never hurts (beyond the paper): LG-SST-STL is a portfolio. Besides one job per candidate
+/// order it runs one unguided SST-STL job, the very tree plain SST-STL grows for the same seed, last in
+/// every round of the interleaving. Its weight (slices per round) is one order's when every top-level
+/// conjunct is guided, and the guided orders' sum (half of all iterations) when some conjunct is not:
+/// then every lead path ignores that conjunct and may contradict it. So, per iteration budget,
+/// LG-SST-STL finds what SST-STL finds with at most (orders + 1) / weight times its iterations.
+inline std::uint64_t unguided_weight(std::size_t guided_orders, bool some_conjunct_unguided) {
+  return some_conjunct_unguided ? std::max<std::uint64_t>(guided_orders, 1) : 1;
 }
 
 /// What the search over orders needs from plan(): the problem, compiled.
@@ -87,6 +100,7 @@ struct SearchInputs {
   kino::SstOptions sst;
   std::chrono::steady_clock::time_point t0;  ///< when plan() started
   const PlanHooks& hooks;
+  bool some_unguided = false;  ///< a top-level conjunct has no task template (TaskWorld::unguided)
 };
 
 /// The scheduler over orders. run() grows the trees; then winner(), the jobs and the exact counters
@@ -106,21 +120,25 @@ class OrderSearch {
     std::unique_ptr<Planner> planner;
     bool failed = false;  ///< the lead path could not be planned
     std::string failure;
-    double started_at = -1;  ///< seconds since plan() started, when its tree first grew
+    double started_at = -1;    ///< seconds since plan() started, when its tree first grew
+    std::uint64_t weight = 1;  ///< slices per round (unguided_weight for the portfolio's SST-STL job)
   };
 
   explicit OrderSearch(const SearchInputs<D>& in)
       : in_(in),
-        jobs_(in.orders.empty() ? 1 : in.orders.size()),
+        jobs_(in.orders.empty() ? 1 : in.orders.size() + (in.options.unguided_job ? 1 : 0)),
         published_(jobs_.size()),
         deadline_(in.t0 + std::chrono::duration_cast<Clock::duration>(
                               std::chrono::duration<double>(in.options.time_limit))),
         nthreads_(std::max(1, std::min<int>(in.options.threads, static_cast<int>(jobs_.size())))),
         progress_period_(in.hooks.progress_period > 0 ? in.hooks.progress_period : 0.05) {
+    // Guided: one job per order, then (unless disabled) the unguided SST-STL job of the portfolio.
     for (std::size_t i = 0; i < jobs_.size(); ++i) {
-      jobs_[i].order = in.orders.empty() ? -1 : static_cast<int>(i);
+      jobs_[i].order = i < in.orders.size() ? static_cast<int>(i) : -1;
       queue_.emplace_back(i, 0);
     }
+    if (!in.orders.empty() && in.options.unguided_job)
+      jobs_.back().weight = unguided_weight(in.orders.size(), in.some_unguided);
   }
 
   /// Runs the jobs in `options.threads` threads (at most one per job) until one satisfies (and then,
@@ -158,6 +176,8 @@ class OrderSearch {
   }
 
   const std::vector<Job>& jobs() const noexcept { return jobs_; }
+  /// Whether a job satisfied the specification (by the incremental monitor).
+  bool solved() const noexcept { return winner_.load() >= 0; }
   /// Seconds from plan()'s start to the first satisfying trajectory, -1 if none.
   double first_solution_time() const noexcept { return first_time_.load(); }
   /// The progress samples taken while running.
@@ -302,7 +322,7 @@ class OrderSearch {
       const auto progress = progress_of(ji);
       if (job.started_at < 0) job.started_at = elapsed();
       job.planner->run(deadline_, &solved_flag_, progress, progress_period_,
-                       slice_budget(jobs_.size(), round, left));
+                       slice_budget(jobs_.size(), round, left, job.weight));
       if (job.planner->solved()) return on_solved(ji, progress);
       if (stopped()) return;
       std::lock_guard<std::mutex> lock(queue_mutex_);

@@ -67,8 +67,9 @@ struct PlanResult {
   double monitor_robustness = -kInf;  ///< what the planner's incremental monitor said (equal when exact)
   double cost = kInf;                 ///< the planner's cost of the returned trajectory
   Algorithm algorithm = Algorithm::LgSstStl;
-  std::vector<int> chosen;  ///< goal indices of the winning order (empty for sst-stl)
+  std::vector<int> chosen;  ///< goal indices of the winning order (empty: sst-stl, or the unguided job won)
   std::string notes;        ///< why orders were pruned, fallbacks taken
+  std::vector<std::string> unguided_conjuncts;  ///< top-level conjuncts the task layer could not guide
   Trajectory<D> trajectory;
   PlanStatistics statistics;
   std::optional<PlanDiagnostics> diagnostics;  ///< only with PlanHooks::diagnostics

@@ -17,21 +17,23 @@
 #include "lgsst/dynamics/concepts.hpp"
 #include "lgsst/stl/stl.hpp"
 #include "lgsst/task/candidate_plans.hpp"
+#include "lgsst/task/templates.hpp"
 #include "lgsst/world/workspace.hpp"
 
 namespace lgsst {
 
 /// The default horizon (latest time of any tree node) when PlannerOptions::horizon is 0: the latest
 /// finite window end, or three times the straight-line travel time of the best order plus 10 s if
-/// that is later (unbounded goals), 30 s without goals.
+/// that is later (unbounded goals), 30 s without goals; never shorter than `spec_extent` (the
+/// specification's own time extent, stl::time_extent), which a trajectory needs to decide it.
 inline double planning_horizon(std::span<const TimedGoal> goals, std::span<const task::CandidateOrder> orders,
-                               double max_speed) {
-  if (goals.empty()) return 30.0;
+                               double max_speed, double spec_extent = 0.0) {
+  if (goals.empty()) return std::max(30.0, spec_extent);
   double latest = 0;
   for (const auto& g : goals)
     if (g.bounded()) latest = std::max(latest, g.b);
   const double travel = orders.empty() ? 0.0 : orders.front().lower_bound / std::max(max_speed, 1e-9);
-  return std::max(latest, 3.0 * travel + 10.0);
+  return std::max({latest, 3.0 * travel + 10.0, spec_extent});
 }
 
 namespace detail {
@@ -80,12 +82,14 @@ typename D::State checked_start(const D& dynamics, const world::Workspace& works
 
 }  // namespace detail
 
-/// The task as the planner sees it: the goals of the paper's fragment, the regions of the safety
-/// conjuncts G(!region), and the world the lead path is planned in.
+/// The task as the planner sees it: the goals of the templates (the paper's fragment and beyond,
+/// task/templates.hpp), the keep-out regions, the conjuncts left unguided, and the world the lead path
+/// is planned in.
 struct TaskWorld {
   std::vector<TimedGoal> goals;
   std::vector<Region> keep_out;
-  world::Workspace lead_world;  ///< the workspace plus the keep-out regions that do not block the task
+  std::vector<std::string> unguided;  ///< top-level conjuncts no template covers (as the parser prints them)
+  world::Workspace lead_world;        ///< the workspace plus the keep-out regions that do not block the task
 };
 
 /// Compiles the task of `spec` for a model whose position is (x, y); without such signals the task
@@ -94,14 +98,17 @@ struct TaskWorld {
 template <Dynamics D>
 TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, const stl::Formula& spec,
                        const Vec2& p0) {
-  TaskWorld task{{}, {}, workspace};
+  TaskWorld task{{}, {}, {}, workspace};
   const int xi = detail::signal_index(dynamics, "x");
   const int yi = detail::signal_index(dynamics, "y");
   if (xi >= 0 && yi >= 0) {
     const auto x = static_cast<std::size_t>(xi), y = static_cast<std::size_t>(yi);
-    const auto fragment = stl::extract_fragment(spec, x, y);
+    // Goals, keep-outs and the unguided rest, from the normalised formula (stl/normalize.hpp).
+    const task::Tasks tasks = task::compile(spec, x, y);
+    const stl::Fragment& fragment = tasks.guidance.fragment;
     task.goals = fragment.goals;
-    task.keep_out = stl::keep_out_regions(spec, fragment, x, y);
+    task.keep_out = tasks.guidance.lead_obstacles;
+    task.unguided = tasks.guidance.unguided;
     // The lead path avoids, besides the obstacles, the regions of safety conjuncts G(!region)
     // (beyond the paper): a lead through a forbidden region would guide the tree into it.
     for (const Region& r : task.keep_out) {
@@ -117,6 +124,8 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
         // a degenerate region (zero radius, empty box) blocks nothing
       }
     }
+  } else {
+    task.unguided = stl::top_level_conjuncts(spec);
   }
   detail::check_goals_meet_workspace(task.goals, spec, workspace);
   return task;

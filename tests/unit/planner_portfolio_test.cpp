@@ -1,0 +1,217 @@
+// Guidance never hurts (issue 10): LG-SST-STL is a portfolio of the guided orders and plain SST-STL's
+// own tree, and it says which conjuncts its task layer left unguided.
+
+#include <cmath>
+#include <lgsst/io/models.hpp>
+#include <lgsst/io/problem.hpp>
+#include <lgsst/io/result.hpp>
+#include <lgsst/planner.hpp>
+#include <string>
+#include <vector>
+
+#include "catch.hpp"
+
+namespace {
+
+using lgsst::Vec2;
+
+std::string problem_path(const std::string& name) {
+  return std::string(LGSST_SOURCE_DIR) + "/examples/problems/" + name + ".json";
+}
+
+}  // namespace
+
+TEST_CASE("unguided conjuncts: every top-level conjunct that is neither a goal nor a keep-out",
+          "[portfolio][stl]") {
+  const auto f = lgsst::stl::parse(
+      "F[0,10](dist((x,y),(5,5)) <= 0.5) & G(!(x >= 1 & x <= 2 & y >= 1 & y <= 2)) & G[0,10](theta <= 1) & "
+      "(x >= 0 | y >= 0)",
+      {"x", "y", "theta"});
+  const auto unguided = lgsst::stl::guidance(f, 0, 1).unguided;
+  REQUIRE(unguided.size() == 2);
+  // As the parser prints them, and re-parseable to the same text.
+  CHECK(unguided[0] == "G[0,10](theta <= 1)");
+  CHECK(unguided[1] == "x >= 0 | y >= 0");
+  for (const auto& u : unguided) CHECK(lgsst::stl::parse(u, {"x", "y", "theta"}).to_string() == u);
+  CHECK(lgsst::stl::top_level_conjuncts(f).size() == 4);
+}
+
+TEST_CASE("time extent of a specification sizes the horizon", "[portfolio][stl]") {
+  const std::vector<std::string> names{"x", "y"};
+  auto extent = [&](const char* s) { return lgsst::stl::time_extent(lgsst::stl::parse(s, names)); };
+  CHECK(extent("x >= 1") == 0.0);
+  CHECK(extent("F[0,3](x >= 1) & F[6,20](y >= 2)") == 20.0);
+  CHECK(extent("G[0,30](F[0,20](x >= 1)) & G[0,30](F[0,20](y >= 1))") == 50.0);
+  CHECK(extent("F[5,25](G[0,3](x >= 1))") == 28.0);
+  CHECK(extent("(x >= 1) U[0,40] (y >= 1) & F[0,60](x >= 2)") == 60.0);
+  CHECK(extent("F(x >= 1) & G[4,inf](y >= 1)") == 4.0);
+  const std::span<const lgsst::TimedGoal> none;
+  CHECK(lgsst::planning_horizon(none, {}, 1.0, 50.0) == 50.0);
+  CHECK(lgsst::planning_horizon(none, {}, 1.0, 0.0) == 30.0);
+}
+
+TEST_CASE("LG-SST-STL finds what SST-STL finds, within a bounded multiple of its iterations",
+          "[portfolio][planner]") {
+  // The issue's second example: a reach of A | B (not a template of the paper's fragment) before
+  // the goal C. The guided order's lead path goes to C alone; the portfolio's unguided job is the
+  // very tree plain SST-STL grows, so with one order (weight 1) it has solved by 3 N + one slice
+  // iterations if SST-STL solves in N.
+  auto problem = lgsst::io::load_problem(problem_path("issue-disjunction"));
+  REQUIRE(problem.robot.model == "unicycle");
+  lgsst::io::visit_model(problem.robot, [&](const auto& robot) {
+    const auto start = lgsst::io::start_state(robot, problem);
+    const auto formula = lgsst::io::parse_spec(robot, problem);
+    int solved = 0;
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      lgsst::PlannerOptions o = problem.planner;
+      o.seed = seed;
+      o.stop_at_first = true;
+      o.time_limit = 120;
+      o.max_iterations = 300000;
+      o.algorithm = lgsst::Algorithm::SstStl;
+      const auto plain = lgsst::plan(robot, problem.workspace, start, formula, o);
+      INFO("seed " << seed << ", SST-STL iterations " << plain.statistics.iterations);
+      CHECK(plain.unguided_conjuncts.size() == 1);
+      if (!plain.satisfied) continue;  // the claim is about the problems SST-STL solves
+      ++solved;
+      o.algorithm = lgsst::Algorithm::LgSstStl;
+      o.max_iterations = 3 * plain.statistics.iterations + lgsst::detail::kSlice + 64;
+      const auto lg = lgsst::plan(robot, problem.workspace, start, formula, o);
+      INFO("LG-SST-STL iterations " << lg.statistics.iterations << ", notes " << lg.notes);
+      REQUIRE(lg.satisfied);
+      REQUIRE(lg.statistics.candidates == 1);
+      REQUIRE(lg.unguided_conjuncts ==
+              std::vector<std::string>{formula.to_string(formula.child(formula.root(), 0))});
+      if (lg.chosen.empty()) {
+        // The unguided job won: it is plain SST-STL's tree, so the same trajectory.
+        CHECK(lg.trajectory.controls == plain.trajectory.controls);
+        CHECK(lg.trajectory.durations == plain.trajectory.durations);
+        CHECK(lg.robustness == plain.robustness);
+      }
+      // The result file lists the unguided conjunct (FORMATS.md section 4).
+      const auto doc = lgsst::io::result_json(robot, lg, problem.name, seed);
+      REQUIRE(doc.contains("unguided_conjuncts"));
+      CHECK(doc["unguided_conjuncts"].size() == 1);
+    }
+    REQUIRE(solved >= 2);
+  });
+}
+
+TEST_CASE("the unguided job leaves the paper's experiments alone when their guidance solves early",
+          "[portfolio][planner]") {
+  // Every conjunct of experiment 2 is guided: the unguided job has the weight of one order and runs
+  // last in each round, so a first solution within the first slice is the same with or without it.
+  auto problem = lgsst::io::load_problem(problem_path("paper-exp2"));
+  lgsst::io::visit_model(problem.robot, [&](const auto& robot) {
+    const auto start = lgsst::io::start_state(robot, problem);
+    const auto formula = lgsst::io::parse_spec(robot, problem);
+    lgsst::PlannerOptions o = problem.planner;
+    o.stop_at_first = true;
+    o.time_limit = 120;
+    o.max_iterations = 400000;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      o.seed = seed;
+      o.unguided_job = false;
+      const auto without = lgsst::plan(robot, problem.workspace, start, formula, o);
+      o.unguided_job = true;
+      const auto with = lgsst::plan(robot, problem.workspace, start, formula, o);
+      INFO("seed " << seed << ": " << without.statistics.iterations << " vs " << with.statistics.iterations);
+      REQUIRE(without.satisfied);
+      REQUIRE(with.satisfied);
+      CHECK(with.unguided_conjuncts.empty());
+      const auto doc = lgsst::io::result_json(robot, with, problem.name, seed);
+      CHECK(!doc.contains("unguided_conjuncts"));
+      if (without.statistics.iterations <= lgsst::detail::kSlice) {
+        CHECK(with.statistics.iterations == without.statistics.iterations);
+        CHECK(with.trajectory.controls == without.trajectory.controls);
+      }
+    }
+  });
+}
+
+namespace {
+
+// Independent unicycle integration: the exact arc of a constant (v, w) control (not the library's RK4).
+std::vector<Eigen::Vector3d> unicycle_arcs(const Eigen::Vector3d& start,
+                                           const std::vector<Eigen::Vector2d>& u,
+                                           const std::vector<int>& steps, double h) {
+  std::vector<Eigen::Vector3d> out{start};
+  Eigen::Vector3d x = start;
+  for (std::size_t i = 0; i < u.size(); ++i)
+    for (int s = 0; s < steps[i]; ++s) {
+      const double v = u[i][0], w = u[i][1];
+      if (std::abs(w) < 1e-9) {
+        x[0] += v * h * std::cos(x[2]);
+        x[1] += v * h * std::sin(x[2]);
+      } else {
+        x[0] += v / w * (std::sin(x[2] + w * h) - std::sin(x[2]));
+        x[1] -= v / w * (std::cos(x[2] + w * h) - std::cos(x[2]));
+        x[2] = std::remainder(x[2] + w * h, 2 * M_PI);
+      }
+      out.push_back(x);
+    }
+  return out;
+}
+
+bool in_box(const Eigen::Vector3d& p, double x0, double x1, double y0, double y1) {
+  return p[0] >= x0 && p[0] <= x1 && p[1] >= y0 && p[1] <= y1;
+}
+
+}  // namespace
+
+TEST_CASE("templates end to end: keep-out and key-door problems re-integrate and re-evaluate",
+          "[portfolio][planner][e2e]") {
+  // Short budgets, stop at the first solution; each trajectory is re-integrated independently and
+  // checked by hand against its specification, and its offline robustness recomputed.
+  for (const char* name : {"issue-keepout", "issue-key-door"}) {
+    auto problem = lgsst::io::load_problem(problem_path(name));
+    const lgsst::dynamics::Unicycle robot(problem.robot.speed, problem.robot.turn_rate);
+    const auto start = lgsst::io::start_state(robot, problem);
+    const auto formula = lgsst::io::parse_spec(robot, problem);
+    int solved = 0;
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      lgsst::PlannerOptions o = problem.planner;
+      o.seed = seed;
+      o.stop_at_first = true;
+      o.time_limit = 60;
+      o.max_iterations = 400000;
+      const auto r = lgsst::plan(robot, problem.workspace, start, formula, o);
+      INFO(name << " seed " << seed << ": " << r.notes);
+      CHECK(r.unguided_conjuncts.empty());
+      if (!r.satisfied) continue;
+      ++solved;
+      std::vector<Eigen::Vector2d> u;
+      for (const auto& c : r.trajectory.controls) u.emplace_back(c[0], c[1]);
+      const auto x = unicycle_arcs(start, u, r.trajectory.durations, o.step);
+      REQUIRE(x.size() == r.trajectory.states.size());
+      for (std::size_t k = 0; k < x.size(); ++k) {
+        REQUIRE((x[k].head<2>() - r.trajectory.states[k].head<2>()).norm() < 1e-4);
+        REQUIRE(problem.workspace.valid(Vec2(x[k][0], x[k][1])));
+      }
+      std::vector<double> flat;
+      for (const auto& s : r.trajectory.states) flat.insert(flat.end(), s.data(), s.data() + 3);
+      REQUIRE(r.robustness ==
+              lgsst::stl::robustness(formula, lgsst::stl::SignalView{r.trajectory.times, flat, 3}));
+      // By hand, on the independent samples.
+      bool goal = false, door_before_key = false, key = false;
+      for (std::size_t k = 0; k < x.size(); ++k) {
+        const double t = r.trajectory.times[k];
+        if (std::string(name) == "issue-keepout") {
+          if (t <= 12) REQUIRE(!in_box(x[k], 4 - 1e-3, 6 + 1e-3, 3 - 1e-3, 7 + 1e-3));
+          goal = goal || (t <= 12 && in_box(x[k], 8 + 1e-3, 9 - 1e-3, 4.5 + 1e-3, 5.5 - 1e-3));
+        } else {
+          key = key || (t <= 40 && std::hypot(x[k][0] - 2, x[k][1] - 8.5) < 0.5 - 1e-3);
+          if (!key) door_before_key = door_before_key || in_box(x[k], 4.8, 5.2, 4, 6);
+          goal = goal || (t <= 60 && std::hypot(x[k][0] - 8.5, x[k][1] - 5) < 0.5 - 1e-3);
+        }
+      }
+      CHECK(goal);
+      if (std::string(name) == "issue-key-door") {
+        CHECK(key);
+        CHECK(!door_before_key);
+      }
+    }
+    INFO(name);
+    CHECK(solved >= 3);
+  }
+}
