@@ -193,8 +193,11 @@ TEST_CASE("an impossible deadline ends at the time limit with the best trajector
 }
 
 TEST_CASE("the cancellation hook stops planning early and keeps the best trajectory", "[e2e][planner]") {
-  // Experiment 2 with a 60 s limit: cancelled from another thread after 0.5 s, plan() must return
-  // within about a second with a trajectory as complete as at a time limit.
+  // Experiment 2 with a 60 s limit. The flag is raised from the progress hook, i.e. at a known
+  // iteration, so the check is exact and does not depend on how threads are scheduled (valgrind runs
+  // one thread at a time): the planner polls the flag every 32 iterations, so it must stop within one
+  // poll period of the iteration at which the flag was raised, with a trajectory as complete as at a
+  // time limit.
   auto problem = lgsst::io::load_problem(problem_path("paper-exp2"));
   const lgsst::dynamics::Ackermann car(problem.robot.wheelbase, problem.robot.speed, problem.robot.steering);
   const auto start = lgsst::io::start_state(car, problem);
@@ -202,21 +205,40 @@ TEST_CASE("the cancellation hook stops planning early and keeps the best traject
   std::atomic<bool> cancel{false};
   problem.planner.time_limit = 60;
   problem.planner.cancel = &cancel;
+  lgsst::PlanHooks hooks;
+  hooks.progress_period = 0.01;
+  std::uint64_t raised_at = 0;
+  hooks.on_progress = [&](const lgsst::ProgressSample& s) {
+    if (raised_at == 0 && s.iterations >= 2000) {
+      raised_at = s.iterations;
+      cancel.store(true);
+    }
+  };
+  const auto r = lgsst::plan(car, problem.workspace, start, formula, problem.planner, hooks);
+  REQUIRE(raised_at > 0);
+  REQUIRE(r.statistics.iterations >= raised_at);
+  REQUIRE(r.statistics.iterations <= raised_at + 32);
+  REQUIRE(r.statistics.planning_time < 30);  // not the 60 s limit
+  REQUIRE(!r.trajectory.states.empty());
+  REQUIRE(r.trajectory.states.size() == r.trajectory.times.size());
+  // Raised from another thread, as a library user (or a signal handler) would: plan() returns long
+  // before its limit. The bound is loose on purpose: under valgrind the raising thread may wait seconds
+  // for its turn.
+  cancel.store(false);
   std::thread canceller([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
     cancel.store(true);
   });
-  const auto r = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
+  const auto threaded = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
   canceller.join();
-  REQUIRE(r.statistics.planning_time >= 0.45);
-  REQUIRE(r.statistics.planning_time < 0.5 + 1.0 * kSlowdown);
-  REQUIRE(!r.trajectory.states.empty());
-  REQUIRE(r.statistics.iterations > 0);
-  // Cancelled before planning starts: returns at once with the start alone or a short trajectory.
-  cancel.store(true);
+  REQUIRE(threaded.statistics.planning_time >= 0.25);
+  REQUIRE(threaded.statistics.planning_time < 30);
+  REQUIRE(!threaded.trajectory.states.empty());
+  // Raised before planning starts: no iteration at all, the start alone is returned.
   const auto early = lgsst::plan(car, problem.workspace, start, formula, problem.planner);
-  REQUIRE(early.statistics.planning_time < 0.5 * kSlowdown);
+  REQUIRE(early.statistics.iterations == 0);
   REQUIRE(!early.trajectory.states.empty());
+  REQUIRE_FALSE(early.satisfied);
 }
 
 TEST_CASE("safety conjuncts outside the fragment are honoured", "[e2e][planner]") {

@@ -18,6 +18,7 @@
 #include <lgsst/world/workspace.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
@@ -36,6 +37,8 @@ struct RrtStarOptions {
   double goal_bias = 0.05;  ///< probability of sampling the target point
   double margin = 0.1;   ///< clearance the path keeps from obstacles and walls, beyond the robot radius (m)
   bool simplify = true;  ///< shortcut the raw tree path (greedy, then random partial shortcuts)
+  /// Raised: stop drawing samples (polled every 64), keeping the path found so far, if any.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 namespace detail {
@@ -204,6 +207,7 @@ inline std::optional<std::vector<Vec2>> rrt_star(const world::Workspace& ws, con
   auto edge_req = [&](int a, double rq_new) { return std::min(req[static_cast<std::size_t>(a)], rq_new); };
 
   for (int it = 0; it < options.iterations; ++it) {
+    if (it % 64 == 63 && options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) break;
     const bool to_goal = rng.bernoulli(options.goal_bias);
     Vec2 q = to_goal ? to : Vec2(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()));
     const auto nearest = kd.nearest({q.x(), q.y()});
