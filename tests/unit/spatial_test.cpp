@@ -448,3 +448,40 @@ TEST_CASE("grid index validates its input and answers NaN queries with nothing",
   CHECK(g.size() == 0);
   CHECK(!g.nearest({0, 0, 0}));
 }
+
+TEST_CASE("grid nearest: a gridded coordinate every point shares, and queries far from every point",
+          "[spatial]") {
+  // SST-STL's selection index grids the time coordinate, which is 0 for every node of an unscheduled
+  // tree and lies on a cell boundary; the shell search must still stop early, and must stay exact
+  // when it grows many shells (sparse points, far queries) or falls back to the scan of every cell.
+  for (const double cell : {0.1, 0.5, 3.0}) {
+    Rng rng(7100 + static_cast<std::uint64_t>(cell * 10));
+    GridIndex<4> index(cell, {0, 1, 3});
+    TaggedBrute<4> brute;
+    std::vector<std::size_t> live;
+    for (int step = 0; step < 3000; ++step) {
+      const double u = rng.uniform01();
+      if (u < 0.5 || live.empty()) {
+        const std::array<double, 4> p{rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-1, 1), 0.0};
+        const auto tag = static_cast<std::uint64_t>(rng.uniform_int(0, 1));
+        const std::size_t id = static_cast<std::size_t>(step);
+        index.insert(id, p, tag);
+        brute.pts[id] = {p, tag};
+        live.push_back(id);
+      } else if (u < 0.8) {
+        const auto j =
+            static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(live.size()) - 1));
+        index.remove(live[j]);
+        brute.pts.erase(live[j]);
+        live[j] = live.back();
+        live.pop_back();
+      } else {
+        const double spread = rng.bernoulli(0.5) ? 6.0 : 40.0;
+        const std::array<double, 4> q{rng.uniform(-spread, spread), rng.uniform(-spread, spread),
+                                      rng.uniform(-1, 1), rng.bernoulli(0.8) ? 0.0 : rng.uniform(-2, 2)};
+        const auto tag = static_cast<std::uint64_t>(rng.uniform_int(0, 2));  // tag 2: never used
+        check_tagged(index, brute, q, tag, cell, true);
+      }
+    }
+  }
+}

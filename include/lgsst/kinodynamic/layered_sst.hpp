@@ -88,12 +88,16 @@ class LayeredSst {
   using WitnessPoint = std::array<double, kWitDim>;
 
   /// `lead` may be null (SST-STL); `schedule` (a time parametrisation of `lead`) may be null too.
-  /// Dynamics, workspace, monitor, lead and schedule must outlive the planner.
+  /// `spec` (optional) is the formula the monitor was compiled from: when the monitor is not exact
+  /// (nested temporal operators), candidate nodes are decided by its offline robustness (see
+  /// check_candidate()). Dynamics, workspace, monitor, lead, schedule and spec must outlive the planner.
   LayeredSst(const D& dynamics, const world::Workspace& workspace, const State& start,
              const stl::Monitor& monitor, std::span<const TimedGoal> goals, const geometric::LeadPath* lead,
-             const SstOptions& options, std::uint64_t seed, const geometric::TimedLead* schedule = nullptr)
+             const SstOptions& options, std::uint64_t seed, const geometric::TimedLead* schedule = nullptr,
+             const stl::Formula* spec = nullptr)
       : dyn_(dynamics),
         mon_(monitor),
+        offline_(monitor.exact() ? nullptr : spec),
         opt_(checked(options, lead != nullptr)),
         guide_(dynamics, workspace, goals, lead, schedule, options),
         metric_(dynamics, options.angle_weight),
@@ -145,6 +149,12 @@ class LayeredSst {
         progress(stats());
         next_progress =
             now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(progress_period));
+      }
+      if (offline_ != nullptr && pending_ != kNoNode &&
+          (stats_.iterations / kCheck) % kChecksPerCandidate == 0) {
+        check_candidate(pending_);
+        pending_ = kNoNode;
+        if (stats_.solved && opt_.stop_at_first) return finish(progress);
       }
       if (now >= deadline) return finish(progress);
       if (stop != nullptr && stop->load(std::memory_order_relaxed)) return finish(progress);
@@ -212,7 +222,12 @@ class LayeredSst {
   bool solved() const noexcept { return stats_.solved; }
 
   /// The best satisfying trajectory if any, else the best unsatisfying one (highest robustness).
-  ControlSequence<D> best() const { return extract(stats_.solved ? best_.solution : best_.partial); }
+  ControlSequence<D> best() const {
+    if (!stats_.solved) return extract(best_.partial);
+    ControlSequence<D> out = extract(best_.solution);
+    out.robustness = best_.solution_rho;  // the offline value when check_candidate() decided it
+    return out;
+  }
 
   /// The edges of every live node as chains of segments (for pictures): each edge re-integrated,
   /// keeping every `stride`-th step and the end.
@@ -476,6 +491,12 @@ class LayeredSst {
       stats_.best_robustness = rho;
       return;
     }
+    // A formula the monitor cannot decide (nested temporal operators): nodes that have met every
+    // goal of the task (or any node, without goals) are candidates for the offline check; the latest
+    // one is checked at the next check point, see run().
+    if (offline_ != nullptr && nodes_.progress(id) == all_goals_ &&
+        (!stats_.solved || cost < stats_.best_cost))
+      pending_ = id;
     if (stats_.solved) return;
     // Partial: more goals met first, then higher robustness, then higher star robustness.
     const int met = std::popcount(nodes_.progress(id));
@@ -490,6 +511,42 @@ class LayeredSst {
     best_.partial_rho = rho;
     best_.partial_star = star;
     stats_.best_robustness = std::max(stats_.best_robustness, rho);
+  }
+
+  /// The offline goal test of a candidate node (formulas outside the monitor's exact fragment): the
+  /// root-to-node trajectory re-integrated exactly as the tree integrated it and its robustness
+  /// computed by stl::robustness, the ground truth of docs/formats.md section 2. Satisfying nodes
+  /// become the solution as in consider(). This allocates (the evaluator's windows), which is why it
+  /// runs once per kChecksPerCandidate * kCheck iterations at most, not per node.
+  void check_candidate(NodeId id) {
+    if (!nodes_.alive(id)) return;
+    ++stats_.offline_checks;
+    check_controls_.clear();
+    check_durations_.clear();
+    for (NodeId n = id; to_int(n) > 0; n = nodes_.parent(n)) {
+      check_controls_.push_back(nodes_.control(n));
+      check_durations_.push_back(nodes_.steps(n));
+    }
+    std::reverse(check_controls_.begin(), check_controls_.end());
+    std::reverse(check_durations_.begin(), check_durations_.end());
+    simulate(dyn_, opt_.integration, opt_.step, nodes_.state(NodeId{0}),
+             std::span<const Control>(check_controls_), std::span<const int>(check_durations_), check_times_,
+             check_states_);
+    check_flat_.clear();
+    for (const auto& x : check_states_)
+      check_flat_.insert(check_flat_.end(), x.data(), x.data() + D::kStateDim);
+    const double rho = stl::robustness(*offline_, stl::SignalView{check_times_, check_flat_, D::kStateDim});
+    if (!(rho >= 0)) return;
+    const double cost = nodes_.cost(id);
+    if (stats_.solved && !(cost < stats_.best_cost || (cost == stats_.best_cost && rho > best_.solution_rho)))
+      return;
+    if (!stats_.solved)
+      stats_.first_solution_time = std::chrono::duration<double>(Clock::now() - run_started_).count();
+    stats_.solved = true;
+    best_.solution = id;
+    best_.solution_rho = rho;
+    stats_.best_cost = cost;
+    stats_.best_robustness = rho;
   }
 
   ControlSequence<D> extract(NodeId id) const {
@@ -524,9 +581,13 @@ class LayeredSst {
   // Cells twice the query radius: every ball meets 2 cells per gridded coordinate (measured best,
   // docs/benchmarks.md).
   static constexpr double kCellPerRadius = 2.0;
+  // Offline candidate checks (check_candidate) at most once per this many clock checks (256
+  // iterations): one check re-integrates and evaluates a whole trajectory, some hundred iterations' work.
+  static constexpr std::uint64_t kChecksPerCandidate = 8;
 
   const D& dyn_;
   const stl::Monitor& mon_;
+  const stl::Formula* offline_;  // null when the monitor is exact (it decides every node itself)
   SstOptions opt_;
   Guidance<D> guide_;
   Metric metric_;
@@ -543,6 +604,12 @@ class LayeredSst {
   Radii radii_;
   Clock::time_point run_started_{};
   Incumbents best_;
+  NodeId pending_ = kNoNode;  // the latest candidate for check_candidate()
+  // Buffers of check_candidate(), reused.
+  std::vector<Control> check_controls_;
+  std::vector<int> check_durations_;
+  std::vector<double> check_times_, check_flat_;
+  std::vector<State> check_states_;
 };
 
 }  // namespace lgsst::kino

@@ -69,9 +69,10 @@ struct SstStats {
       -1;  ///< seconds from the start of run() to the first satisfying node, -1 if none
   std::uint64_t rejected_collision = 0, rejected_propagation = 0, rejected_layer = 0, rejected_horizon = 0,
                 rejected_dominated = 0;
-  int sst_star_phase = 0;         ///< SST* phases completed (radii shrunk this many times)
-  double selection_radius = 0.0;  ///< current best-near radius (shrinks with SST*)
-  double pruning_radius = 0.0;    ///< current witness radius (shrinks with SST*)
+  std::uint64_t offline_checks = 0;  ///< candidates decided by offline robustness (monitor not exact)
+  int sst_star_phase = 0;            ///< SST* phases completed (radii shrunk this many times)
+  double selection_radius = 0.0;     ///< current best-near radius (shrinks with SST*)
+  double pruning_radius = 0.0;       ///< current witness radius (shrinks with SST*)
 };
 
 /// Throws InvalidArgument naming the first bad option; `guided` = a lead path is given (its radii count).

@@ -94,6 +94,7 @@ struct SearchInputs {
   const world::Workspace& lead_world;  ///< where lead paths are planned (TaskWorld::lead_world)
   const typename D::State& start;      ///< normalised
   const stl::Monitor& monitor;
+  const stl::Formula& spec;  ///< what the monitor was compiled from (offline goal test when it is not exact)
   std::span<const TimedGoal> goals;
   std::span<const task::CandidateOrder> orders;  ///< empty = one unguided job (SST-STL)
   const PlannerOptions& options;
@@ -256,12 +257,14 @@ class OrderSearch {
     geometric::RrtStarOptions ropt;
     ropt.iterations = o.lead_iterations;
     ropt.margin = o.lead_margin;
+    ropt.cancel = o.cancel;
     try {
       job.lead = std::make_unique<geometric::LeadPath>(geometric::LeadPath::plan(
           in_.lead_world, in_.dynamics.position(in_.start), in_.goals, order, ropt, lead_rng));
     } catch (const Error& e) {
       job.failed = true;
-      job.failure = e.what();
+      job.failure =
+          o.cancel != nullptr && o.cancel->load() ? "cancelled while planning the lead path" : e.what();
       return false;
     }
     if (o.timed_lead) {
@@ -280,7 +283,7 @@ class OrderSearch {
     if (job.order >= 0 && !plan_lead(job)) return false;
     job.planner = std::make_unique<Planner>(
         in_.dynamics, in_.workspace, in_.start, in_.monitor, in_.goals, job.lead.get(), in_.sst,
-        mix_seed(in_.options.seed, static_cast<std::uint64_t>(job.order + 1)), job.schedule.get());
+        mix_seed(in_.options.seed, static_cast<std::uint64_t>(job.order + 1)), job.schedule.get(), &in_.spec);
     return true;
   }
 

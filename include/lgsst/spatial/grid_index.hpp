@@ -32,9 +32,10 @@
 namespace lgsst::spatial {
 
 /// Points in R^Dim under caller ids, each with a tag, bucketed in cubic cells of edge `cell` over the
-/// G coordinates `dims`. Radius queries cost the cells the ball overlaps; nearest() looks one cell
-/// around the query, then walks the other occupied cells, skipping those whose box is farther than
-/// the best point so far (its cost grows with the number of cells, not of points).
+/// G coordinates `dims`. Radius queries cost the cells the ball overlaps; nearest() searches growing
+/// shells of cells around the query while they cost less than one pass over the occupied cells, then
+/// walks the other occupied cells, skipping those whose box is farther than the best point so far
+/// (its cost grows with the number of cells, not of points).
 template <int Dim, int G = (Dim < 3 ? Dim : 3)>
 class GridIndex {
   static_assert(Dim >= 1 && G >= 1 && G <= Dim, "GridIndex needs 1 <= G <= Dim");
@@ -198,7 +199,11 @@ class GridIndex {
     Key centre;
     centre.tag = tag;
     for (int g = 0; g < G; ++g) centre.c[g] = coord(q[dims_[g]]);
-    for (std::int64_t k = 0; k <= 1; ++k) {
+    // Shells grow while their cells cost less than one pass over the occupied cells (step 2).
+    const double budget = static_cast<double>(std::max<std::size_t>(kMinScanCells, cells_.size()));
+    double work = 0.0;
+    std::int64_t k = 0;
+    for (;; ++k) {
       Key key = centre;
       for (int g = 0; g < G; ++g) key.c[g] = centre.c[g] - k;
       for (;;) {
@@ -217,7 +222,15 @@ class GridIndex {
         }
         if (g == G) break;
       }
-      if (found && best_d2 < block_face_d2(q, centre, k)) return Hit{best, std::sqrt(best_d2)};
+      // No face beyond which a point could lie (the block covers every occupied cell): all seen.
+      const double face_d2 = block_face_d2(q, centre, k);
+      if (face_d2 == std::numeric_limits<double>::infinity()) {
+        if (!found) return std::nullopt;
+        return Hit{best, std::sqrt(best_d2)};
+      }
+      if (found && best_d2 < face_d2) return Hit{best, std::sqrt(best_d2)};
+      work += std::pow(static_cast<double>(2 * k + 3), G);  // the next block
+      if (work > budget) break;
     }
     // 2. Farther: every other occupied cell whose box could hold a point as near as the best so
     //    far (cost: the number of cells, not of points); the nearest box first if nothing was found.
@@ -235,9 +248,9 @@ class GridIndex {
     }
     for (const Cell& cell : cells_) {
       if (cell.key.tag != tag || cell.head == kNil || box_d2(q, cell.key) > best_d2) continue;
-      bool seen = true;  // within shell 1: visited above
+      bool seen = true;  // within shell k: visited above
       for (int g = 0; g < G; ++g)
-        seen = seen && cell.key.c[g] >= centre.c[g] - 1 && cell.key.c[g] <= centre.c[g] + 1;
+        seen = seen && cell.key.c[g] >= centre.c[g] - k && cell.key.c[g] <= centre.c[g] + k;
       if (!seen) visit_cell(cell);
     }
     if (!found) return std::nullopt;
@@ -252,6 +265,8 @@ class GridIndex {
     prev_.clear();
     next_.clear();
     cells_.clear();
+    lo_.fill(std::numeric_limits<std::int64_t>::max());
+    hi_.fill(std::numeric_limits<std::int64_t>::min());
     table_.assign(kInitialTable, kNil);
     where_.clear();
   }
@@ -312,12 +327,20 @@ class GridIndex {
     for (int g = 0; g < G; ++g) {
       if (centre.c[g] - k <= -kEdge || centre.c[g] + k + 1 >= kEdge) return 0.0;
       const double x = q[dims_[g]];
-      const double lo = static_cast<double>(centre.c[g] - k) * cell_;
-      const double hi = static_cast<double>(centre.c[g] + k + 1) * cell_;
-      face = std::min({face, x - lo, hi - x});
+      // A face counts only if some cell lies beyond it: a coordinate that every point shares (the
+      // time of an unscheduled tree, always 0, on a cell boundary) must not hold the bound at 0.
+      if (lo_[g] < centre.c[g] - k) face = std::min(face, x - static_cast<double>(centre.c[g] - k) * cell_);
+      if (hi_[g] > centre.c[g] + k) face = std::min(face, static_cast<double>(centre.c[g] + k + 1) * cell_ - x);
     }
+    if (face == std::numeric_limits<double>::infinity()) return face;
     face = std::max(0.0, face - (std::abs(q[dims_[0]]) + cell_) * 1e-9);
     return face * face;
+  }
+
+  static std::array<std::int64_t, G> filled(std::int64_t v) noexcept {
+    std::array<std::int64_t, G> a;
+    a.fill(v);
+    return a;
   }
 
   static double dist2(const Point& q, const Point& p) noexcept {
@@ -357,6 +380,10 @@ class GridIndex {
     if (2 * (cells_.size() + 1) > table_.size()) grow_table();
     const auto c = static_cast<std::uint32_t>(cells_.size());
     cells_.push_back(Cell{k, kNil});
+    for (int g = 0; g < G; ++g) {
+      lo_[g] = std::min(lo_[g], k.c[g]);
+      hi_[g] = std::max(hi_[g], k.c[g]);
+    }
     place(c);
     return c;
   }
@@ -391,6 +418,10 @@ class GridIndex {
   std::vector<std::uint32_t> prev_, next_;  // the slot's neighbours in its cell's list
   // Cells and their open-addressing table (linear probing, load <= 1/2, cells never removed).
   std::vector<Cell> cells_;
+  // Range of the cell coordinates of every cell ever made (cells are never removed): no point lies
+  // outside it, whatever its tag.
+  std::array<std::int64_t, G> lo_ = filled(std::numeric_limits<std::int64_t>::max());
+  std::array<std::int64_t, G> hi_ = filled(std::numeric_limits<std::int64_t>::min());
   std::vector<std::uint32_t> table_;
   detail::IdMap where_;  // id -> slot
 };
