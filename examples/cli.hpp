@@ -12,6 +12,7 @@
 #include <system_error>
 
 #include "lgsst/core/error.hpp"
+#include "lgsst/core/format.hpp"
 #include "lgsst/io/problem.hpp"
 
 namespace lgsst::cli {
@@ -34,10 +35,7 @@ T parse_number(const std::string& flag, const std::string& text) {
 /// A number for humans: `digits` significant digits, "inf"/"-inf", "-" for NaN.
 inline std::string fmt(double v, int digits = 4) {
   if (std::isnan(v)) return "-";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
+  return lgsst::format_significant(v, digits);
 }
 
 /// The value of --time-limit: the same range as the problem file's planner.time_limit.

@@ -72,7 +72,7 @@ class DoubleIntegrator {
       throw InvalidArgument("double-integrator: the robot cannot move: velocity is [0, 0]");
     if (!std::isfinite(velocity_weight) || !(velocity_weight >= 0.0))
       throw InvalidArgument("double-integrator: velocity_weight must be finite and >= 0, got " +
-                            detail::fmt(velocity_weight));
+                            format_number(velocity_weight));
   }
 
   /// "x", "y", "vx", "vy".

@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "lgsst/core/error.hpp"
+#include "lgsst/core/format.hpp"
 
 namespace lgsst::io {
 
@@ -122,16 +123,9 @@ enum class LogStatus : int {
   Abort
 };
 
-/// Shortest text (15-17 significant digits) that reads back to `v`; "inf", "-inf", "nan" otherwise.
+/// Shortest text that reads back to `v`; "inf", "-inf", "nan" (format_number, core/format.hpp).
 inline std::string round_trip(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[40];
-  for (int digits = 15; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    if (digits == 17 || std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
+  return format_number(v);
 }
 
 /// The "status" enum of OMPL's Benchmark (PlannerStatus::asString() of every StatusType, in order), with

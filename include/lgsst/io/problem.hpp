@@ -111,16 +111,9 @@ inline std::string child(const std::string& path, std::size_t index) {
   return path + "/" + std::to_string(index);
 }
 
-/// Shortest text that reads back to the same double ("0.5", "1", "1e+30").
+/// The library's number text (core/format.hpp), under its old name here.
 inline std::string num(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[40];
-  for (int prec = 1; prec <= 17; ++prec) {
-    std::snprintf(buf, sizeof buf, "%.*g", prec, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
+  return format_number(v);
 }
 
 /// Deepest JSON nesting a problem file may have (a real one needs 6); deeper input is rejected while

@@ -4,6 +4,7 @@
 /// legend, a colour bar and a 1 m scale bar. World coordinates are metres with y up; the SVG has y down.
 
 #include <lgsst/core/error.hpp>
+#include <lgsst/core/format.hpp>
 #include <lgsst/core/geometry.hpp>
 #include <lgsst/geometric/lead_path.hpp>
 #include <lgsst/io/file.hpp>
@@ -80,9 +81,7 @@ void append(std::string& out, const Parts&... parts) {
 /// Short number for labels: "6", "20", "1.25", "inf".
 inline std::string label_num(double v) {
   if (std::isinf(v)) return v > 0 ? "\xE2\x88\x9E" : "-\xE2\x88\x9E";  // infinity sign
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
+  return format_significant(v, 4);
 }
 
 /// Distinct colours for layers (Tableau 10 without orange, + 3).

@@ -92,17 +92,9 @@ inline std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) noexcept {
                                                            : a + b;
 }
 
-/// Shortest round-trip text for a number in messages ("6", "20", "1.25", "inf").
-inline std::string fmt_num(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-
 inline std::string goal_text(std::span<const TimedGoal> goals, int i) {
   const auto& g = goals[static_cast<std::size_t>(i)];
-  return "goal " + std::to_string(i) + " [" + fmt_num(g.a) + "," + fmt_num(g.b) + "]";
+  return "goal " + std::to_string(i) + " [" + format_significant(g.a) + "," + format_significant(g.b) + "]";
 }
 
 /// Depth-first enumeration state of candidate_plans().
@@ -207,7 +199,7 @@ inline CandidatePlans candidate_plans(std::span<const TimedGoal> goals, const Ve
   const std::size_t n = goals.size();
   if (n > 64) throw InvalidArgument("candidate_plans: at most 64 goals, got " + std::to_string(n), "spec");
   if (!(max_speed > 0.0))
-    throw InvalidArgument("candidate_plans: max_speed must be > 0, got " + detail::fmt_num(max_speed));
+    throw InvalidArgument("candidate_plans: max_speed must be > 0, got " + format_significant(max_speed));
   if (!start.allFinite()) throw InvalidArgument("candidate_plans: start is not finite");
   for (std::size_t i = 0; i < n; ++i) {
     const TimedGoal& g = goals[i];
@@ -261,8 +253,8 @@ inline CandidatePlans candidate_plans(std::span<const TimedGoal> goals, const Ve
     std::string after = "start";
     for (int k : s.fail_prefix) after += " -> " + std::to_string(k);
     const std::string why = detail::goal_text(goals, s.fail_goal) +
-                            " cannot be reached before t=" + detail::fmt_num(s.fail_time) + " (after " +
-                            after + ", straight lines at " + detail::fmt_num(max_speed) + " m/s)";
+                            " cannot be reached before t=" + format_significant(s.fail_time) + " (after " +
+                            after + ", straight lines at " + format_significant(max_speed) + " m/s)";
     text += out.feasible == 0 ? "no order meets the deadlines: " + why + "\n"
                               : "deadline pruning example: " + why + "\n";
   }

@@ -3,6 +3,7 @@
 /// radius r is collision-free at p when its disc stays inside W and keeps a distance > r from every obstacle.
 
 #include <lgsst/core/error.hpp>
+#include <lgsst/core/format.hpp>
 #include <lgsst/core/geometry.hpp>
 #include <lgsst/world/obstacle_grid.hpp>
 #include <lgsst/world/occupancy_grid.hpp>
@@ -27,13 +28,6 @@ inline std::string fmt_point(const Vec2& p) {
   std::ostringstream os;
   os.precision(17);
   os << "(" << p.x() << ", " << p.y() << ")";
-  return os.str();
-}
-
-inline std::string fmt_num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
   return os.str();
 }
 
@@ -88,13 +82,13 @@ class Workspace {
       throw InvalidArgument("workspace bounds must be finite, got lo = " + detail::fmt_point(lo_) +
                             ", hi = " + detail::fmt_point(hi_));
     if (!(lo_.x() < hi_.x()))
-      throw InvalidArgument("workspace x bounds must satisfy lo < hi, got [" + detail::fmt_num(lo_.x()) +
-                            ", " + detail::fmt_num(hi_.x()) + "]");
+      throw InvalidArgument("workspace x bounds must satisfy lo < hi, got [" + format_number(lo_.x()) + ", " +
+                            format_number(hi_.x()) + "]");
     if (!(lo_.y() < hi_.y()))
-      throw InvalidArgument("workspace y bounds must satisfy lo < hi, got [" + detail::fmt_num(lo_.y()) +
-                            ", " + detail::fmt_num(hi_.y()) + "]");
+      throw InvalidArgument("workspace y bounds must satisfy lo < hi, got [" + format_number(lo_.y()) + ", " +
+                            format_number(hi_.y()) + "]");
     if (!std::isfinite(r_) || r_ < 0.0)
-      throw InvalidArgument("robot radius must be finite and >= 0, got " + detail::fmt_num(r_));
+      throw InvalidArgument("robot radius must be finite and >= 0, got " + format_number(r_));
     r2_ = r_ * r_;
     grid_.reset(lo_, hi_, 0);
   }
@@ -120,7 +114,7 @@ class Workspace {
         throw InvalidArgument(where + "circle centre must be finite, got " + detail::fmt_point(c->center));
       if (!std::isfinite(c->radius) || !(c->radius > 0.0))
         throw InvalidArgument(where + "circle radius must be finite and > 0, got " +
-                              detail::fmt_num(c->radius));
+                              format_number(c->radius));
       p.kind = detail::Prepared::Kind::Circle;
       p.center = c->center;
       p.radius = c->radius;
