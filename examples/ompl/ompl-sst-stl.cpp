@@ -198,7 +198,7 @@ struct Shared {
 
 /// The paper's J of a state from its monitor record: J = -min(rho_bar, 0), star = 0.
 double node_j(const lgsst::stl::Monitor& m, const ob::State* s) {
-  return lgsst::kino::paper_node_cost(m.verdict(Layout::record(s)).star);
+  return lgsst::kinodynamic::paper_node_cost(m.verdict(Layout::record(s)).star);
 }
 
 /// Satisfaction as lgsst's planner decides it (LayeredSst::consider): exact value >= 0, else lo >= 0.
@@ -555,16 +555,16 @@ RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::P
     for (std::size_t i = 1; i < path->getStateCount(); ++i) path_cost += node_j(mon, path->getStates()[i]);
     std::vector<double> times;
     std::vector<typename D::State> states;
-    lgsst::kino::simulate(d, o.integration, o.step, x0, std::span<const typename D::Control>(controls),
-                          std::span<const int>(durations), times, states);
+    lgsst::kinodynamic::simulate(d, o.integration, o.step, x0, std::span<const typename D::Control>(controls),
+                                 std::span<const int>(durations), times, states);
     const auto* last = Layout::se2(path->getStates().back());
     end_mismatch =
         std::abs(states.back()[0] - last->getX()) > 1e-9 || std::abs(states.back()[1] - last->getY()) > 1e-9;
   }
   std::vector<double> times;
   std::vector<typename D::State> states;
-  lgsst::kino::simulate(d, o.integration, o.step, x0, std::span<const typename D::Control>(controls),
-                        std::span<const int>(durations), times, states);
+  lgsst::kinodynamic::simulate(d, o.integration, o.step, x0, std::span<const typename D::Control>(controls),
+                               std::span<const int>(durations), times, states);
   std::vector<double> flat;
   for (const auto& s : states) flat.insert(flat.end(), s.data(), s.data() + D::kStateDim);
   const double rho = lgsst::stl::robustness(f, lgsst::stl::SignalView{times, flat, D::kStateDim});

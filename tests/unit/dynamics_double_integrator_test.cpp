@@ -47,8 +47,8 @@ State closed_form(const DoubleIntegrator& d, const State& x0, const Control& u, 
 
 TEST_CASE("double integrator: names, bounds, derivative, max speed", "[dynamics][double-integrator]") {
   static_assert(lgsst::Dynamics<DoubleIntegrator>);
-  static_assert(lgsst::kino::VelocityPaced<DoubleIntegrator>);
-  static_assert(!lgsst::kino::VelocityPaced<lgsst::dynamics::SecondOrderCar>);
+  static_assert(lgsst::kinodynamic::VelocityPaced<DoubleIntegrator>);
+  static_assert(!lgsst::kinodynamic::VelocityPaced<lgsst::dynamics::SecondOrderCar>);
   const DoubleIntegrator d({-1.0, 2.0}, {-0.5, 1.5});
   REQUIRE(d.state_names().size() == 4);
   CHECK(d.state_names()[0] == "x");
@@ -189,8 +189,8 @@ TEST_CASE("double integrator: bad parameters name the value", "[dynamics][double
 
 TEST_CASE("double integrator: SST metric weighs the velocities", "[dynamics][double-integrator]") {
   const DoubleIntegrator d({-1.0, 1.0}, {-1.0, 1.0}, 0.25);
-  const lgsst::kino::StateMetric<DoubleIntegrator> metric(d, 0.3);
-  static_assert(lgsst::kino::StateMetric<DoubleIntegrator>::kDim == 4);  // no angle slots
+  const lgsst::kinodynamic::StateMetric<DoubleIntegrator> metric(d, 0.3);
+  static_assert(lgsst::kinodynamic::StateMetric<DoubleIntegrator>::kDim == 4);  // no angle slots
   const auto p = metric.embed(State(2.0, 3.0, 0.8, -0.4));
   CHECK(p[0] == 2.0);
   CHECK(p[1] == 3.0);
@@ -212,7 +212,7 @@ TEST_CASE("double integrator: pacing accelerates towards the scheduled velocity 
     const double t = rng.uniform(0, 12);
     const Vec2 want = schedule.desired_velocity(0, d.position(x), t, 0.8, d.max_speed());
     Control u(9, 9);
-    lgsst::kino::pace_acceleration(d, schedule, 0, x, t, 0.8, rng, u);
+    lgsst::kinodynamic::pace_acceleration(d, schedule, 0, x, t, 0.8, rng, u);
     // The scheduled velocity shrunk into the velocity box, its direction kept.
     const Vec2 target = want / std::max(1.0, want.cwiseAbs().maxCoeff());
     for (int i = 0; i < 2; ++i) {

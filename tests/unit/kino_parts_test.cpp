@@ -18,21 +18,21 @@ namespace {
 
 using lgsst::Vec2;
 using Car = lgsst::dynamics::Ackermann;
-using lgsst::kino::NodeId;
-using lgsst::kino::Rejection;
+using lgsst::kinodynamic::NodeId;
+using lgsst::kinodynamic::Rejection;
 
 const Car kCar(0.4, {0.0, 1.5}, {-0.5, 0.5});
 
-lgsst::kino::NodeData<Car> node(NodeId parent, double x) {
+lgsst::kinodynamic::NodeData<Car> node(NodeId parent, double x) {
   return {Eigen::Vector3d(x, 1, 0), 0, parent, Eigen::Vector2d::Zero(), 1, 0.0, 0, 0};
 }
 
 }  // namespace
 
 TEST_CASE("NodeStore: inactive leaves are deleted up the tree, never the root", "[kino]") {
-  lgsst::kino::NodeStore<Car> store(2);
+  lgsst::kinodynamic::NodeStore<Car> store(2);
   const double rec[2] = {1.5, -2.5};
-  const NodeId root = store.add(node(lgsst::kino::kNoNode, 0), rec);
+  const NodeId root = store.add(node(lgsst::kinodynamic::kNoNode, 0), rec);
   const NodeId a = store.add(node(root, 1), rec);
   const NodeId b = store.add(node(a, 2), rec);
   const NodeId c = store.add(node(a, 3), rec);
@@ -58,7 +58,7 @@ TEST_CASE("NodeStore: inactive leaves are deleted up the tree, never the root", 
 }
 
 TEST_CASE("NodeStore: bytes_per_node counts every array", "[kino]") {
-  const lgsst::kino::NodeStore<Car> store(7);
+  const lgsst::kinodynamic::NodeStore<Car> store(7);
   const std::size_t expected = sizeof(Car::State) + sizeof(std::int64_t) + sizeof(NodeId) +
                                sizeof(Car::Control) + sizeof(int) + sizeof(double) + sizeof(int) +
                                sizeof(std::uint32_t) + sizeof(int) + 2 * sizeof(std::uint8_t) +
@@ -69,12 +69,12 @@ TEST_CASE("NodeStore: bytes_per_node counts every array", "[kino]") {
 TEST_CASE("Guidance: propagation is cut at the horizon and rejected with its reason", "[kino]") {
   lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8));
   ws.add(lgsst::world::Box{Vec2(3, 0), Vec2(4, 8)});  // a wall across the room at x in [3, 4]
-  lgsst::kino::SstOptions o;
+  lgsst::kinodynamic::SstOptions o;
   o.horizon = 1.0;  // 20 steps of 0.05 s
   const lgsst::geometric::LeadPath lead({{Vec2(0.5, 1), Vec2(2.5, 1)}},
                                         {lgsst::Region::circle(Vec2(2.5, 1), 0.3)});
   const std::vector<lgsst::TimedGoal> goals;
-  const lgsst::kino::Guidance<Car> guide(kCar, ws, goals, &lead, nullptr, o);
+  const lgsst::kinodynamic::Guidance<Car> guide(kCar, ws, goals, &lead, nullptr, o);
   std::vector<Car::State> out(60);
   const Eigen::Vector3d x0(0.5, 1, 0);
   const Eigen::Vector2d straight(1.0, 0.0);
@@ -89,27 +89,27 @@ TEST_CASE("Guidance: propagation is cut at the horizon and rejected with its rea
   // Straight on at 1.5 m/s for 2 s: the wall at x = 3 comes before x = 3.3, where the edge would be
   // farther than r_prop = 0.8 from the lead path's end (2.5, 1).
   o.horizon = 60;
-  const lgsst::kino::Guidance<Car> far(kCar, ws, goals, &lead, nullptr, o);
+  const lgsst::kinodynamic::Guidance<Car> far(kCar, ws, goals, &lead, nullptr, o);
   REQUIRE(far.propagate(x0, 0, Eigen::Vector2d(1.5, 0), 40, out).rejected == Rejection::Collision);
   // Upwards (theta = pi/2) from (0.5, 1): farther than 0.8 from the lead path before any obstacle.
   REQUIRE(far.propagate(Eigen::Vector3d(0.5, 1, M_PI / 2), 0, straight, 40, out).rejected ==
           Rejection::Propagation);
   // Without the propagation check the same edge passes.
   o.propagation_check = false;
-  const lgsst::kino::Guidance<Car> unchecked(kCar, ws, goals, &lead, nullptr, o);
+  const lgsst::kinodynamic::Guidance<Car> unchecked(kCar, ws, goals, &lead, nullptr, o);
   REQUIRE(unchecked.propagate(Eigen::Vector3d(0.5, 1, M_PI / 2), 0, straight, 40, out).rejected ==
           Rejection::None);
 }
 
 TEST_CASE("Guidance: uniform samples lie in the workspace, goal-biased ones in a goal", "[kino]") {
   const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8));
-  lgsst::kino::SstOptions o;
+  lgsst::kinodynamic::SstOptions o;
   o.goal_bias = 1.0;
   std::vector<lgsst::TimedGoal> goals(1);
   goals[0].region = lgsst::Region::circle(Vec2(5, 4), 0.3);
-  const lgsst::kino::Guidance<Car> biased(kCar, ws, goals, nullptr, nullptr, o);
+  const lgsst::kinodynamic::Guidance<Car> biased(kCar, ws, goals, nullptr, nullptr, o);
   o.goal_bias = 0.0;
-  const lgsst::kino::Guidance<Car> uniform(kCar, ws, goals, nullptr, nullptr, o);
+  const lgsst::kinodynamic::Guidance<Car> uniform(kCar, ws, goals, nullptr, nullptr, o);
   lgsst::Rng rng(5);
   for (int i = 0; i < 1000; ++i) {
     const auto s = biased.sample(rng);
@@ -123,8 +123,8 @@ TEST_CASE("Guidance: uniform samples lie in the workspace, goal-biased ones in a
 }
 
 TEST_CASE("WitnessSet: nearest witness of the class within the radius", "[kino]") {
-  lgsst::kino::WitnessSet<lgsst::spatial::GridIndex<3>, 3> w(0.5, std::array<int, 3>{0, 1, 2});
-  const auto tag0 = lgsst::kino::witness_tag(0, 0), tag1 = lgsst::kino::witness_tag(1, 0);
+  lgsst::kinodynamic::WitnessSet<lgsst::spatial::GridIndex<3>, 3> w(0.5, std::array<int, 3>{0, 1, 2});
+  const auto tag0 = lgsst::kinodynamic::witness_tag(0, 0), tag1 = lgsst::kinodynamic::witness_tag(1, 0);
   w.add({0, 0, 0}, tag0, NodeId{7});
   w.add({0.25, 0, 0}, tag0, NodeId{8});
   w.add({0.05, 0, 0}, tag1, NodeId{9});
@@ -136,5 +136,5 @@ TEST_CASE("WitnessSet: nearest witness of the class within the radius", "[kino]"
   REQUIRE(w.representative(1) == NodeId{8});
   w.represent(1, NodeId{11});
   REQUIRE(w.representative(1) == NodeId{11});
-  REQUIRE(lgsst::kino::witness_tag(3, 5) == ((std::uint64_t{5} << 32) | 3));
+  REQUIRE(lgsst::kinodynamic::witness_tag(3, 5) == ((std::uint64_t{5} << 32) | 3));
 }

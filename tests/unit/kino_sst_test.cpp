@@ -19,7 +19,7 @@ namespace {
 
 using lgsst::Vec2;
 using Car = lgsst::dynamics::Ackermann;
-using Sst = lgsst::kino::LayeredSst<Car>;
+using Sst = lgsst::kinodynamic::LayeredSst<Car>;
 
 const char* kSpec =
     "F[0,3](dist((x,y),(0.5,4)) <= 0.3) & F[6,20](dist((x,y),(5,4)) <= 0.3) & "
@@ -69,7 +69,7 @@ std::vector<double> flatten(const std::vector<Car::State>& xs) {
   return f;
 }
 
-void check_tree(const Sst& sst, const World& w, const lgsst::kino::SstOptions& o,
+void check_tree(const Sst& sst, const World& w, const lgsst::kinodynamic::SstOptions& o,
                 const lgsst::geometric::LeadPath* lead, bool expect_pruning) {
   struct N {
     int parent;
@@ -144,9 +144,9 @@ void check_tree(const Sst& sst, const World& w, const lgsst::kino::SstOptions& o
     const auto seq = sst.path_to(id);
     std::vector<double> t;
     std::vector<Car::State> xs;
-    lgsst::kino::simulate(w.car, o.integration, o.step, Car::State(0.5, 1.0, M_PI / 2),
-                          std::span<const Car::Control>(seq.controls), std::span<const int>(seq.durations), t,
-                          xs);
+    lgsst::kinodynamic::simulate(w.car, o.integration, o.step, Car::State(0.5, 1.0, M_PI / 2),
+                                 std::span<const Car::Control>(seq.controls),
+                                 std::span<const int>(seq.durations), t, xs);
     REQUIRE(t.back() == Approx(nodes[static_cast<std::size_t>(id)].time).margin(1e-9));
     REQUIRE((w.car.position(xs.back()) - nodes[static_cast<std::size_t>(id)].p).norm() < 1e-12);
     const auto f = flatten(xs);
@@ -167,7 +167,7 @@ void check_tree(const Sst& sst, const World& w, const lgsst::kino::SstOptions& o
 
 TEST_CASE("SST tree invariants with pruning, guided (LG-SST-STL)", "[kino]") {
   World w;
-  lgsst::kino::SstOptions o;
+  lgsst::kinodynamic::SstOptions o;
   o.horizon = 70;
   o.max_iterations = 20000;
   const Guide guide(w);
@@ -180,7 +180,7 @@ TEST_CASE("SST tree invariants with pruning, guided (LG-SST-STL)", "[kino]") {
 
 TEST_CASE("SST tree invariants without pruning (OMPL's behaviour), unguided (SST-STL)", "[kino]") {
   World w;
-  lgsst::kino::SstOptions o;
+  lgsst::kinodynamic::SstOptions o;
   o.horizon = 70;
   o.max_iterations = 8000;
   o.prune = false;
@@ -226,13 +226,13 @@ TEST_CASE("grid and k-d tree indexes make the same SST, decision by decision", "
   const Guide guide(w);
   for (const bool guided : {true, false}) {
     for (const bool prune : {true, false}) {
-      lgsst::kino::SstOptions o;
+      lgsst::kinodynamic::SstOptions o;
       o.horizon = 70;
       o.prune = prune;
       INFO("guided " << guided << " prune " << prune);
       require_same_trees(
           [&](auto indexes) {
-            using Tree = lgsst::kino::LayeredSst<Car, decltype(indexes)>;
+            using Tree = lgsst::kinodynamic::LayeredSst<Car, decltype(indexes)>;
             return std::make_unique<Tree>(w.car, w.ws, Car::State(0.5, 1.0, M_PI / 2), mon, w.goals,
                                           guided ? &guide.lead : nullptr, o, 17,
                                           guided ? &guide.schedule : nullptr);
@@ -244,7 +244,7 @@ TEST_CASE("grid and k-d tree indexes make the same SST, decision by decision", "
 
 TEST_CASE("SST* shrinks both radii on Li et al.'s schedule and keeps the tree invariants", "[kino]") {
   World w;
-  lgsst::kino::SstOptions o;
+  lgsst::kinodynamic::SstOptions o;
   o.horizon = 70;
   o.sst_star = true;
   o.sst_star_iterations = 1000;
@@ -282,7 +282,7 @@ TEST_CASE("SST* shrinks both radii on Li et al.'s schedule and keeps the tree in
 
 TEST_CASE("time limit is respected", "[kino]") {
   World w;
-  lgsst::kino::SstOptions o;
+  lgsst::kinodynamic::SstOptions o;
   o.horizon = 70;
   const lgsst::stl::Monitor mon(w.formula);
   Sst sst(w.car, w.ws, Car::State(0.5, 1.0, M_PI / 2), mon, w.goals, nullptr, o, 5);
@@ -296,7 +296,7 @@ TEST_CASE("time limit is respected", "[kino]") {
 TEST_CASE("bad SST options are rejected with the value named", "[kino]") {
   World w;
   const lgsst::stl::Monitor mon(w.formula);
-  lgsst::kino::SstOptions o;
+  lgsst::kinodynamic::SstOptions o;
   o.step = -0.1;
   REQUIRE_THROWS_WITH(Sst(w.car, w.ws, Car::State(0.5, 1, 0), mon, w.goals, nullptr, o, 1),
                       Catch::Matchers::Contains("step must be > 0"));

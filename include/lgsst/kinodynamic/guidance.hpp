@@ -23,7 +23,7 @@
 #include "lgsst/kinodynamic/sst_options.hpp"
 #include "lgsst/world/workspace.hpp"
 
-namespace lgsst::kino {
+namespace lgsst::kinodynamic {
 
 /// Why an edge was not added.
 enum class Rejection { None, Horizon, Collision, Propagation };
@@ -201,4 +201,4 @@ class Guidance {
   SstOptions opt_;
 };
 
-}  // namespace lgsst::kino
+}  // namespace lgsst::kinodynamic

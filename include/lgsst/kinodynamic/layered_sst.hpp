@@ -56,7 +56,7 @@
 #include "lgsst/stl/monitor.hpp"
 #include "lgsst/world/workspace.hpp"
 
-namespace lgsst::kino {
+namespace lgsst::kinodynamic {
 
 /// A trajectory as the tree holds it: piecewise-constant controls, each for a whole number of steps.
 template <Dynamics D>
@@ -612,4 +612,4 @@ class LayeredSst {
   std::vector<State> check_states_;
 };
 
-}  // namespace lgsst::kino
+}  // namespace lgsst::kinodynamic

@@ -8,7 +8,7 @@
 
 #include "lgsst/dynamics/concepts.hpp"
 
-namespace lgsst::kino {
+namespace lgsst::kinodynamic {
 
 /// A node of the tree (an index into the NodeStore's arrays).
 enum class NodeId : std::int32_t {};
@@ -126,4 +126,4 @@ class NodeStore {
   std::vector<double> records_;  // rec_size_ doubles per node: the STL monitor state
 };
 
-}  // namespace lgsst::kino
+}  // namespace lgsst::kinodynamic

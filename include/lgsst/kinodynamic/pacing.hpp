@@ -16,7 +16,7 @@
 #include "lgsst/dynamics/concepts.hpp"
 #include "lgsst/geometric/timed_lead.hpp"
 
-namespace lgsst::kino {
+namespace lgsst::kinodynamic {
 
 /// Satisfied by a model whose planar velocity is the pair of states D::kVelocityState, +1, accelerated
 /// by the controls 0 and 1, with bounded velocity states (state_lower / state_upper): dynamics::
@@ -54,4 +54,4 @@ void pace_acceleration(const D& d, const geometric::TimedLead& schedule, int lay
   }
 }
 
-}  // namespace lgsst::kino
+}  // namespace lgsst::kinodynamic

@@ -8,7 +8,7 @@
 #include "lgsst/dynamics/concepts.hpp"
 #include "lgsst/dynamics/integrators.hpp"
 
-namespace lgsst::kino {
+namespace lgsst::kinodynamic {
 
 /// Integrates a control sequence from `start` with the planner's integrator: the state after every
 /// step, starting with `start` at t = 0 (the very signal whose robustness is reported).
@@ -33,4 +33,4 @@ void simulate(const D& dynamics, IntegrationMethod method, double step, const ty
   }
 }
 
-}  // namespace lgsst::kino
+}  // namespace lgsst::kinodynamic

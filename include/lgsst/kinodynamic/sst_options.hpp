@@ -13,7 +13,7 @@
 #include "lgsst/dynamics/integration_method.hpp"
 #include "lgsst/kinodynamic/stl_cost.hpp"
 
-namespace lgsst::kino {
+namespace lgsst::kinodynamic {
 
 /// Parameters of one SST run (the high-level planner fills them from PlannerOptions).
 struct SstOptions {
@@ -100,4 +100,10 @@ inline void validate(const SstOptions& o, bool guided) {
   }
 }
 
-}  // namespace lgsst::kino
+}  // namespace lgsst::kinodynamic
+
+namespace lgsst {
+/// The namespace's former name (before it followed its folder), kept so that code written against it
+/// still compiles.
+namespace kino = kinodynamic;
+}  // namespace lgsst

@@ -10,7 +10,7 @@
 
 #include "lgsst/dynamics/concepts.hpp"
 
-namespace lgsst::kino {
+namespace lgsst::kinodynamic {
 
 namespace detail {
 /// Number of angle components a model declares at compile time; models that do not say are
@@ -72,4 +72,4 @@ class StateMetric {
   std::array<double, D::kStateDim> weight_{};
 };
 
-}  // namespace lgsst::kino
+}  // namespace lgsst::kinodynamic

@@ -16,7 +16,7 @@ inline const char* to_string(CostMode c) {
   return c == CostMode::Paper ? "paper" : "robustness";
 }
 
-namespace kino {
+namespace kinodynamic {
 
 /// The paper's J(x) = -min(rho_bar(x), 0); rho_bar = NaN is the paper's star (nothing known yet): J = 0.
 inline double paper_node_cost(double rho_bar) noexcept {
@@ -32,5 +32,5 @@ inline double node_cost(CostMode mode, double parent_cost, double rho_bar) noexc
   return -rho_bar;
 }
 
-}  // namespace kino
+}  // namespace kinodynamic
 }  // namespace lgsst

@@ -13,7 +13,7 @@
 #include "lgsst/core/geometry.hpp"
 #include "lgsst/kinodynamic/node_store.hpp"
 
-namespace lgsst::kino {
+namespace lgsst::kinodynamic {
 
 /// The witness class: nodes of different layers or task progress are never compared.
 constexpr std::uint64_t witness_tag(int layer, std::uint32_t progress) noexcept {
@@ -71,4 +71,4 @@ class WitnessSet {
   std::vector<Point> at_;           // point of each witness
 };
 
-}  // namespace lgsst::kino
+}  // namespace lgsst::kinodynamic

@@ -30,8 +30,8 @@ namespace lgsst {
 
 namespace detail {
 
-inline kino::SstOptions sst_options(const PlannerOptions& o, double horizon) {
-  kino::SstOptions s;
+inline kinodynamic::SstOptions sst_options(const PlannerOptions& o, double horizon) {
+  kinodynamic::SstOptions s;
   s.step = o.step;
   s.min_steps = o.min_steps;
   s.max_steps = o.max_steps;
@@ -106,9 +106,9 @@ int best_offline(const D& dynamics, const PlannerOptions& options, const typenam
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     if (!jobs[i].planner) continue;
     const auto seq = jobs[i].planner->best();
-    kino::simulate(dynamics, options.integration, options.step, x0,
-                   std::span<const typename D::Control>(seq.controls), std::span<const int>(seq.durations),
-                   times, states);
+    kinodynamic::simulate(dynamics, options.integration, options.step, x0,
+                          std::span<const typename D::Control>(seq.controls),
+                          std::span<const int>(seq.durations), times, states);
     flat.clear();
     for (const auto& st : states) flat.insert(flat.end(), st.data(), st.data() + D::kStateDim);
     const double rho = stl::robustness(spec, stl::SignalView{times, flat, D::kStateDim});
@@ -126,9 +126,9 @@ template <Dynamics D>
 void recheck(const D& dynamics, const stl::Formula& spec, const PlannerOptions& options,
              const typename D::State& x0, PlanResult<D>& result) {
   Trajectory<D>& tr = result.trajectory;
-  kino::simulate(dynamics, options.integration, options.step, x0,
-                 std::span<const typename D::Control>(tr.controls), std::span<const int>(tr.durations),
-                 tr.times, tr.states);
+  kinodynamic::simulate(dynamics, options.integration, options.step, x0,
+                        std::span<const typename D::Control>(tr.controls), std::span<const int>(tr.durations),
+                        tr.times, tr.states);
   std::vector<double> flat;
   flat.reserve(tr.states.size() * D::kStateDim);
   for (const auto& s : tr.states) flat.insert(flat.end(), s.data(), s.data() + D::kStateDim);

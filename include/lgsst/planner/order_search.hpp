@@ -98,7 +98,7 @@ struct SearchInputs {
   std::span<const TimedGoal> goals;
   std::span<const task::CandidateOrder> orders;  ///< empty = one unguided job (SST-STL)
   const PlannerOptions& options;
-  kino::SstOptions sst;
+  kinodynamic::SstOptions sst;
   std::chrono::steady_clock::time_point t0;  ///< when plan() started
   const PlanHooks& hooks;
   bool some_unguided = false;  ///< a top-level conjunct has no task template (TaskWorld::unguided)
@@ -110,7 +110,7 @@ template <Dynamics D, class Indexes>
 class OrderSearch {
  public:
   using Clock = std::chrono::steady_clock;
-  using Planner = kino::LayeredSst<D, Indexes>;
+  using Planner = kinodynamic::LayeredSst<D, Indexes>;
 
   /// One candidate order (or the single SST-STL job, order -1). Planners are created lazily and
   /// kept, so that later rounds resume their trees.
@@ -196,7 +196,7 @@ class OrderSearch {
            (in_.options.cancel != nullptr && in_.options.cancel->load(std::memory_order_relaxed));
   }
 
-  ProgressSample aggregate(const std::vector<kino::SstStats>& all) const {
+  ProgressSample aggregate(const std::vector<kinodynamic::SstStats>& all) const {
     ProgressSample s;
     s.time = elapsed();
     for (const auto& st : all) {
@@ -211,8 +211,8 @@ class OrderSearch {
     return s;
   }
 
-  std::vector<kino::SstStats> exact_stats() const {
-    std::vector<kino::SstStats> all(jobs_.size());
+  std::vector<kinodynamic::SstStats> exact_stats() const {
+    std::vector<kinodynamic::SstStats> all(jobs_.size());
     for (std::size_t i = 0; i < jobs_.size(); ++i)
       if (jobs_[i].planner) all[i] = jobs_[i].planner->stats();
     return all;
@@ -220,8 +220,8 @@ class OrderSearch {
 
   /// A running planner publishes its counters through this callback (under the mutex), so other
   /// threads never read a live tree; a progress sample is taken every progress period.
-  std::function<void(const kino::SstStats&)> progress_of(std::size_t ji) {
-    return [this, ji](const kino::SstStats& st) {
+  std::function<void(const kinodynamic::SstStats&)> progress_of(std::size_t ji) {
+    return [this, ji](const kinodynamic::SstStats& st) {
       std::lock_guard<std::mutex> lock(mutex_);
       published_[ji] = st;
       const double now = elapsed();
@@ -298,7 +298,7 @@ class OrderSearch {
   }
 
   /// The first job to solve becomes the winner and, unless stop_at_first, runs on alone.
-  void on_solved(std::size_t ji, const std::function<void(const kino::SstStats&)>& progress) {
+  void on_solved(std::size_t ji, const std::function<void(const kinodynamic::SstStats&)>& progress) {
     Job& job = jobs_[ji];
     int expected = -1;
     if (!winner_.compare_exchange_strong(expected, static_cast<int>(ji))) return;
@@ -335,8 +335,8 @@ class OrderSearch {
 
   const SearchInputs<D>& in_;
   std::vector<Job> jobs_;
-  std::vector<kino::SstStats> published_;  // guarded by mutex_
-  std::vector<ProgressSample> progress_;   // guarded by mutex_
+  std::vector<kinodynamic::SstStats> published_;  // guarded by mutex_
+  std::vector<ProgressSample> progress_;          // guarded by mutex_
   Clock::time_point deadline_;
   int nthreads_;
   double progress_period_;

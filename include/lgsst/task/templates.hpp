@@ -46,7 +46,7 @@ struct TemplateGoal {
   double dwell = 0.0;  ///< reach-and-stay: seconds to stay in the region
 };
 
-/// The planner's trees track at most 32 goals (kino::LayeredSst): templates that would exceed it stay
+/// The planner's trees track at most 32 goals (kinodynamic::LayeredSst): templates that would exceed it stay
 /// unguided.
 inline constexpr std::size_t kMaxTemplateGoals = 32;
 
