@@ -82,6 +82,9 @@ typename D::State checked_start(const D& dynamics, const world::Workspace& works
 
 }  // namespace detail
 
+/// How far the lead path keeps from the specification's keep-out regions beyond lead_margin (m).
+inline constexpr double kKeepOutMargin = 0.3;
+
 /// The task as the planner sees it: the goals of the templates (the paper's fragment and beyond,
 /// task/templates.hpp), the keep-out regions, the conjuncts left unguided, and the world the lead path
 /// is planned in.
@@ -110,11 +113,25 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
     task.keep_out = tasks.guidance.lead_obstacles;
     task.unguided = tasks.guidance.unguided;
     // The lead path avoids, besides the obstacles, the regions of safety conjuncts G(!region)
-    // (beyond the paper): a lead through a forbidden region would guide the tree into it.
-    for (const Region& r : task.keep_out) {
-      bool blocks_task = r.contains(p0);  // the start or a goal inside: leave it to the cost
-      for (const auto& g : fragment.goals) blocks_task = blocks_task || r.contains(g.region.center);
-      if (blocks_task) continue;
+    // (beyond the paper): a lead through a forbidden region would guide the tree into it. Each is
+    // grown by kKeepOutMargin: the tree strays up to the propagation radius from its lead, and a lead
+    // that grazes a keep-out's corner confines it to a band where most trajectories clip the corner
+    // (spec-keepout-2: 13/20 seeds solved with the bare regions).
+    auto blocks_task = [&](const Region& r) {  // the start or a goal inside: leave it to the cost
+      bool blocks = r.contains(p0);
+      for (const auto& g : fragment.goals) blocks = blocks || r.contains(g.region.center);
+      return blocks;
+    };
+    for (const Region& bare : task.keep_out) {
+      Region r = bare;
+      if (r.kind == Region::Kind::Circle) {
+        r.radius += kKeepOutMargin;
+      } else {
+        r.min.array() -= kKeepOutMargin;
+        r.max.array() += kKeepOutMargin;
+      }
+      if (blocks_task(r)) r = bare;
+      if (blocks_task(r)) continue;
       try {
         if (r.kind == Region::Kind::Circle)
           task.lead_world.add(world::Circle{r.center, r.radius});
