@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "catch.hpp"
+#include "planner_test_support.hpp"
 
 using lgsst::IntegrationMethod;
 using lgsst::Rng;
@@ -25,21 +26,10 @@ using Control = DoubleIntegrator::Control;
 
 namespace {
 
-/// Closed form of one saturated axis after T seconds from (p0, v0) under a constant a, v in [lo, hi],
-/// written independently of the library: v(t) = v0 + a t until the bound a pushes towards is reached
-/// at t* = (bound - v0) / a (0 if v0 is already there), then v = bound.
-std::array<double, 2> axis_closed_form(double p0, double v0, double a, double T, double lo, double hi) {
-  if (a == 0.0) return {p0 + v0 * T, v0};
-  const double bound = a > 0 ? hi : lo;
-  const double ts = std::max(0.0, (bound - v0) / a);
-  if (T <= ts) return {p0 + v0 * T + 0.5 * a * T * T, v0 + a * T};
-  return {p0 + v0 * ts + 0.5 * a * ts * ts + bound * (T - ts), bound};
-}
-
 State closed_form(const DoubleIntegrator& d, const State& x0, const Control& u, double T) {
   const auto [lo, hi] = d.velocity();
-  const auto ax = axis_closed_form(x0[0], x0[2], u[0], T, lo, hi);
-  const auto ay = axis_closed_form(x0[1], x0[3], u[1], T, lo, hi);
+  const auto ax = plantest::saturated_axis(x0[0], x0[2], u[0], T, lo, hi);
+  const auto ay = plantest::saturated_axis(x0[1], x0[3], u[1], T, lo, hi);
   return State(ax[0], ay[0], ax[1], ay[1]);
 }
 

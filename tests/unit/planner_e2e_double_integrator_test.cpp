@@ -14,25 +14,13 @@
 #include <vector>
 
 #include "catch.hpp"
+#include "planner_test_support.hpp"
 
 namespace {
 
 using lgsst::Vec2;
 using lgsst::dynamics::DoubleIntegrator;
 using State = DoubleIntegrator::State;
-
-std::string problem_path(const std::string& name) {
-  return std::string(LGSST_SOURCE_DIR) + "/examples/problems/" + name + ".json";
-}
-
-/// One axis after T seconds of constant a from (p0, v0), v saturated in [lo, hi] (FORMATS.md section 3).
-std::array<double, 2> axis(double p0, double v0, double a, double T, double lo, double hi) {
-  if (a == 0.0) return {p0 + v0 * T, v0};
-  const double bound = a > 0 ? hi : lo;
-  const double ts = std::max(0.0, (bound - v0) / a);
-  if (T <= ts) return {p0 + v0 * T + 0.5 * a * T * T, v0 + a * T};
-  return {p0 + v0 * ts + 0.5 * a * ts * ts + bound * (T - ts), bound};
-}
 
 /// The samples of a control sequence by the closed form of every edge, evaluated at each step's time.
 std::vector<State> closed_form(const State& start, const std::vector<DoubleIntegrator::Control>& controls,
@@ -42,36 +30,13 @@ std::vector<State> closed_form(const State& start, const std::vector<DoubleInteg
   for (std::size_t i = 0; i < controls.size(); ++i) {
     for (int s = 1; s <= steps[i]; ++s) {
       const double T = s * h;
-      const auto ax = axis(x0[0], x0[2], controls[i][0], T, v[0], v[1]);
-      const auto ay = axis(x0[1], x0[3], controls[i][1], T, v[0], v[1]);
+      const auto ax = plantest::saturated_axis(x0[0], x0[2], controls[i][0], T, v[0], v[1]);
+      const auto ay = plantest::saturated_axis(x0[1], x0[3], controls[i][1], T, v[0], v[1]);
       out.emplace_back(ax[0], ay[0], ax[1], ay[1]);
     }
     x0 = out.back();
   }
   return out;
-}
-
-struct DiscGoal {
-  double cx, cy, r, a, b;
-};
-std::vector<DiscGoal> paper_goals(const std::string& name) {
-  const double inf = lgsst::kInf;
-  if (name == "paper-exp1-di") return {{5, 4, 0.3, 0, inf}, {10, 4, 0.3, 0, inf}};
-  if (name == "paper-exp2-di")
-    return {{0.5, 4, 0.3, 0, 3}, {5, 4, 0.3, 6, 20}, {10, 4, 0.3, 20, 40}, {10, 1, 0.3, 35, 65}};
-  return {{0.5, 4, 0.3, 0, 2}, {5, 4, 0.3, 6, 20},        {4, 1, 0.3, 20, 30},
-          {1, 1, 0.3, 25, 90}, {1.25, 3.5, 0.3, 30, 120}, {4, 6, 0.3, 35, 150}};
-}
-double fragment_robustness(const std::vector<DiscGoal>& goals, const std::vector<double>& t,
-                           const std::vector<State>& x) {
-  double rho = lgsst::kInf;
-  for (const auto& g : goals) {
-    double best = -lgsst::kInf;
-    for (std::size_t k = 0; k < t.size(); ++k)
-      if (t[k] >= g.a && t[k] <= g.b) best = std::max(best, g.r - std::hypot(x[k][0] - g.cx, x[k][1] - g.cy));
-    rho = std::min(rho, best);
-  }
-  return rho;
 }
 
 }  // namespace
@@ -81,7 +46,7 @@ TEST_CASE(
     "[e2e][planner][double-integrator]") {
   for (const std::string name : {"paper-exp1-di", "paper-exp2-di", "paper-exp3-di"}) {
     for (std::uint64_t seed = 1; seed <= 2; ++seed) {
-      auto problem = lgsst::io::load_problem(problem_path(name));
+      auto problem = lgsst::io::load_problem(plantest::problem_path(name));
       REQUIRE(problem.robot.model == "double-integrator");
       REQUIRE(problem.planner.integration == lgsst::IntegrationMethod::Exact);
       problem.planner.seed = seed;
@@ -122,7 +87,8 @@ TEST_CASE(
       std::vector<double> flat;
       for (const auto& x : xs) flat.insert(flat.end(), x.data(), x.data() + 4);
       const double offline = lgsst::stl::robustness(formula, lgsst::stl::SignalView{t, flat, 4});
-      REQUIRE(offline == Approx(fragment_robustness(paper_goals(name), t, xs)).margin(1e-9));
+      REQUIRE(offline ==
+              Approx(plantest::fragment_robustness(plantest::paper_goals(name), t, xs)).margin(1e-9));
       REQUIRE(r.robustness == Approx(offline).margin(1e-9));
       REQUIRE(r.monitor_robustness == Approx(offline).margin(1e-9));
       REQUIRE(r.satisfied == (r.robustness >= 0));

@@ -13,21 +13,29 @@
 #include <thread>
 #include <vector>
 
+#if __has_include(<valgrind/valgrind.h>)
+#include <valgrind/valgrind.h>
+#endif
+
 #include "catch.hpp"
+#include "planner_test_support.hpp"
 
 namespace {
 
 using lgsst::Vec2;
 
-std::string problem_path(const std::string& name) {
-  return std::string(LGSST_SOURCE_DIR) + "/examples/problems/" + name + ".json";
-}
-
+// Clock budgets are scaled where the code runs slower: ASan + UBSan builds several times, valgrind
+// (which .ci/run uses on the Release binary) tens of times.
+double slowdown() {
 #if defined(__SANITIZE_ADDRESS__)
-constexpr double kSlowdown = 6.0;  // ASan + UBSan builds run several times slower
+  return 6.0;
+#elif __has_include(<valgrind/valgrind.h>)
+  return RUNNING_ON_VALGRIND ? 20.0 : 1.0;
 #else
-constexpr double kSlowdown = 1.0;
+  return 1.0;
 #endif
+}
+const double kSlowdown = slowdown();
 
 // Independent Ackermann RK4 (not the library's integrator).
 Eigen::Vector3d car_derivative(const Eigen::Vector3d& x, const Eigen::Vector2d& u, double wheelbase) {
@@ -54,31 +62,6 @@ std::vector<Eigen::Vector3d> reintegrate(const Eigen::Vector3d& start,
   return out;
 }
 
-// The paper's fragment evaluated by hand: min over goals of max over in-window samples of r - |p - c|.
-struct DiscGoal {
-  double cx, cy, r, a, b;
-};
-double fragment_robustness(const std::vector<DiscGoal>& goals, const std::vector<double>& t,
-                           const std::vector<Eigen::Vector3d>& x) {
-  double rho = lgsst::kInf;
-  for (const auto& g : goals) {
-    double best = -lgsst::kInf;
-    for (std::size_t k = 0; k < t.size(); ++k)
-      if (t[k] >= g.a && t[k] <= g.b) best = std::max(best, g.r - std::hypot(x[k][0] - g.cx, x[k][1] - g.cy));
-    rho = std::min(rho, best);
-  }
-  return rho;
-}
-
-std::vector<DiscGoal> paper_goals(const std::string& name) {
-  const double inf = lgsst::kInf;
-  if (name == "paper-exp1") return {{5, 4, 0.3, 0, inf}, {10, 4, 0.3, 0, inf}};
-  if (name == "paper-exp2")
-    return {{0.5, 4, 0.3, 0, 3}, {5, 4, 0.3, 6, 20}, {10, 4, 0.3, 20, 40}, {10, 1, 0.3, 35, 65}};
-  return {{0.5, 4, 0.3, 0, 2}, {5, 4, 0.3, 6, 20},        {4, 1, 0.3, 20, 30},
-          {1, 1, 0.3, 25, 90}, {1.25, 3.5, 0.3, 30, 120}, {4, 6, 0.3, 35, 150}};
-}
-
 struct Checked {
   bool satisfied;
   double robustness;
@@ -87,7 +70,7 @@ struct Checked {
 // Plans `name` and checks everything the result claims; returns the verdict.
 Checked plan_and_check(const std::string& name, std::uint64_t seed, lgsst::Algorithm algorithm,
                        double time_limit, int threads = 1, lgsst::CostMode cost = lgsst::CostMode::Paper) {
-  auto problem = lgsst::io::load_problem(problem_path(name));
+  auto problem = lgsst::io::load_problem(plantest::problem_path(name));
   problem.planner.seed = seed;
   problem.planner.algorithm = algorithm;
   problem.planner.time_limit = time_limit * kSlowdown;
@@ -131,7 +114,7 @@ Checked plan_and_check(const std::string& name, std::uint64_t seed, lgsst::Algor
   std::vector<double> flat;
   for (const auto& x : xs) flat.insert(flat.end(), x.data(), x.data() + 3);
   const double offline = lgsst::stl::robustness(formula, lgsst::stl::SignalView{t, flat, 3});
-  const double by_hand = fragment_robustness(paper_goals(name), t, xs);
+  const double by_hand = plantest::fragment_robustness(plantest::paper_goals(name), t, xs);
   REQUIRE(offline == Approx(by_hand).margin(1e-9));
   REQUIRE(r.robustness == Approx(offline).margin(1e-9));
   REQUIRE(r.monitor_robustness == Approx(offline).margin(1e-9));
@@ -157,7 +140,7 @@ TEST_CASE("SST-STL baseline returns valid trajectories with honest robustness", 
 }
 
 TEST_CASE("same seed, same trajectory (one thread, iteration budget)", "[e2e][planner]") {
-  auto problem = lgsst::io::load_problem(problem_path("paper-exp2"));
+  auto problem = lgsst::io::load_problem(plantest::problem_path("paper-exp2"));
   problem.planner.max_iterations = 30000;
   problem.planner.time_limit = 100;
   const lgsst::dynamics::Ackermann car(problem.robot.wheelbase, problem.robot.speed, problem.robot.steering);
@@ -198,7 +181,7 @@ TEST_CASE("the cancellation hook stops planning early and keeps the best traject
   // one thread at a time): the planner polls the flag every 32 iterations, so it must stop within one
   // poll period of the iteration at which the flag was raised, with a trajectory as complete as at a
   // time limit.
-  auto problem = lgsst::io::load_problem(problem_path("paper-exp2"));
+  auto problem = lgsst::io::load_problem(plantest::problem_path("paper-exp2"));
   const lgsst::dynamics::Ackermann car(problem.robot.wheelbase, problem.robot.speed, problem.robot.steering);
   const auto start = lgsst::io::start_state(car, problem);
   const auto formula = lgsst::io::parse_spec(car, problem);
@@ -276,7 +259,7 @@ TEST_CASE("parallel orders and the robustness cost also give checked, satisfying
 
 TEST_CASE("anytime: after the first solution the robustness cost keeps improving the margin",
           "[e2e][planner]") {
-  auto problem = lgsst::io::load_problem(problem_path("paper-exp2"));
+  auto problem = lgsst::io::load_problem(plantest::problem_path("paper-exp2"));
   problem.planner.cost = lgsst::CostMode::Robustness;
   problem.planner.max_iterations = 150000;
   problem.planner.time_limit = 60 * kSlowdown;
@@ -308,7 +291,10 @@ TEST_CASE("the second-order car plans experiment 1 with checked, satisfying traj
   for (std::uint64_t seed : {1, 2, 3}) {
     lgsst::PlannerOptions o;
     o.seed = seed;
-    o.time_limit = 10 * kSlowdown;
+    // Bounded by iterations, not by the clock, so that the verdict does not depend on the machine
+    // (this test also runs under valgrind, tens of times slower).
+    o.time_limit = 600;
+    o.max_iterations = 200000;
     o.stop_at_first = true;
     lgsst::dynamics::SecondOrderCar::State start;
     start << 0.5, 4.0, 0.0, 0.0, 0.0;

@@ -10,14 +10,11 @@
 #include <vector>
 
 #include "catch.hpp"
+#include "planner_test_support.hpp"
 
 namespace {
 
 using lgsst::Vec2;
-
-std::string problem_path(const std::string& name) {
-  return std::string(LGSST_SOURCE_DIR) + "/examples/problems/" + name + ".json";
-}
 
 }  // namespace
 
@@ -56,7 +53,7 @@ TEST_CASE("LG-SST-STL finds what SST-STL finds, within a bounded multiple of its
   // the goal C. The guided order's lead path goes to C alone; the portfolio's unguided job is the
   // very tree plain SST-STL grows, so with one order (weight 1) it has solved by 3 N + one slice
   // iterations if SST-STL solves in N.
-  auto problem = lgsst::io::load_problem(problem_path("issue-disjunction"));
+  auto problem = lgsst::io::load_problem(plantest::problem_path("issue-disjunction"));
   REQUIRE(problem.robot.model == "unicycle");
   lgsst::io::visit_model(problem.robot, [&](const auto& robot) {
     const auto start = lgsst::io::start_state(robot, problem);
@@ -101,7 +98,7 @@ TEST_CASE("the unguided job leaves the paper's experiments alone when their guid
           "[portfolio][planner]") {
   // Every conjunct of experiment 2 is guided: the unguided job has the weight of one order and runs
   // last in each round, so a first solution within the first slice is the same with or without it.
-  auto problem = lgsst::io::load_problem(problem_path("paper-exp2"));
+  auto problem = lgsst::io::load_problem(plantest::problem_path("paper-exp2"));
   lgsst::io::visit_model(problem.robot, [&](const auto& robot) {
     const auto start = lgsst::io::start_state(robot, problem);
     const auto formula = lgsst::io::parse_spec(robot, problem);
@@ -164,7 +161,7 @@ TEST_CASE("templates end to end: keep-out and key-door problems re-integrate and
   // Short budgets, stop at the first solution; each trajectory is re-integrated independently and
   // checked by hand against its specification, and its offline robustness recomputed.
   for (const char* name : {"issue-keepout", "issue-key-door"}) {
-    auto problem = lgsst::io::load_problem(problem_path(name));
+    auto problem = lgsst::io::load_problem(plantest::problem_path(name));
     const lgsst::dynamics::Unicycle robot(problem.robot.speed, problem.robot.turn_rate);
     const auto start = lgsst::io::start_state(robot, problem);
     const auto formula = lgsst::io::parse_spec(robot, problem);
@@ -216,70 +213,79 @@ TEST_CASE("templates end to end: keep-out and key-door problems re-integrate and
   }
 }
 
-TEST_CASE("nested temporal operators are decided online by the offline check of candidate nodes",
-          "[portfolio][planner][e2e]") {
-  // Reach-and-stay (F G) and bounded recurrence (G F) are outside the monitor's exact fragment: the
-  // tree cannot decide them incrementally. Candidate nodes (every goal of the templates met) are
-  // decided by the offline robustness while planning, so stop_at_first stops at a first solution, whose
-  // time is reported, instead of running to the limit; the monitor's value of the winner is then the
-  // offline value of its re-integrated trajectory, bit for bit. Checked by hand on the samples.
-  struct Case {
-    const char* name;
-    bool unicycle;
-  };
-  for (const Case c : {Case{"issue-reach-stay", false}, Case{"issue-recurrence", true}}) {
-    auto problem = lgsst::io::load_problem(problem_path(c.name));
-    int solved = 0;
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      lgsst::PlannerOptions o = problem.planner;
-      o.seed = seed;
-      o.stop_at_first = true;
-      o.time_limit = 60;
-      o.max_iterations = 2000000;
-      auto run = [&](const auto& robot) {
-        const auto start = lgsst::io::start_state(robot, problem);
-        const auto formula = lgsst::io::parse_spec(robot, problem);
-        return lgsst::plan(robot, problem.workspace, start, formula, o);
-      };
-      auto check = [&](const auto& r) {
-        INFO(c.name << " seed " << seed << ": " << r.notes);
-        if (!r.satisfied) return;
-        ++solved;
-        REQUIRE(r.statistics.time_to_first_solution >= 0);
-        REQUIRE(r.statistics.iterations < o.max_iterations);  // stopped at the first solution
-        REQUIRE(r.monitor_robustness == r.robustness);
-        const auto& t = r.trajectory.times;
-        const auto& x = r.trajectory.states;
-        if (std::string(c.name) == "issue-reach-stay") {
-          // F[5,25](G[0,3](box [6,8]^2)): some sample time s in [5,25] whose next 3 s stay in the box.
-          bool found = false;
-          for (std::size_t j = 0; j < t.size() && !found; ++j) {
-            if (t[j] < 5 || t[j] > 25) continue;
-            bool stays = true;
-            for (std::size_t k = j; k < t.size() && t[k] - t[j] <= 3; ++k)
-              stays = stays && x[k][0] >= 6 && x[k][0] <= 8 && x[k][1] >= 6 && x[k][1] <= 8;
-            found = stays;
-          }
-          CHECK(found);
-        } else {
-          // G[0,30](F[0,20](disc)) for both discs: every sample time s in [0,30] sees a visit in [s, s+20].
-          for (const auto& [cx, cy] : {std::pair{3.0, 7.0}, std::pair{7.0, 3.0}}) {
-            for (std::size_t j = 0; j < t.size() && t[j] <= 30; ++j) {
-              bool visit = false;
-              for (std::size_t k = j; k < t.size() && t[k] - t[j] <= 20; ++k)
-                visit = visit || std::hypot(x[k][0] - cx, x[k][1] - cy) <= 0.6;
-              CHECK(visit);
-            }
+namespace {
+
+// Reach-and-stay (F G) and bounded recurrence (G F) are outside the monitor's exact fragment: the
+// tree cannot decide them incrementally. Candidate nodes (every goal of the templates met) are
+// decided by the offline robustness while planning, so stop_at_first stops at a first solution, whose
+// time is reported, instead of running to the limit; the monitor's value of the winner is then the
+// offline value of its re-integrated trajectory, bit for bit. Checked by hand on the samples. Bounded
+// by iterations, not by the clock, so the verdicts do not depend on the machine.
+void check_nested_decided_online(const char* name, bool unicycle) {
+  auto problem = lgsst::io::load_problem(plantest::problem_path(name));
+  int solved = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    lgsst::PlannerOptions o = problem.planner;
+    o.seed = seed;
+    o.stop_at_first = true;
+    o.time_limit = 600;
+    o.max_iterations = 2000000;
+    auto run = [&](const auto& robot) {
+      const auto start = lgsst::io::start_state(robot, problem);
+      const auto formula = lgsst::io::parse_spec(robot, problem);
+      return lgsst::plan(robot, problem.workspace, start, formula, o);
+    };
+    auto check = [&](const auto& r) {
+      INFO(name << " seed " << seed << ": " << r.notes);
+      if (!r.satisfied) return;
+      ++solved;
+      REQUIRE(r.statistics.time_to_first_solution >= 0);
+      REQUIRE(r.statistics.iterations < o.max_iterations);  // stopped at the first solution
+      REQUIRE(r.monitor_robustness == r.robustness);
+      const auto& t = r.trajectory.times;
+      const auto& x = r.trajectory.states;
+      if (std::string(name) == "issue-reach-stay") {
+        // F[5,25](G[0,3](box [6,8]^2)): some sample time s in [5,25] whose next 3 s stay in the box.
+        bool found = false;
+        for (std::size_t j = 0; j < t.size() && !found; ++j) {
+          if (t[j] < 5 || t[j] > 25) continue;
+          bool stays = true;
+          for (std::size_t k = j; k < t.size() && t[k] - t[j] <= 3; ++k)
+            stays = stays && x[k][0] >= 6 && x[k][0] <= 8 && x[k][1] >= 6 && x[k][1] <= 8;
+          found = stays;
+        }
+        CHECK(found);
+      } else {
+        // G[0,30](F[0,20](disc)) for both discs: every sample time s in [0,30] sees a visit in [s, s+20].
+        for (const auto& [cx, cy] : {std::pair{3.0, 7.0}, std::pair{7.0, 3.0}}) {
+          for (std::size_t j = 0; j < t.size() && t[j] <= 30; ++j) {
+            bool visit = false;
+            for (std::size_t k = j; k < t.size() && t[k] - t[j] <= 20; ++k)
+              visit = visit || std::hypot(x[k][0] - cx, x[k][1] - cy) <= 0.6;
+            CHECK(visit);
           }
         }
-      };
-      if (c.unicycle)
-        check(run(lgsst::dynamics::Unicycle(problem.robot.speed, problem.robot.turn_rate)));
-      else
-        check(run(lgsst::dynamics::Ackermann(problem.robot.wheelbase, problem.robot.speed,
-                                             problem.robot.steering)));
-    }
-    INFO(c.name);
-    CHECK(solved == 3);
+      }
+    };
+    if (unicycle)
+      check(run(lgsst::dynamics::Unicycle(problem.robot.speed, problem.robot.turn_rate)));
+    else
+      check(run(
+          lgsst::dynamics::Ackermann(problem.robot.wheelbase, problem.robot.speed, problem.robot.steering)));
   }
+  INFO(name);
+  CHECK(solved == 3);
+}
+
+}  // namespace
+
+TEST_CASE("reach-and-stay is decided online by the offline check of candidate nodes",
+          "[portfolio][planner][e2e]") {
+  check_nested_decided_online("issue-reach-stay", false);
+}
+
+// Some hundred thousand iterations per seed: not run under valgrind (.ci/run skips [slow]).
+TEST_CASE("bounded recurrence is decided online by the offline check of candidate nodes",
+          "[portfolio][planner][e2e][slow]") {
+  check_nested_decided_online("issue-recurrence", true);
 }

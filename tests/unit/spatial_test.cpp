@@ -1,6 +1,8 @@
 #include <lgsst/core/error.hpp>
 #include <lgsst/core/geometry.hpp>
 #include <lgsst/core/random.hpp>
+#include <lgsst/dynamics/ackermann.hpp>
+#include <lgsst/kinodynamic/state_metric.hpp>
 #include <lgsst/spatial/spatial.hpp>
 #include <lgsst/spatial/tagged_index.hpp>
 
@@ -17,7 +19,6 @@
 #include "catch.hpp"
 
 using lgsst::Rng;
-using lgsst::spatial::Embedding;
 using lgsst::spatial::GridIndex;
 using lgsst::spatial::KdTree;
 using lgsst::spatial::TaggedKdTree;
@@ -252,62 +253,76 @@ TEST_CASE("kd-tree can be moved", "[spatial]") {
   CHECK(b.size() == 1);
 }
 
-TEST_CASE("embedding maps angles to chords and applies weights", "[spatial]") {
-  constexpr std::array<bool, 3> angles{false, false, true};
-  static_assert(lgsst::spatial::embedded_dim(angles) == 4);
-  const Embedding<3, 4> e({1.0, 2.0, 0.5}, angles);
+namespace {
+
+// The metric StateMetric's points stand for, written independently: weighted differences, an angle
+// difference counted as its chord 2 w sin(|d| / 2).
+double chordal_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double angle_weight) {
+  const double dx = a[0] - b[0], dy = a[1] - b[1];
+  const double chord = 2.0 * angle_weight * std::sin(std::abs(a[2] - b[2]) / 2.0);
+  return std::sqrt(dx * dx + dy * dy + chord * chord);
+}
+
+double point_distance(const std::array<double, 4>& p, const std::array<double, 4>& q) {
+  double s = 0.0;
+  for (int k = 0; k < 4; ++k) s += (p[k] - q[k]) * (p[k] - q[k]);
+  return std::sqrt(s);
+}
+
+}  // namespace
+
+TEST_CASE("StateMetric maps angles to chords and applies weights", "[spatial]") {
+  const lgsst::dynamics::Ackermann car(0.4, {0.0, 1.5}, {-0.5, 0.5});
+  const lgsst::kinodynamic::StateMetric<lgsst::dynamics::Ackermann> m(car, 0.5);
+  static_assert(decltype(m)::kDim == 4);
   const Eigen::Vector3d x(1.0, 2.0, 0.3);
-  const auto p = e(x);
+  const auto p = m.embed(x);
   CHECK(p[0] == 1.0);
-  CHECK(p[1] == 4.0);
+  CHECK(p[1] == 2.0);
   CHECK(p[2] == Approx(0.5 * std::cos(0.3)));
   CHECK(p[3] == Approx(0.5 * std::sin(0.3)));
   // Angles that differ by a full turn embed to the same point.
   const Eigen::Vector3d y(1.0, 2.0, 0.3 + 2 * std::numbers::pi);
-  CHECK(e.distance(x, y) == Approx(0.0).margin(1e-12));
+  CHECK(point_distance(p, m.embed(y)) == Approx(0.0).margin(1e-12));
   // Across the wrap: 3.1 and -3.1 are 2 pi - 6.2 = 0.083 apart.
   const Eigen::Vector3d a(0.0, 0.0, 3.1), b(0.0, 0.0, -3.1);
   const double dtheta = 2 * std::numbers::pi - 6.2;
-  CHECK(e.distance(a, b) == Approx(Embedding<3, 4>::chord(dtheta, 0.5)));
-  CHECK(e.distance(a, b) == Approx(0.5 * dtheta).epsilon(1e-3));  // chord ~ arc for small angles
-  // distance() is the Euclidean distance between embeddings (what KdTree reports).
+  CHECK(point_distance(m.embed(a), m.embed(b)) == Approx(2 * 0.5 * std::sin(dtheta / 2)));
+  CHECK(point_distance(m.embed(a), m.embed(b)) == Approx(0.5 * dtheta).epsilon(1e-3));  // chord ~ arc
+  // Distances between embedded points are the chordal metric.
   Rng rng(5);
   for (int i = 0; i < 200; ++i) {
     const Eigen::Vector3d u(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-10, 10));
     const Eigen::Vector3d v(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-10, 10));
-    const auto pu = e(u);
-    const auto pv = e(v);
-    double s = 0.0;
-    for (int k = 0; k < 4; ++k) s += (pu[k] - pv[k]) * (pu[k] - pv[k]);
-    REQUIRE(e.distance(u, v) == Approx(std::sqrt(s)).margin(1e-12));
+    REQUIRE(point_distance(m.embed(u), m.embed(v)) == Approx(chordal_distance(u, v, 0.5)).margin(1e-12));
   }
-  CHECK_THROWS_AS((Embedding<3, 4>({1.0, 1.0, 1.0}, {false, false, false})), lgsst::InvalidArgument);
-  CHECK_THROWS_AS((Embedding<3, 4>({1.0, -1.0, 1.0}, angles)), lgsst::InvalidArgument);
-  CHECK_THROWS_AS((Embedding<3, 4>({1.0, std::numeric_limits<double>::quiet_NaN(), 1.0}, angles)),
-                  lgsst::InvalidArgument);
 }
 
-TEST_CASE("kd-tree over embedded states finds the nearest state across the angle wrap", "[spatial]") {
-  const Embedding<3, 4> e({1.0, 1.0, 0.3}, {false, false, true});
+TEST_CASE("kd-tree over StateMetric points finds the nearest state across the angle wrap", "[spatial]") {
+  const lgsst::dynamics::Ackermann car(0.4, {0.0, 1.5}, {-0.5, 0.5});
+  const lgsst::kinodynamic::StateMetric<lgsst::dynamics::Ackermann> m(car, 0.3);
   KdTree<4> tree;
   Rng rng(9);
   std::vector<Eigen::Vector3d> states;
   for (std::size_t i = 0; i < 2000; ++i) {
     states.emplace_back(rng.uniform(0, 10), rng.uniform(0, 10),
                         rng.uniform(-std::numbers::pi, std::numbers::pi));
-    tree.insert(i, e(states.back()));
+    tree.insert(i, m.embed(states.back()));
   }
   std::vector<KdTree<4>::Hit> out;
   for (int k = 0; k < 200; ++k) {
     const Eigen::Vector3d q(rng.uniform(0, 10), rng.uniform(0, 10),
                             rng.uniform(-20, 20));  // unwrapped angles
     double best = lgsst::kInf;
-    for (const auto& s : states) best = std::min(best, e.distance(q, s));
-    REQUIRE(tree.nearest(e(q))->distance == Approx(best).margin(1e-12));
-    tree.within(e(q), 0.8, out);
+    for (const auto& s : states) best = std::min(best, chordal_distance(q, s, 0.3));
+    REQUIRE(tree.nearest(m.embed(q))->distance == Approx(best).margin(1e-12));
+    tree.within(m.embed(q), 0.8, out);
     std::size_t count = 0;
-    for (const auto& s : states) count += e.distance(q, s) <= 0.8;
-    REQUIRE(out.size() == count);
+    for (const auto& s : states) count += chordal_distance(q, s, 0.3) <= 0.8 - 1e-9;
+    std::size_t count_hi = 0;
+    for (const auto& s : states) count_hi += chordal_distance(q, s, 0.3) <= 0.8 + 1e-9;
+    REQUIRE(out.size() >= count);
+    REQUIRE(out.size() <= count_hi);
   }
 }
 

@@ -2,7 +2,6 @@
 /// \file Umbrella header of the spatial layer: the dynamic kd-tree, the fixed-radius grid index, the
 /// tagged-index concept of the SST tree and the state embedding they search in.
 
-#include <lgsst/spatial/embedding.hpp>
 #include <lgsst/spatial/grid_index.hpp>
 #include <lgsst/spatial/kdtree.hpp>
 #include <lgsst/spatial/tagged_index.hpp>
