@@ -330,7 +330,8 @@ class GridIndex {
       // A face counts only if some cell lies beyond it: a coordinate that every point shares (the
       // time of an unscheduled tree, always 0, on a cell boundary) must not hold the bound at 0.
       if (lo_[g] < centre.c[g] - k) face = std::min(face, x - static_cast<double>(centre.c[g] - k) * cell_);
-      if (hi_[g] > centre.c[g] + k) face = std::min(face, static_cast<double>(centre.c[g] + k + 1) * cell_ - x);
+      if (hi_[g] > centre.c[g] + k)
+        face = std::min(face, static_cast<double>(centre.c[g] + k + 1) * cell_ - x);
     }
     if (face == std::numeric_limits<double>::infinity()) return face;
     face = std::max(0.0, face - (std::abs(q[dims_[0]]) + cell_) * 1e-9);
