@@ -581,6 +581,38 @@ TEST_CASE("io: the loader reads every option of planner_options(), with its type
   REQUIRE(strings == 7);
 }
 
+TEST_CASE("io: option_text() writes what the loader reads back to the same options", "[io]") {
+  // Non-default values (exact binary fractions would hide a text that loses digits: 0.1 + 0.2 does not).
+  lgsst::PlannerOptions o;
+  o.algorithm = lgsst::Algorithm::SstStl;
+  o.cost = lgsst::CostMode::Robustness;
+  o.prune = false;
+  o.time_weight = 0.1 + 0.2;
+  o.max_iterations = (std::uint64_t{1} << 60) + 1;  // not a double
+  o.seed = 12345;
+  json j = base();
+  for (const lgsst::OptionSpec& s : lgsst::planner_options()) {
+    const std::string text = lgsst::option_text(s, o);
+    INFO(s.name << " = " << text);
+    if (text == "true" || text == "false")
+      j["planner"][std::string(s.name)] = text == "true";
+    else if (s.choices[0].empty())
+      j["planner"][std::string(s.name)] = json::parse(text);  // a number
+    else
+      j["planner"][std::string(s.name)] = text;
+  }
+  const lgsst::PlannerOptions back = lgsst::io::parse_problem(j).planner;
+  for (const lgsst::OptionSpec& s : lgsst::planner_options()) {
+    INFO(s.name);
+    CHECK(lgsst::option_text(s, back) == lgsst::option_text(s, o));
+  }
+  CHECK(back.time_weight == o.time_weight);
+  CHECK(back.max_iterations == o.max_iterations);
+  CHECK(back.algorithm == lgsst::Algorithm::SstStl);
+  CHECK(back.cost == lgsst::CostMode::Robustness);
+  CHECK(!back.prune);
+}
+
 TEST_CASE("io: the loader and PlannerOptions::validate() give the same verdict and message", "[io]") {
   // For each numeric option, values on both sides of its bounds: the file and the C++ struct must
   // accept the same ones and reject the others with the same rule.

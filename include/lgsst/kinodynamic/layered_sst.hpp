@@ -521,21 +521,10 @@ class LayeredSst {
   void check_candidate(NodeId id) {
     if (!nodes_.alive(id)) return;
     ++stats_.offline_checks;
-    check_controls_.clear();
-    check_durations_.clear();
-    for (NodeId n = id; to_int(n) > 0; n = nodes_.parent(n)) {
-      check_controls_.push_back(nodes_.control(n));
-      check_durations_.push_back(nodes_.steps(n));
-    }
-    std::reverse(check_controls_.begin(), check_controls_.end());
-    std::reverse(check_durations_.begin(), check_durations_.end());
-    simulate(dyn_, opt_.integration, opt_.step, nodes_.state(NodeId{0}),
-             std::span<const Control>(check_controls_), std::span<const int>(check_durations_), check_times_,
-             check_states_);
-    check_flat_.clear();
-    for (const auto& x : check_states_)
-      check_flat_.insert(check_flat_.end(), x.data(), x.data() + D::kStateDim);
-    const double rho = stl::robustness(*offline_, stl::SignalView{check_times_, check_flat_, D::kStateDim});
+    path(id, check_.controls, check_.durations);
+    const double rho = resimulated_robustness(
+        dyn_, opt_.integration, opt_.step, nodes_.state(NodeId{0}), std::span<const Control>(check_.controls),
+        std::span<const int>(check_.durations), *offline_, check_.signal);
     if (!(rho >= 0)) return;
     const double cost = nodes_.cost(id);
     if (stats_.solved && !(cost < stats_.best_cost || (cost == stats_.best_cost && rho > best_.solution_rho)))
@@ -558,13 +547,20 @@ class LayeredSst {
     out.goals_met = std::popcount(nodes_.progress(id));
     const stl::Verdict v = mon_.verdict(nodes_.record(id));
     out.robustness = v.exact ? v.value : v.lo;
-    for (NodeId n = id; to_int(n) > 0; n = nodes_.parent(n)) {
-      out.controls.push_back(nodes_.control(n));
-      out.durations.push_back(nodes_.steps(n));
-    }
-    std::reverse(out.controls.begin(), out.controls.end());
-    std::reverse(out.durations.begin(), out.durations.end());
+    path(id, out.controls, out.durations);
     return out;
+  }
+
+  /// The controls and durations of the edges from the root to node `id`, in order.
+  void path(NodeId id, std::vector<Control>& controls, std::vector<int>& durations) const {
+    controls.clear();
+    durations.clear();
+    for (NodeId n = id; to_int(n) > 0; n = nodes_.parent(n)) {
+      controls.push_back(nodes_.control(n));
+      durations.push_back(nodes_.steps(n));
+    }
+    std::reverse(controls.begin(), controls.end());
+    std::reverse(durations.begin(), durations.end());
   }
 
   void finish(const std::function<void(const SstStats&)>& progress) {
@@ -605,11 +601,11 @@ class LayeredSst {
   Clock::time_point run_started_{};
   Incumbents best_;
   NodeId pending_ = kNoNode;  // the latest candidate for check_candidate()
-  // Buffers of check_candidate(), reused.
-  std::vector<Control> check_controls_;
-  std::vector<int> check_durations_;
-  std::vector<double> check_times_, check_flat_;
-  std::vector<State> check_states_;
+  struct CandidateCheck {     // buffers of check_candidate(), reused
+    std::vector<Control> controls;
+    std::vector<int> durations;
+    Resimulation<D> signal;
+  } check_;
 };
 
 }  // namespace lgsst::kinodynamic

@@ -7,6 +7,8 @@
 
 #include "lgsst/dynamics/concepts.hpp"
 #include "lgsst/dynamics/integrators.hpp"
+#include "lgsst/stl/ast.hpp"
+#include "lgsst/stl/robustness.hpp"
 
 namespace lgsst::kinodynamic {
 
@@ -31,6 +33,30 @@ void simulate(const D& dynamics, IntegrationMethod method, double step, const ty
       states.push_back(x);
     }
   }
+}
+
+/// Reusable buffers of resimulated_robustness(): the re-integrated signal and its flat copy.
+template <Dynamics D>
+struct Resimulation {
+  std::vector<double> times;
+  std::vector<typename D::State> states;
+  std::vector<double> flat;  ///< states one after another, kStateDim values each (stl::SignalView)
+};
+
+/// The ground truth for a control sequence: re-integrates it from `start` (simulate()) and evaluates
+/// `spec` offline (stl::robustness) on that signal. The planner's online check of candidates, the
+/// choice among jobs and the re-check of the returned trajectory all go through here, so they agree
+/// bit for bit. The signal stays in `buf` (times, states) for the caller.
+template <Dynamics D>
+double resimulated_robustness(const D& dynamics, IntegrationMethod method, double step,
+                              const typename D::State& start, std::span<const typename D::Control> controls,
+                              std::span<const int> durations, const stl::Formula& spec,
+                              Resimulation<D>& buf) {
+  simulate(dynamics, method, step, start, controls, durations, buf.times, buf.states);
+  buf.flat.clear();
+  buf.flat.reserve(buf.states.size() * D::kStateDim);
+  for (const auto& x : buf.states) buf.flat.insert(buf.flat.end(), x.data(), x.data() + D::kStateDim);
+  return stl::robustness(spec, stl::SignalView{buf.times, buf.flat, D::kStateDim});
 }
 
 }  // namespace lgsst::kinodynamic

@@ -15,7 +15,8 @@
 
 namespace lgsst::kinodynamic {
 
-/// Parameters of one SST run (the high-level planner fills them from PlannerOptions).
+/// Parameters of one SST run; also the base of lgsst::PlannerOptions, which adds the high-level
+/// planner's own (the problem-file keys, ranges and units of all: planner_options()).
 struct SstOptions {
   double step = 0.05;             ///< integration step (s)
   int min_steps = 2;              ///< shortest control duration (steps)
@@ -51,7 +52,10 @@ struct SstOptions {
   bool sst_star = false;
   std::uint64_t sst_star_iterations = 100000;
   double sst_star_factor = 0.8;
-  /// Polled with the clock; true = return from run() as at the deadline (PlannerOptions::cancel).
+  /// Cancellation hook (no problem-file key): polled with the clock, about every 32 iterations (the
+  /// lead planner: every 64 samples); once it is true, run() and plan() stop as at the deadline and
+  /// keep the best trajectory found so far. Setting it from a signal handler is safe (a lock-free
+  /// atomic). nullptr = none.
   const std::atomic<bool>* cancel = nullptr;
 };
 

@@ -30,34 +30,12 @@ namespace lgsst {
 
 namespace detail {
 
+/// The options of one tree: the planner's SST options (the base of PlannerOptions) with the run's
+/// horizon; the high-level planner enforces max_iterations over all trees itself.
 inline kinodynamic::SstOptions sst_options(const PlannerOptions& o, double horizon) {
-  kinodynamic::SstOptions s;
-  s.step = o.step;
-  s.min_steps = o.min_steps;
-  s.max_steps = o.max_steps;
-  s.selection_radius = o.selection_radius;
-  s.pruning_radius = o.pruning_radius;
-  s.goal_bias = o.goal_bias;
+  kinodynamic::SstOptions s = o;  // the base part, on purpose
   s.horizon = horizon;
-  s.cost = o.cost;
-  s.prune = o.prune;
-  s.time_weight = o.time_weight;
-  s.angle_weight = o.angle_weight;
-  s.integration = o.integration;
-  s.stop_at_first = o.stop_at_first;
-  s.max_iterations = 0;  // the high-level planner enforces the total
-  s.spatial_bias = o.spatial_bias;
-  s.propagation_check = o.propagation_check;
-  s.layer_check = o.layer_check;
-  s.sampler_radius = o.sampler_radius;
-  s.propagation_radius = o.propagation_radius;
-  s.time_spread = o.time_spread;
-  s.speed_bias = o.speed_bias;
-  s.blossom = o.blossom;
-  s.sst_star = o.sst_star;
-  s.sst_star_iterations = o.sst_star_iterations;
-  s.sst_star_factor = o.sst_star_factor;
-  s.cancel = o.cancel;
+  s.max_iterations = 0;
   return s;
 }
 
@@ -100,18 +78,14 @@ int best_offline(const D& dynamics, const PlannerOptions& options, const typenam
                  const stl::Formula& spec, const OrderSearch<D, Indexes>& search) {
   int chosen = -1;
   double best = -kInf;
-  std::vector<double> times, flat;
-  std::vector<typename D::State> states;
+  kinodynamic::Resimulation<D> buf;
   const auto& jobs = search.jobs();
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     if (!jobs[i].planner) continue;
     const auto seq = jobs[i].planner->best();
-    kinodynamic::simulate(dynamics, options.integration, options.step, x0,
-                          std::span<const typename D::Control>(seq.controls),
-                          std::span<const int>(seq.durations), times, states);
-    flat.clear();
-    for (const auto& st : states) flat.insert(flat.end(), st.data(), st.data() + D::kStateDim);
-    const double rho = stl::robustness(spec, stl::SignalView{times, flat, D::kStateDim});
+    const double rho = kinodynamic::resimulated_robustness(dynamics, options.integration, options.step, x0,
+                                                           std::span<const typename D::Control>(seq.controls),
+                                                           std::span<const int>(seq.durations), spec, buf);
     if (chosen < 0 || rho > best) {
       chosen = static_cast<int>(i);
       best = rho;
@@ -126,14 +100,60 @@ template <Dynamics D>
 void recheck(const D& dynamics, const stl::Formula& spec, const PlannerOptions& options,
              const typename D::State& x0, PlanResult<D>& result) {
   Trajectory<D>& tr = result.trajectory;
-  kinodynamic::simulate(dynamics, options.integration, options.step, x0,
-                        std::span<const typename D::Control>(tr.controls), std::span<const int>(tr.durations),
-                        tr.times, tr.states);
-  std::vector<double> flat;
-  flat.reserve(tr.states.size() * D::kStateDim);
-  for (const auto& s : tr.states) flat.insert(flat.end(), s.data(), s.data() + D::kStateDim);
-  result.robustness = stl::robustness(spec, stl::SignalView{tr.times, flat, D::kStateDim});
+  kinodynamic::Resimulation<D> buf;
+  result.robustness = kinodynamic::resimulated_robustness(dynamics, options.integration, options.step, x0,
+                                                          std::span<const typename D::Control>(tr.controls),
+                                                          std::span<const int>(tr.durations), spec, buf);
+  tr.times = std::move(buf.times);
+  tr.states = std::move(buf.states);
   result.satisfied = result.robustness >= 0;
+}
+
+}  // namespace detail
+
+namespace detail {
+
+/// The result before planning: what was asked for (algorithm, integration, step).
+template <Dynamics D>
+PlanResult<D> empty_result(const D& dynamics, const PlannerOptions& options) {
+  PlanResult<D> result;
+  result.algorithm = options.algorithm;
+  result.trajectory.integration =
+      integration_method_for(dynamics, options.integration);  // "exact" for some models
+  result.trajectory.step = options.step;
+  return result;
+}
+
+/// Alg. 2 as plan() uses it: the candidate orders (their search gets a tenth of the time limit),
+/// whether they guide the trees (LG-SST-STL with at least one order), and the planning horizon.
+struct OrderPlan {
+  OrderChoice choice;
+  double horizon = 0;
+  bool guided = false;
+  /// The orders the trees follow; empty = one unguided job (SST-STL).
+  std::span<const task::CandidateOrder> orders() const {
+    return guided ? std::span<const task::CandidateOrder>(choice.orders)
+                  : std::span<const task::CandidateOrder>();
+  }
+};
+
+template <Dynamics D>
+OrderPlan order_plan(const D& dynamics, const TaskWorld& task, const Vec2& p0, const stl::Formula& spec,
+                     const PlannerOptions& options, std::chrono::steady_clock::time_point t0,
+                     std::string& notes) {
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(0.1 * options.time_limit));
+  OrderPlan p;
+  p.choice = candidate_orders(task.goals, p0, dynamics.max_speed(), deadline);
+  notes += p.choice.notes;
+  p.horizon = options.horizon > 0 ? options.horizon
+                                  : planning_horizon(task.goals, p.choice.orders, dynamics.max_speed(),
+                                                     stl::time_extent(spec));
+  p.guided = options.algorithm == Algorithm::LgSstStl && !p.choice.orders.empty();
+  if (options.algorithm == Algorithm::LgSstStl && task.goals.empty())
+    notes += "the specification has no goals of the paper's fragment: planning without a lead path. ";
+  return p;
 }
 
 }  // namespace detail
@@ -146,17 +166,11 @@ void recheck(const D& dynamics, const stl::Formula& spec, const PlannerOptions& 
 template <Dynamics D, class Indexes = spatial::UseGrid>
 PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const typename D::State& start,
                    const stl::Formula& spec, const PlannerOptions& options, const PlanHooks& hooks = {}) {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  const auto t0 = std::chrono::steady_clock::now();
   options.validate();
   const typename D::State x0 = detail::checked_start(dynamics, workspace, start);
   const Vec2 p0 = dynamics.position(x0);
-  PlanResult<D> result;
-  result.algorithm = options.algorithm;
-  result.trajectory.integration =
-      integration_method_for(dynamics, options.integration);  // "exact" for some models
-  result.trajectory.step = options.step;
+  PlanResult<D> result = detail::empty_result(dynamics, options);
   const stl::Monitor monitor(spec);
 
   // The task: goals of the fragment, keep-out regions, the lead path's world.
@@ -164,19 +178,9 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   result.unguided_conjuncts = task.unguided;
   if (hooks.diagnostics || hooks.collect_tree)
     result.diagnostics = PlanDiagnostics{task.goals, task.keep_out, {}, {}, {}};
-  // Alg. 2: candidate orders; their search gets a tenth of the time limit.
-  const auto order_deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                                       std::chrono::duration<double>(0.1 * options.time_limit));
-  OrderChoice choice = candidate_orders(task.goals, p0, dynamics.max_speed(), order_deadline);
-  result.notes += choice.notes;
-  const double horizon = options.horizon > 0 ? options.horizon
-                                             : planning_horizon(task.goals, choice.orders,
-                                                                dynamics.max_speed(), stl::time_extent(spec));
-  const bool guided = options.algorithm == Algorithm::LgSstStl && !choice.orders.empty();
-  if (options.algorithm == Algorithm::LgSstStl && task.goals.empty())
-    result.notes += "the specification has no goals of the paper's fragment: planning without a lead path. ";
-  const std::span<const task::CandidateOrder> orders =
-      guided ? std::span<const task::CandidateOrder>(choice.orders) : std::span<const task::CandidateOrder>();
+  // Alg. 2: candidate orders, and the horizon of every tree.
+  const detail::OrderPlan op = detail::order_plan(dynamics, task, p0, spec, options, t0, result.notes);
+  const auto orders = op.orders();
   result.statistics.candidates = orders.size();
 
   // Alg. 1 lines 2-8: per order a lead path (Alg. 3, lazily) and a tree (Alg. 4), scheduled in slices.
@@ -189,7 +193,7 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
                                        task.goals,
                                        orders,
                                        options,
-                                       detail::sst_options(options, horizon),
+                                       detail::sst_options(options, op.horizon),
                                        t0,
                                        hooks,
                                        !task.unguided.empty()};
@@ -203,7 +207,8 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
           : search.chosen();
   detail::report(search, chosen, orders, hooks, result);
   detail::recheck(dynamics, spec, options, x0, result);
-  result.statistics.planning_time = elapsed();
+  result.statistics.planning_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (chosen < 0) return result;  // no tree could even start (every lead path failed)
   const ProgressSample final_sample = search.final_sample();
   if (result.diagnostics) {

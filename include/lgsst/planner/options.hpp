@@ -22,6 +22,7 @@
 #include "lgsst/core/format.hpp"
 #include "lgsst/core/geometry.hpp"
 #include "lgsst/dynamics/integration_method.hpp"  // IntegrationMethod, to_string(IntegrationMethod)
+#include "lgsst/kinodynamic/sst_options.hpp"
 #include "lgsst/kinodynamic/stl_cost.hpp"
 
 namespace lgsst {
@@ -35,49 +36,26 @@ inline const char* to_string(Algorithm a) {
 
 /// All planner parameters; defaults are the ones the benchmarks in docs/benchmarks.md use. What each
 /// means, its range and unit: planner_options() (and docs/formats.md section 3.5).
-struct PlannerOptions {
+///
+/// The options of the SST runs (Alg. 4) are the base, declared once in kinodynamic::SstOptions; the
+/// high-level planner (Alg. 1) adds its own below and hands each tree the base with its horizon
+/// (detail::sst_options()). Two base fields mean the planner's whole run here: `horizon` (0 = derived
+/// from the goals' windows, planning_horizon()) and `max_iterations` (the total over all trees).
+struct PlannerOptions : kinodynamic::SstOptions {
+  PlannerOptions() { horizon = 0.0; }
+
   Algorithm algorithm = Algorithm::LgSstStl;
   double time_limit = 10.0;
   std::uint64_t seed = 1;
-  double step = 0.05;
-  int min_steps = 2;
-  int max_steps = 60;
-  double selection_radius = 0.5;
-  double pruning_radius = 0.3;
-  double sampler_radius = 0.5;
-  double propagation_radius = 0.8;
-  double goal_bias = 0.05;
   int threads = 1;
-  bool stop_at_first = false;
   // Beyond the paper (the defaults reproduce the paper's method).
-  CostMode cost = CostMode::Paper;
-  bool prune = true;
-  double time_weight = 0.1;
-  double angle_weight = 0.3;
-  bool spatial_bias = true;
-  bool propagation_check = true;
-  bool layer_check = true;
-  IntegrationMethod integration = IntegrationMethod::Rk4;
-  std::uint64_t max_iterations = 0;
   int lead_iterations = 3000;
   double lead_margin = 0.1;
-  double horizon = 0.0;
   bool timed_lead = true;
   double nominal_speed = 0.6;
-  double time_spread = 2.0;
-  double speed_bias = 0.5;
-  int blossom = 1;
-  bool sst_star = false;
-  std::uint64_t sst_star_iterations = 100000;
-  double sst_star_factor = 0.8;
   /// LG only, beyond the paper: besides the orders, plain SST-STL's tree runs as one more job of the
   /// schedule, so that guidance never does worse than none (planner/order_search.hpp, unguided_weight).
   bool unguided_job = true;
-
-  /// Cancellation hook (no problem-file key): while planning, `*cancel` is polled about every 32
-  /// iterations; once it is true, plan() stops as at the time limit and returns the best trajectory
-  /// found so far. Setting it from a signal handler is safe (a lock-free atomic). nullptr = none.
-  const std::atomic<bool>* cancel = nullptr;
 
   /// Throws InvalidArgument (field "planner", message "<key> <rule>, got <value>") for the first
   /// option outside its range in planner_options(), or min_steps > max_steps.
@@ -132,126 +110,150 @@ constexpr OptionRange unit_interval() {
 }
 }  // namespace detail
 
+namespace detail {
+/// Every planner option, in the order of the problem file's documentation (a compile-time table).
+inline constexpr std::array<OptionSpec, 34> kPlannerOptions{{
+    {"algorithm",
+     &PlannerOptions::algorithm,
+     {},
+     "",
+     "LG-SST-STL (guided by a lead path) or its baseline SST-STL",
+     {},
+     {},
+     {},
+     {"lg-sst-stl", "sst-stl"},
+     "algorithm"},
+    {"time_limit",
+     &PlannerOptions::time_limit,
+     {0, 1e9, true, false, false},
+     "s",
+     "wall-clock budget of the whole plan"},
+    {"seed", &PlannerOptions::seed, at_least(0), "",
+     "random seed (one thread and max_iterations: same seed, same result)"},
+    {"step", &PlannerOptions::step, positive(), "s", "integration step"},
+    {"min_steps",
+     &PlannerOptions::min_steps,
+     between(1, 1000000),
+     "steps",
+     "shortest duration of a control",
+     {},
+     "<= max_steps"},
+    {"max_steps",
+     &PlannerOptions::max_steps,
+     between(1, 1000000),
+     "steps",
+     "longest duration of a control",
+     {},
+     ">= min_steps"},
+    {"selection_radius", &PlannerOptions::selection_radius, positive(), "weighted metric",
+     "SST best-near radius delta_BN: m of position, angles weighted by angle_weight, time by time_weight"},
+    {"pruning_radius", &PlannerOptions::pruning_radius, positive(), "weighted metric",
+     "SST witness radius delta_s, in the same weighted state metric"},
+    {"sampler_radius", &PlannerOptions::sampler_radius, positive(), "m",
+     "s_r of Alg. 5: samples near the lead path"},
+    {"propagation_radius", &PlannerOptions::propagation_radius, positive(), "m",
+     "r_prop of Alg. 4 line 9: edges farther from the lead path are rejected"},
+    {"goal_bias", &PlannerOptions::goal_bias, unit_interval(), "", "probability of sampling inside a goal"},
+    {"threads", &PlannerOptions::threads, between(1, 1024), "", "candidate orders planned in parallel"},
+    {"stop_at_first", &PlannerOptions::stop_at_first, {}, "", "return the first satisfying trajectory"},
+    {"cost",
+     &PlannerOptions::cost,
+     {},
+     "",
+     "node cost: the paper's, or minus the robustness (keeps widening the margin)",
+     {},
+     {},
+     {},
+     {"paper", "robustness"},
+     "cost"},
+    {"prune",
+     &PlannerOptions::prune,
+     {},
+     "",
+     "false = OMPL's SST (dominated nodes stay active, none is deleted)"},
+    {"time_weight", &PlannerOptions::time_weight, non_negative(), "m/s", "weight of time in the SST metrics"},
+    {"angle_weight", &PlannerOptions::angle_weight, non_negative(), "m/rad",
+     "weight of angles in the SST metrics"},
+    {"spatial_bias", &PlannerOptions::spatial_bias, {}, "", "Alg. 5 sampler near the lead path (LG only)"},
+    {"propagation_check",
+     &PlannerOptions::propagation_check,
+     {},
+     "",
+     "the r_prop test of Alg. 4 line 9 (LG only)"},
+    {"layer_check",
+     &PlannerOptions::layer_check,
+     {},
+     "",
+     "a child's layer is adjacent to its parent's, Alg. 4 line 11 (LG only)"},
+    {"integration",
+     &PlannerOptions::integration,
+     {},
+     "",
+     "integrator of the dynamics (`exact`: only and always the double integrator's closed form)",
+     {},
+     {},
+     {},
+     {"rk4", "euler", "exact"},
+     "integration method"},
+    {"max_iterations",
+     &PlannerOptions::max_iterations,
+     at_least(0),
+     "",
+     "iterations over every order",
+     {},
+     {},
+     "no limit"},
+    {"lead_iterations", &PlannerOptions::lead_iterations, between(1, 100000000), "",
+     "RRT* iterations per sub-path"},
+    {"lead_margin", &PlannerOptions::lead_margin, non_negative(), "m", "clearance of the lead path"},
+    {"horizon",
+     &PlannerOptions::horizon,
+     non_negative(),
+     "s",
+     "latest time of any tree node",
+     {},
+     {},
+     "automatic: from the windows and the lead path"},
+    {"timed_lead",
+     &PlannerOptions::timed_lead,
+     {},
+     "",
+     "sample times from the lead path's schedule, pace the speed"},
+    {"nominal_speed",
+     &PlannerOptions::nominal_speed,
+     {0, 1, true, false, true},
+     "of the top speed",
+     "speed of the lead path's schedule",
+     "is a fraction of the top speed: "},
+    {"time_spread", &PlannerOptions::time_spread, non_negative(), "s",
+     "noise around the scheduled time of a sample"},
+    {"speed_bias", &PlannerOptions::speed_bias, unit_interval(), "",
+     "probability of pacing the speed control"},
+    {"blossom", &PlannerOptions::blossom, between(1, 1000), "",
+     "edges tried per iteration, nearest to the sample kept"},
+    {"sst_star",
+     &PlannerOptions::sst_star,
+     {},
+     "",
+     "SST*: shrink both SST radii in phases of growing length"},
+    {"sst_star_iterations", &PlannerOptions::sst_star_iterations, at_least(1), "",
+     "K, iterations of SST*'s first phase"},
+    {"sst_star_factor",
+     &PlannerOptions::sst_star_factor,
+     {0, 1, true, true, true},
+     "",
+     "xi, SST*'s shrink factor per phase"},
+    {"unguided_job",
+     &PlannerOptions::unguided_job,
+     {},
+     "",
+     "LG only: plain SST-STL's tree runs as one more job, so guidance never does worse than none"},
+}};
+}  // namespace detail
+
 /// Every planner option, in the order of the problem file's documentation.
 inline std::span<const OptionSpec> planner_options() {
-  using P = PlannerOptions;
-  using namespace detail;
-  static const std::array<OptionSpec, 34> table{{
-      {"algorithm",
-       &P::algorithm,
-       {},
-       "",
-       "LG-SST-STL (guided by a lead path) or its baseline SST-STL",
-       {},
-       {},
-       {},
-       {"lg-sst-stl", "sst-stl"},
-       "algorithm"},
-      {"time_limit",
-       &P::time_limit,
-       {0, 1e9, true, false, false},
-       "s",
-       "wall-clock budget of the whole plan"},
-      {"seed", &P::seed, at_least(0), "",
-       "random seed (one thread and max_iterations: same seed, same result)"},
-      {"step", &P::step, positive(), "s", "integration step"},
-      {"min_steps",
-       &P::min_steps,
-       between(1, 1000000),
-       "steps",
-       "shortest duration of a control",
-       {},
-       "<= max_steps"},
-      {"max_steps",
-       &P::max_steps,
-       between(1, 1000000),
-       "steps",
-       "longest duration of a control",
-       {},
-       ">= min_steps"},
-      {"selection_radius", &P::selection_radius, positive(), "weighted metric",
-       "SST best-near radius delta_BN: m of position, angles weighted by angle_weight, time by time_weight"},
-      {"pruning_radius", &P::pruning_radius, positive(), "weighted metric",
-       "SST witness radius delta_s, in the same weighted state metric"},
-      {"sampler_radius", &P::sampler_radius, positive(), "m", "s_r of Alg. 5: samples near the lead path"},
-      {"propagation_radius", &P::propagation_radius, positive(), "m",
-       "r_prop of Alg. 4 line 9: edges farther from the lead path are rejected"},
-      {"goal_bias", &P::goal_bias, unit_interval(), "", "probability of sampling inside a goal"},
-      {"threads", &P::threads, between(1, 1024), "", "candidate orders planned in parallel"},
-      {"stop_at_first", &P::stop_at_first, {}, "", "return the first satisfying trajectory"},
-      {"cost",
-       &P::cost,
-       {},
-       "",
-       "node cost: the paper's, or minus the robustness (keeps widening the margin)",
-       {},
-       {},
-       {},
-       {"paper", "robustness"},
-       "cost"},
-      {"prune", &P::prune, {}, "", "false = OMPL's SST (dominated nodes stay active, none is deleted)"},
-      {"time_weight", &P::time_weight, non_negative(), "m/s", "weight of time in the SST metrics"},
-      {"angle_weight", &P::angle_weight, non_negative(), "m/rad", "weight of angles in the SST metrics"},
-      {"spatial_bias", &P::spatial_bias, {}, "", "Alg. 5 sampler near the lead path (LG only)"},
-      {"propagation_check", &P::propagation_check, {}, "", "the r_prop test of Alg. 4 line 9 (LG only)"},
-      {"layer_check",
-       &P::layer_check,
-       {},
-       "",
-       "a child's layer is adjacent to its parent's, Alg. 4 line 11 (LG only)"},
-      {"integration",
-       &P::integration,
-       {},
-       "",
-       "integrator of the dynamics (`exact`: only and always the double integrator's closed form)",
-       {},
-       {},
-       {},
-       {"rk4", "euler", "exact"},
-       "integration method"},
-      {"max_iterations",
-       &P::max_iterations,
-       at_least(0),
-       "",
-       "iterations over every order",
-       {},
-       {},
-       "no limit"},
-      {"lead_iterations", &P::lead_iterations, between(1, 100000000), "", "RRT* iterations per sub-path"},
-      {"lead_margin", &P::lead_margin, non_negative(), "m", "clearance of the lead path"},
-      {"horizon",
-       &P::horizon,
-       non_negative(),
-       "s",
-       "latest time of any tree node",
-       {},
-       {},
-       "automatic: from the windows and the lead path"},
-      {"timed_lead", &P::timed_lead, {}, "", "sample times from the lead path's schedule, pace the speed"},
-      {"nominal_speed",
-       &P::nominal_speed,
-       {0, 1, true, false, true},
-       "of the top speed",
-       "speed of the lead path's schedule",
-       "is a fraction of the top speed: "},
-      {"time_spread", &P::time_spread, non_negative(), "s", "noise around the scheduled time of a sample"},
-      {"speed_bias", &P::speed_bias, unit_interval(), "", "probability of pacing the speed control"},
-      {"blossom", &P::blossom, between(1, 1000), "", "edges tried per iteration, nearest to the sample kept"},
-      {"sst_star", &P::sst_star, {}, "", "SST*: shrink both SST radii in phases of growing length"},
-      {"sst_star_iterations", &P::sst_star_iterations, at_least(1), "",
-       "K, iterations of SST*'s first phase"},
-      {"sst_star_factor",
-       &P::sst_star_factor,
-       {0, 1, true, true, true},
-       "",
-       "xi, SST*'s shrink factor per phase"},
-      {"unguided_job",
-       &P::unguided_job,
-       {},
-       "",
-       "LG only: plain SST-STL's tree runs as one more job, so guidance never does worse than none"},
-  }};
-  return table;
+  return detail::kPlannerOptions;
 }
 
 /// The option named `name`, nullptr if none.
@@ -303,6 +305,24 @@ inline std::string bound_text(const OptionSpec& s, double v) {
 }
 
 }  // namespace detail
+
+/// The value of option `s` in `o` as the problem file writes it: true/false, the choice's string, or
+/// the number (shortest text that reads back to it).
+inline std::string option_text(const OptionSpec& s, const PlannerOptions& o) {
+  return std::visit(
+      [&](auto field) -> std::string {
+        using T = std::remove_cvref_t<decltype(o.*field)>;
+        if constexpr (std::is_same_v<T, bool>)
+          return o.*field ? "true" : "false";
+        else if constexpr (detail::is_choice_v<T>)
+          return std::string(s.choices[static_cast<std::size_t>(o.*field)]);
+        else if constexpr (std::is_integral_v<T>)
+          return std::to_string(o.*field);  // exact, also past 2^53
+        else
+          return format_number(o.*field);
+      },
+      s.field);
+}
 
 /// The rule `s` breaks with value `v` ("must be > 0, got -1"), or nullopt when `v` is accepted.
 /// Numbers must be finite; a finite upper bound of a number that is not an interval carries its unit.
