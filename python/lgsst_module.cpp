@@ -302,8 +302,8 @@ class Result {
     std::ostringstream s;
     s << "<lgsst.Result " << (out_.problem.empty() ? std::string("(unnamed)") : out_.problem) << " "
       << out_.algorithm << " seed " << out_.seed << ": " << (out_.satisfied ? "satisfied" : "NOT satisfied")
-      << ", robustness " << lgsst::io::detail::num(out_.robustness) << ", " << out_.times.size()
-      << " samples, " << out_.iterations << " iterations" << (out_.interrupted ? ", interrupted" : "") << ">";
+      << ", robustness " << lgsst::format_number(out_.robustness) << ", " << out_.times.size() << " samples, "
+      << out_.iterations << " iterations" << (out_.interrupted ? ", interrupted" : "") << ">";
     return s.str();
   }
 
@@ -470,7 +470,7 @@ class Monitor {
       throw lgsst::Error("Monitor.push: state has " + std::to_string(state.size()) + " values, expected " +
                          std::to_string(names_.size()) + " (one per name)");
     if (!std::isfinite(t))
-      throw lgsst::Error("Monitor.push: t must be finite, got " + lgsst::io::detail::num(t));
+      throw lgsst::Error("Monitor.push: t must be finite, got " + lgsst::format_number(t));
     monitor_.step(record_.data(), t, state.data());
   }
   lgsst::stl::Verdict verdict() const { return monitor_.verdict(record_.data()); }

@@ -138,12 +138,12 @@ TEST_CASE("benchmark log: REAL values read back exactly, non-finite ones as the 
   }
 }
 
-TEST_CASE("benchmark log: round_trip gives the shortest exact text", "[bench-log]") {
-  CHECK(lgsst::io::round_trip(0.05) == "0.05");
-  CHECK(lgsst::io::round_trip(0.1 + 0.2) == "0.30000000000000004");
-  CHECK(lgsst::io::round_trip(1e21) == "1e+21");
-  CHECK(lgsst::io::round_trip(-kInf) == "-inf");
-  CHECK(lgsst::io::round_trip(kNaN) == "nan");
+TEST_CASE("benchmark log: numbers are the shortest exact text (format_number)", "[bench-log]") {
+  CHECK(lgsst::format_number(0.05) == "0.05");
+  CHECK(lgsst::format_number(0.1 + 0.2) == "0.30000000000000004");
+  CHECK(lgsst::format_number(1e21) == "1e+21");
+  CHECK(lgsst::format_number(-kInf) == "-inf");
+  CHECK(lgsst::format_number(kNaN) == "nan");
 }
 
 TEST_CASE("benchmark log: anything OMPL's reader would misread is rejected", "[bench-log]") {

@@ -133,14 +133,9 @@ inline void shortcut_random(std::vector<Vec2>& path, const ClearanceChecker& cc,
   shortcut_greedy(path, cc, margin, req_first, req_last);
 }
 
-}  // namespace detail
-
-/// RRT* from `from` to `to` in the plane of `ws`; the path starts at `from` and ends exactly at `to`, keeps
-/// clearance >= options.margin (see the file comment for end points closer than that) and is shortcut when
-/// options.simplify. Returns nullopt when no path was found in options.iterations samples. Throws
-/// InvalidArgument when `from` or `to` is out of bounds, in collision or not finite, or an option is bad.
-inline std::optional<std::vector<Vec2>> rrt_star(const world::Workspace& ws, const Vec2& from, const Vec2& to,
-                                                 const RrtStarOptions& options, Rng& rng) {
+/// Throws InvalidArgument for a bad option or end point of rrt_star().
+inline void validate_rrt_star(const world::Workspace& ws, const Vec2& from, const Vec2& to,
+                              const RrtStarOptions& options) {
   if (!(options.range > 0.0) || !std::isfinite(options.range))
     throw InvalidArgument("rrt_star: range must be finite and > 0, got " + std::to_string(options.range));
   if (!(options.margin >= 0.0) || !std::isfinite(options.margin))
@@ -150,151 +145,190 @@ inline std::optional<std::vector<Vec2>> rrt_star(const world::Workspace& ws, con
   if (options.iterations < 0)
     throw InvalidArgument("rrt_star: iterations must be >= 0, got " + std::to_string(options.iterations));
   if (!from.allFinite() || !ws.valid(from))
-    throw InvalidArgument("rrt_star: from point " + detail::point_text(from) +
+    throw InvalidArgument("rrt_star: from point " + point_text(from) +
                           " is not valid (out of bounds or in collision)");
   if (!to.allFinite() || !ws.valid(to))
-    throw InvalidArgument("rrt_star: to point " + detail::point_text(to) +
+    throw InvalidArgument("rrt_star: to point " + point_text(to) +
                           " is not valid (out of bounds or in collision)");
+}
 
-  const detail::ClearanceChecker cc(ws);
-  const double margin = options.margin;
-  const double req_from = std::min(margin, ws.clearance(from));
-  const double req_to = std::min(margin, ws.clearance(to));
+/// The RRT* tree: points with parent, cost from the root and the clearance their incident edges need,
+/// children lists (for pushing a cost change down after a rewire) and a k-d tree over the points.
+class RrtStarTree {
+ public:
+  RrtStarTree(const ClearanceChecker& cc, std::size_t capacity) : cc_(cc) {
+    pts_.reserve(capacity);
+    parent_.reserve(capacity);
+    cost_.reserve(capacity);
+    req_.reserve(capacity);
+    children_.reserve(capacity);
+  }
 
-  if ((to - from).squaredNorm() == 0.0) return std::vector<Vec2>{from, to};
-  if (options.simplify && cc.segment(from, to, std::min(req_from, req_to)))
-    return std::vector<Vec2>{from, to};
+  std::size_t size() const noexcept { return pts_.size(); }
+  const Vec2& point(std::size_t id) const { return pts_[id]; }
 
-  // Tree storage.
-  std::vector<Vec2> pts;
-  std::vector<int> parent;
-  std::vector<double> cost;
-  std::vector<double> req;  // per-node clearance requirement of incident edges
-  std::vector<std::vector<int>> children;
-  const auto cap = static_cast<std::size_t>(options.iterations) + 2;
-  pts.reserve(cap);
-  parent.reserve(cap);
-  cost.reserve(cap);
-  req.reserve(cap);
-  children.reserve(cap);
-  spatial::KdTree<2> kd;
-  auto add_node = [&](const Vec2& p, int par, double c, double rq) {
-    const auto id = static_cast<int>(pts.size());
-    pts.push_back(p);
-    parent.push_back(par);
-    cost.push_back(c);
-    req.push_back(rq);
-    children.emplace_back();
-    if (par >= 0) children[static_cast<std::size_t>(par)].push_back(id);
-    kd.insert(static_cast<std::size_t>(id), {p.x(), p.y()});
+  int add(const Vec2& p, int par, double c, double rq) {
+    const auto id = static_cast<int>(pts_.size());
+    pts_.push_back(p);
+    parent_.push_back(par);
+    cost_.push_back(c);
+    req_.push_back(rq);
+    children_.emplace_back();
+    if (par >= 0) children_[static_cast<std::size_t>(par)].push_back(id);
+    kd_.insert(static_cast<std::size_t>(id), {p.x(), p.y()});
     return id;
-  };
-  add_node(from, -1, 0.0, req_from);
-  int goal = -1;
+  }
 
-  const double k_rrt = std::numbers::e * (1.0 + 1.0 / 2.0);
-  const Vec2 lo = ws.lo();
-  const Vec2 hi = ws.hi();
-  std::vector<spatial::KdTree<2>::Hit> hits;
+  /// The node nearest to q, if any.
+  auto nearest(const Vec2& q) const { return kd_.nearest({q.x(), q.y()}); }
+
+  /// Karaman & Frazzoli's k = ceil(e (1 + 1/d) log(n + 1)), d = 2, at most n: the k nearest of p into hits_.
+  void k_nearest(const Vec2& p) {
+    constexpr double k_rrt = std::numbers::e * (1.0 + 1.0 / 2.0);
+    auto k = static_cast<std::size_t>(std::ceil(k_rrt * std::log(static_cast<double>(pts_.size()) + 1.0)));
+    k = std::clamp<std::size_t>(k, 1, pts_.size());
+    kd_.k_nearest({p.x(), p.y()}, k, hits_);
+  }
+
+  /// One RRT* extension to xnew (clearance rq_new on its edges): the cheapest collision-free parent
+  /// among the k nearest, then the neighbours rewired through the new node. Returns the new node's
+  /// id, or -1 (a duplicate point or no visible parent).
+  int extend(const Vec2& xnew, double rq_new) {
+    k_nearest(xnew);
+    if (hits_.empty() || hits_.front().distance < 1e-9) return -1;  // duplicate point
+    cands_.clear();
+    for (const auto& h : hits_)
+      cands_.push_back({static_cast<int>(h.id), cost_[h.id] + (pts_[h.id] - xnew).norm(), -1});
+    std::sort(cands_.begin(), cands_.end(), [](const Cand& x, const Cand& y) {
+      return x.through != y.through ? x.through < y.through : x.id < y.id;
+    });
+    for (auto& c : cands_) {
+      c.ok = cc_.segment(pts_[static_cast<std::size_t>(c.id)], xnew, edge_req(c.id, rq_new)) ? 1 : 0;
+      if (c.ok) {
+        const int id = add(xnew, c.id, c.through, rq_new);
+        rewire(id, c.id, rq_new);
+        return id;
+      }
+    }
+    return -1;
+  }
+
+  /// When no sample landed on the target: the target joined to the near node through which it is
+  /// cheapest and visible. Returns its id, or -1.
+  int connect(const Vec2& to, double req_to) {
+    k_nearest(to);
+    int best = -1;
+    double best_cost = kInf;
+    for (const auto& h : hits_) {
+      const double c = cost_[h.id] + (pts_[h.id] - to).norm();
+      if (c < best_cost && cc_.segment(pts_[h.id], to, edge_req(static_cast<int>(h.id), req_to))) {
+        best = static_cast<int>(h.id);
+        best_cost = c;
+      }
+    }
+    return best < 0 ? -1 : add(to, best, best_cost, req_to);
+  }
+
+  /// The points from the root to node `id`.
+  std::vector<Vec2> path_to(int id) const {
+    std::vector<Vec2> path;
+    for (int v = id; v >= 0; v = parent_[static_cast<std::size_t>(v)])
+      path.push_back(pts_[static_cast<std::size_t>(v)]);
+    std::reverse(path.begin(), path.end());
+    return path;
+  }
+
+ private:
   struct Cand {
     int id;
     double through;  // cost via this parent
     int ok;          // -1 unknown, 0 blocked, 1 free
   };
-  std::vector<Cand> cands;
-  std::vector<int> stack;
 
-  auto edge_req = [&](int a, double rq_new) { return std::min(req[static_cast<std::size_t>(a)], rq_new); };
+  double edge_req(int a, double rq_new) const { return std::min(req_[static_cast<std::size_t>(a)], rq_new); }
 
+  /// RRT*'s rewire: every candidate (the k nearest of node `id`) that is cheaper through `id` and
+  /// sees it gets `id` as parent; its subtree's costs follow.
+  void rewire(int id, int parent_of_id, double rq_new) {
+    const Vec2 xnew = pts_[static_cast<std::size_t>(id)];
+    const double base = cost_[static_cast<std::size_t>(id)];
+    for (auto& c : cands_) {
+      if (c.id == parent_of_id) continue;
+      const auto cid = static_cast<std::size_t>(c.id);
+      const double via = base + (pts_[cid] - xnew).norm();
+      if (via >= cost_[cid] - 1e-12) continue;
+      if (c.ok == 0) continue;  // same segment, already known blocked
+      if (c.ok < 0 && !cc_.segment(xnew, pts_[cid], edge_req(c.id, rq_new))) continue;
+      auto& sib = children_[static_cast<std::size_t>(parent_[cid])];
+      sib.erase(std::find(sib.begin(), sib.end(), c.id));
+      parent_[cid] = id;
+      children_[static_cast<std::size_t>(id)].push_back(c.id);
+      const double delta = via - cost_[cid];
+      stack_.assign(1, c.id);
+      while (!stack_.empty()) {
+        const auto v = static_cast<std::size_t>(stack_.back());
+        stack_.pop_back();
+        cost_[v] += delta;
+        for (int ch : children_[v]) stack_.push_back(ch);
+      }
+    }
+  }
+
+  const ClearanceChecker& cc_;
+  std::vector<Vec2> pts_;
+  std::vector<int> parent_;
+  std::vector<double> cost_;
+  std::vector<double> req_;  // per-node clearance requirement of incident edges
+  std::vector<std::vector<int>> children_;
+  spatial::KdTree<2> kd_;
+  std::vector<spatial::KdTree<2>::Hit> hits_;  // buffers reused by every extension
+  std::vector<Cand> cands_;
+  std::vector<int> stack_;
+};
+
+}  // namespace detail
+
+/// RRT* from `from` to `to` in the plane of `ws`; the path starts at `from` and ends exactly at `to`, keeps
+/// clearance >= options.margin (see the file comment for end points closer than that) and is shortcut when
+/// options.simplify. Returns nullopt when no path was found in options.iterations samples. Throws
+/// InvalidArgument when `from` or `to` is out of bounds, in collision or not finite, or an option is bad.
+inline std::optional<std::vector<Vec2>> rrt_star(const world::Workspace& ws, const Vec2& from, const Vec2& to,
+                                                 const RrtStarOptions& options, Rng& rng) {
+  detail::validate_rrt_star(ws, from, to, options);
+  const detail::ClearanceChecker cc(ws);
+  const double margin = options.margin;
+  const double req_from = std::min(margin, ws.clearance(from));
+  const double req_to = std::min(margin, ws.clearance(to));
+  if ((to - from).squaredNorm() == 0.0) return std::vector<Vec2>{from, to};
+  if (options.simplify && cc.segment(from, to, std::min(req_from, req_to)))
+    return std::vector<Vec2>{from, to};
+
+  detail::RrtStarTree tree(cc, static_cast<std::size_t>(options.iterations) + 2);
+  tree.add(from, -1, 0.0, req_from);
+  int goal = -1;
+  const Vec2 lo = ws.lo();
+  const Vec2 hi = ws.hi();
   for (int it = 0; it < options.iterations; ++it) {
     if (it % 64 == 63 && options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) break;
     const bool to_goal = rng.bernoulli(options.goal_bias);
-    Vec2 q = to_goal ? to : Vec2(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()));
-    const auto nearest = kd.nearest({q.x(), q.y()});
+    const Vec2 q = to_goal ? to : Vec2(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()));
+    const auto nearest = tree.nearest(q);
     if (!nearest) break;
-    const Vec2 xn = pts[nearest->id];
+    const Vec2 xn = tree.point(nearest->id);
     const double d = (q - xn).norm();
     if (d < 1e-12) continue;  // already in the tree (e.g. the target once reached)
-    Vec2 xnew = d > options.range ? Vec2(xn + (q - xn) * (options.range / d)) : q;
+    const Vec2 xnew = d > options.range ? Vec2(xn + (q - xn) * (options.range / d)) : q;
     const bool is_target = (xnew - to).squaredNorm() == 0.0;
     if (is_target && goal >= 0) continue;
     const double rq_new = is_target ? req_to : margin;
     if (!cc.point(xnew, rq_new)) continue;
-
-    // Alg. RRT*: k nearest neighbours, choose the cheapest collision-free parent.
-    const double n = static_cast<double>(pts.size());
-    auto k = static_cast<std::size_t>(std::ceil(k_rrt * std::log(n + 1.0)));
-    k = std::clamp<std::size_t>(k, 1, pts.size());
-    kd.k_nearest({xnew.x(), xnew.y()}, k, hits);
-    if (hits.empty() || hits.front().distance < 1e-9) continue;  // duplicate point
-    cands.clear();
-    for (const auto& h : hits) {
-      const auto id = static_cast<int>(h.id);
-      cands.push_back({id, cost[h.id] + (pts[h.id] - xnew).norm(), -1});
-    }
-    std::sort(cands.begin(), cands.end(), [](const Cand& x, const Cand& y) {
-      return x.through != y.through ? x.through < y.through : x.id < y.id;
-    });
-    int best = -1;
-    double best_cost = kInf;
-    for (auto& c : cands) {
-      c.ok = cc.segment(pts[static_cast<std::size_t>(c.id)], xnew, edge_req(c.id, rq_new)) ? 1 : 0;
-      if (c.ok) {
-        best = c.id;
-        best_cost = c.through;
-        break;
-      }
-    }
-    if (best < 0) continue;
-    const int id = add_node(xnew, best, best_cost, rq_new);
-    if (is_target) goal = id;
-
-    // Rewire the neighbours through the new node when that is cheaper.
-    for (auto& c : cands) {
-      if (c.id == best) continue;
-      const auto cid = static_cast<std::size_t>(c.id);
-      const double via = best_cost + (pts[cid] - xnew).norm();
-      if (via >= cost[cid] - 1e-12) continue;
-      if (c.ok == 0) continue;  // same segment, already known blocked
-      if (c.ok < 0 && !cc.segment(xnew, pts[cid], edge_req(c.id, rq_new))) continue;
-      auto& sib = children[static_cast<std::size_t>(parent[cid])];
-      sib.erase(std::find(sib.begin(), sib.end(), c.id));
-      parent[cid] = id;
-      children[static_cast<std::size_t>(id)].push_back(c.id);
-      const double delta = via - cost[cid];
-      stack.assign(1, c.id);
-      while (!stack.empty()) {
-        const auto v = static_cast<std::size_t>(stack.back());
-        stack.pop_back();
-        cost[v] += delta;
-        for (int ch : children[v]) stack.push_back(ch);
-      }
-    }
+    const int id = tree.extend(xnew, rq_new);
+    if (is_target && id >= 0) goal = id;
   }
+  if (goal < 0) goal = tree.connect(to, req_to);
+  if (goal < 0) return std::nullopt;
 
-  if (goal < 0) {
-    // No sample landed on the target: connect it to the cheapest visible near node.
-    const double n = static_cast<double>(pts.size());
-    auto k = static_cast<std::size_t>(std::ceil(k_rrt * std::log(n + 1.0)));
-    k = std::clamp<std::size_t>(k, 1, pts.size());
-    kd.k_nearest({to.x(), to.y()}, k, hits);
-    int best = -1;
-    double best_cost = kInf;
-    for (const auto& h : hits) {
-      const double c = cost[h.id] + (pts[h.id] - to).norm();
-      if (c < best_cost && cc.segment(pts[h.id], to, edge_req(static_cast<int>(h.id), req_to))) {
-        best = static_cast<int>(h.id);
-        best_cost = c;
-      }
-    }
-    if (best < 0) return std::nullopt;
-    goal = add_node(to, best, best_cost, req_to);
-  }
-
-  std::vector<Vec2> path;
-  for (int v = goal; v >= 0; v = parent[static_cast<std::size_t>(v)])
-    path.push_back(pts[static_cast<std::size_t>(v)]);
-  std::reverse(path.begin(), path.end());
+  std::vector<Vec2> path = tree.path_to(goal);
   path.front() = from;
   path.back() = to;
   if (options.simplify) {

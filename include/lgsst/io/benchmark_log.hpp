@@ -123,11 +123,6 @@ enum class LogStatus : int {
   Abort
 };
 
-/// Shortest text that reads back to `v`; "inf", "-inf", "nan" (format_number, core/format.hpp).
-inline std::string round_trip(double v) {
-  return format_number(v);
-}
-
 /// The "status" enum of OMPL's Benchmark (PlannerStatus::asString() of every StatusType, in order), with
 /// "Abort" for ABORT, where OMPL 1.5.2's asString() has no case and returns "Unknown status".
 inline LogEnum ompl_status_enum() {
@@ -303,7 +298,7 @@ inline void multiline(std::string& out, const std::string& text, const char* wha
 
 inline std::string real(double v) {
   if (std::isnan(v) || v == -std::numeric_limits<double>::infinity()) return "nan";
-  return round_trip(v);
+  return format_number(v);  // the shortest text that reads back to v
 }
 
 /// A value of a column of type `t`; `where` names it in error messages.
@@ -330,77 +325,96 @@ inline void token(const std::string& s, const char* what) {
     log_error(std::string(what) + " \"" + s + "\" must be one word (no whitespace)");
 }
 
-}  // namespace detail
+/// Writes a BenchmarkLog section by section in OMPL's order, checking each part as it goes.
+class LogWriter {
+ public:
+  explicit LogWriter(const BenchmarkLog& log) : log_(log) { out_.reserve(4096); }
 
-/// The log text of `log` in OMPL's format; throws InvalidArgument for anything OMPL's reader would misread.
-inline std::string benchmark_log_text(const BenchmarkLog& log) {
-  using detail::log_error;
-  detail::token(log.library, "library name");
-  detail::token(log.version, "version");
-  detail::token(log.experiment, "experiment name");
-  detail::token(log.hostname, "host name");
-  if (detail::has_newline(log.date)) log_error("date has a line break");
+  std::string text() && {
+    header();
+    experiment_properties();
+    run_facts();
+    enums();
+    out_ += std::to_string(log_.planners.size()) + " planners\n";
+    for (const auto& pl : log_.planners) planner(pl);
+    return std::move(out_);
+  }
 
-  std::string out;
-  out.reserve(4096);
-  out += log.library + " version " + log.version + "\n";
-  out += "Experiment " + log.experiment + "\n";
+ private:
+  using Types = std::vector<std::pair<std::string, LogType>>;
+
+  void header() {
+    token(log_.library, "library name");
+    token(log_.version, "version");
+    token(log_.experiment, "experiment name");
+    token(log_.hostname, "host name");
+    if (has_newline(log_.date)) log_error("date has a line break");
+    out_ += log_.library + " version " + log_.version + "\n";
+    out_ += "Experiment " + log_.experiment + "\n";
+  }
 
   // Experiment properties become columns of the experiments table: no collision with its own columns.
-  const std::set<std::string> experiment_columns{"id",          "name",     "totaltime", "timelimit",
-                                                 "memorylimit", "runcount", "version",   "hostname",
-                                                 "cpuinfo",     "date",     "seed",      "setup"};
-  std::set<std::string> seen;
-  out += std::to_string(log.properties.size()) + " experiment properties\n";
-  for (const auto& p : log.properties) {
-    const std::string col = detail::experiment_column(p.name);
-    if (experiment_columns.count(col) != 0)
-      log_error("experiment property \"" + p.name + "\" would be column \"" + col +
-                "\", which the reader already has");
-    if (!seen.insert(col).second)
-      log_error("experiment property \"" + p.name + "\" given twice (column \"" + col + "\")");
-    detail::check_sql_type(p.type, "experiment property \"" + p.name + "\"");
-    if (detail::has_newline(p.value) || p.value.find(" = ") != std::string::npos)
-      log_error("experiment property \"" + p.name + "\": value must not hold a line break or \" = \"");
-    out += p.name + " " + p.type + " = " + p.value + "\n";
-  }
-  out += "Running on " + log.hostname + "\n";
-  out += "Starting at " + log.date + "\n";
-  detail::multiline(out, log.setup, "setup");
-  detail::multiline(out, log.cpuinfo, "cpu info");
-  out += std::to_string(log.seed) + " is the random seed\n";
-  if (!std::isfinite(log.time_limit) || !std::isfinite(log.memory_limit) || !std::isfinite(log.total_time))
-    log_error("time limit, memory limit and total time must be finite");
-  out += detail::real(log.time_limit) + " seconds per run\n";
-  out += detail::real(log.memory_limit) + " MB per run\n";
-  if (log.run_count >= 0) out += std::to_string(log.run_count) + " runs per planner\n";
-  out += detail::real(log.total_time) + " seconds spent to collect the data\n";
-
-  std::set<std::string> enum_names;
-  out += std::to_string(log.enums.size()) + (log.enums.size() == 1 ? " enum type\n" : " enum types\n");
-  for (const auto& e : log.enums) {
-    if (e.name.empty() || e.name.find('|') != std::string::npos || detail::has_space(e.name))
-      log_error("enum name \"" + e.name + "\" must be one word without '|'");
-    if (!enum_names.insert(e.name).second) log_error("enum \"" + e.name + "\" given twice");
-    if (e.values.empty()) log_error("enum \"" + e.name + "\" has no values");
-    out += e.name;
-    for (const auto& v : e.values) {
-      if (v.find('|') != std::string::npos || detail::has_newline(v))
-        log_error("enum \"" + e.name + "\": value \"" + v + "\" must not hold '|' or a line break");
-      out += "|" + v;
+  void experiment_properties() {
+    const std::set<std::string> experiment_columns{"id",          "name",     "totaltime", "timelimit",
+                                                   "memorylimit", "runcount", "version",   "hostname",
+                                                   "cpuinfo",     "date",     "seed",      "setup"};
+    std::set<std::string> seen;
+    out_ += std::to_string(log_.properties.size()) + " experiment properties\n";
+    for (const auto& p : log_.properties) {
+      const std::string col = experiment_column(p.name);
+      if (experiment_columns.count(col) != 0)
+        log_error("experiment property \"" + p.name + "\" would be column \"" + col +
+                  "\", which the reader already has");
+      if (!seen.insert(col).second)
+        log_error("experiment property \"" + p.name + "\" given twice (column \"" + col + "\")");
+      check_sql_type(p.type, "experiment property \"" + p.name + "\"");
+      if (has_newline(p.value) || p.value.find(" = ") != std::string::npos)
+        log_error("experiment property \"" + p.name + "\": value must not hold a line break or \" = \"");
+      out_ += p.name + " " + p.type + " = " + p.value + "\n";
     }
-    out += "\n";
   }
-  auto enum_size = [&](const std::string& name) -> std::size_t {
-    for (const auto& e : log.enums)
+
+  void run_facts() {
+    out_ += "Running on " + log_.hostname + "\n";
+    out_ += "Starting at " + log_.date + "\n";
+    multiline(out_, log_.setup, "setup");
+    multiline(out_, log_.cpuinfo, "cpu info");
+    out_ += std::to_string(log_.seed) + " is the random seed\n";
+    if (!std::isfinite(log_.time_limit) || !std::isfinite(log_.memory_limit) ||
+        !std::isfinite(log_.total_time))
+      log_error("time limit, memory limit and total time must be finite");
+    out_ += real(log_.time_limit) + " seconds per run\n";
+    out_ += real(log_.memory_limit) + " MB per run\n";
+    if (log_.run_count >= 0) out_ += std::to_string(log_.run_count) + " runs per planner\n";
+    out_ += real(log_.total_time) + " seconds spent to collect the data\n";
+  }
+
+  void enums() {
+    std::set<std::string> enum_names;
+    out_ += std::to_string(log_.enums.size()) + (log_.enums.size() == 1 ? " enum type\n" : " enum types\n");
+    for (const auto& e : log_.enums) {
+      if (e.name.empty() || e.name.find('|') != std::string::npos || has_space(e.name))
+        log_error("enum name \"" + e.name + "\" must be one word without '|'");
+      if (!enum_names.insert(e.name).second) log_error("enum \"" + e.name + "\" given twice");
+      if (e.values.empty()) log_error("enum \"" + e.name + "\" has no values");
+      out_ += e.name;
+      for (const auto& v : e.values) {
+        if (v.find('|') != std::string::npos || has_newline(v))
+          log_error("enum \"" + e.name + "\": value \"" + v + "\" must not hold '|' or a line break");
+        out_ += "|" + v;
+      }
+      out_ += "\n";
+    }
+  }
+
+  std::size_t enum_size(const std::string& name) const {
+    for (const auto& e : log_.enums)
       if (e.name == name) return e.values.size();
     return 0;
-  };
+  }
 
   // A column's type is fixed by the first planner that adds it (ALTER TABLE is skipped afterwards).
-  std::vector<std::pair<std::string, LogType>> run_types, progress_types;
-  auto check_type = [&](std::vector<std::pair<std::string, LogType>>& types, const std::string& col,
-                        LogType t, const std::string& where) {
+  static void check_type(Types& types, const std::string& col, LogType t, const std::string& where) {
     for (const auto& [c, ct] : types) {
       if (c == col) {
         if (ct != t)
@@ -409,33 +423,41 @@ inline std::string benchmark_log_text(const BenchmarkLog& log) {
       }
     }
     types.emplace_back(col, t);
-  };
+  }
 
-  out += std::to_string(log.planners.size()) + " planners\n";
-  for (const auto& pl : log.planners) {
+  void planner(const LogPlanner& pl) {
     const std::string where = "planner \"" + pl.name + "\"";
-    if (pl.name.empty() || detail::has_newline(pl.name)) log_error("planner name must be one non-empty line");
-    out += pl.name + "\n";
-    out += std::to_string(pl.common.size()) + " common properties\n";
+    if (pl.name.empty() || has_newline(pl.name)) log_error("planner name must be one non-empty line");
+    out_ += pl.name + "\n";
+    out_ += std::to_string(pl.common.size()) + " common properties\n";
     for (const auto& [k, v] : pl.common) {
-      if (k.empty() || detail::has_newline(k) || detail::has_newline(v))
+      if (k.empty() || has_newline(k) || has_newline(v))
         log_error(where + ": common property \"" + k +
                   "\" must be a non-empty name and value without line breaks");
-      out += k + " = " + v + "\n";
+      out_ += k + " = " + v + "\n";
     }
+    runs(pl, where);
+    if (!pl.progress_properties.empty()) {
+      progress(pl, where);
+    } else if (!pl.progress.empty()) {
+      log_error(where + ": progress data without progress properties");
+    }
+    out_ += ".\n";
+  }
 
+  void runs(const LogPlanner& pl, const std::string& where) {
     std::set<std::string> cols{"id", "experimentid", "plannerid"};
-    out += std::to_string(pl.run_properties.size()) + " properties for each run\n";
+    out_ += std::to_string(pl.run_properties.size()) + " properties for each run\n";
     for (const auto& p : pl.run_properties) {
-      const std::string col = detail::run_column(p.name, where);
+      const std::string col = run_column(p.name, where);
       if (!cols.insert(col).second)
         log_error(where + ": run property \"" + p.name + "\" is a duplicate or reserved column");
       if (p.type == LogType::Enum && enum_size(p.name) == 0)
         log_error(where + ": ENUM property \"" + p.name + "\" has no enum of that name");
-      check_type(run_types, col, p.type, where);
-      out += p.name + " " + to_string(p.type) + "\n";
+      check_type(run_types_, col, p.type, where);
+      out_ += p.name + " " + to_string(p.type) + "\n";
     }
-    out += std::to_string(pl.runs.size()) + " runs\n";
+    out_ += std::to_string(pl.runs.size()) + " runs\n";
     for (std::size_t r = 0; r < pl.runs.size(); ++r) {
       const auto& row = pl.runs[r];
       if (row.size() != pl.run_properties.size())
@@ -443,60 +465,67 @@ inline std::string benchmark_log_text(const BenchmarkLog& log) {
                   " values for " + std::to_string(pl.run_properties.size()) + " properties");
       for (std::size_t i = 0; i < row.size(); ++i) {
         const auto& p = pl.run_properties[i];
-        out += detail::value(row[i], p.type, enum_size(p.name),
-                             where + " run " + std::to_string(r) + " \"" + p.name + "\"");
-        out += "; ";
+        out_ += value(row[i], p.type, enum_size(p.name),
+                      where + " run " + std::to_string(r) + " \"" + p.name + "\"");
+        out_ += "; ";
       }
-      out += "\n";
+      out_ += "\n";
     }
-
-    if (!pl.progress_properties.empty()) {
-      if (pl.progress_properties.front().name != "time" ||
-          pl.progress_properties.front().type != LogType::Real)
-        log_error(where + ": the first progress property must be \"time\" REAL");
-      std::set<std::string> pcols{"runid"};
-      for (const auto& p : pl.progress_properties) {
-        const std::string col = detail::run_column(p.name, where);
-        if (!pcols.insert(col).second)
-          log_error(where + ": progress property \"" + p.name + "\" is a duplicate or reserved column");
-        if (p.type == LogType::Enum && enum_size(p.name) == 0)
-          log_error(where + ": ENUM progress property \"" + p.name + "\" has no enum of that name");
-        check_type(progress_types, col, p.type, where);
-      }
-      if (pl.progress.size() != pl.runs.size())
-        log_error(where + ": progress data for " + std::to_string(pl.progress.size()) + " runs, but " +
-                  std::to_string(pl.runs.size()) + " runs");
-      out += std::to_string(pl.progress_properties.size()) + " progress properties for each run\n";
-      for (const auto& p : pl.progress_properties) out += p.name + " " + to_string(p.type) + "\n";
-      out += std::to_string(pl.progress.size()) + " runs\n";
-      for (std::size_t r = 0; r < pl.progress.size(); ++r) {
-        double last_time = -std::numeric_limits<double>::infinity();
-        for (const auto& sample : pl.progress[r]) {
-          if (sample.size() != pl.progress_properties.size())
-            log_error(where + ": a progress sample of run " + std::to_string(r) + " has " +
-                      std::to_string(sample.size()) + " values for " +
-                      std::to_string(pl.progress_properties.size()) + " properties");
-          if (!std::isfinite(sample[0]) || !(sample[0] > last_time))
-            log_error(where + ": progress times of run " + std::to_string(r) +
-                      " must be finite and increasing, got " + detail::real(sample[0]) + " after " +
-                      detail::real(last_time));
-          last_time = sample[0];
-          for (std::size_t i = 0; i < sample.size(); ++i) {
-            const auto& p = pl.progress_properties[i];
-            out += detail::value(sample[i], p.type, enum_size(p.name),
-                                 where + " progress of run " + std::to_string(r) + " \"" + p.name + "\"");
-            out += ",";
-          }
-          out += ";";
-        }
-        out += "\n";
-      }
-    } else if (!pl.progress.empty()) {
-      log_error(where + ": progress data without progress properties");
-    }
-    out += ".\n";
   }
-  return out;
+
+  void progress(const LogPlanner& pl, const std::string& where) {
+    if (pl.progress_properties.front().name != "time" || pl.progress_properties.front().type != LogType::Real)
+      log_error(where + ": the first progress property must be \"time\" REAL");
+    std::set<std::string> pcols{"runid"};
+    for (const auto& p : pl.progress_properties) {
+      const std::string col = run_column(p.name, where);
+      if (!pcols.insert(col).second)
+        log_error(where + ": progress property \"" + p.name + "\" is a duplicate or reserved column");
+      if (p.type == LogType::Enum && enum_size(p.name) == 0)
+        log_error(where + ": ENUM progress property \"" + p.name + "\" has no enum of that name");
+      check_type(progress_types_, col, p.type, where);
+    }
+    if (pl.progress.size() != pl.runs.size())
+      log_error(where + ": progress data for " + std::to_string(pl.progress.size()) + " runs, but " +
+                std::to_string(pl.runs.size()) + " runs");
+    out_ += std::to_string(pl.progress_properties.size()) + " progress properties for each run\n";
+    for (const auto& p : pl.progress_properties) out_ += p.name + " " + to_string(p.type) + "\n";
+    out_ += std::to_string(pl.progress.size()) + " runs\n";
+    for (std::size_t r = 0; r < pl.progress.size(); ++r) progress_run(pl, r, where);
+  }
+
+  void progress_run(const LogPlanner& pl, std::size_t r, const std::string& where) {
+    double last_time = -std::numeric_limits<double>::infinity();
+    for (const auto& sample : pl.progress[r]) {
+      if (sample.size() != pl.progress_properties.size())
+        log_error(where + ": a progress sample of run " + std::to_string(r) + " has " +
+                  std::to_string(sample.size()) + " values for " +
+                  std::to_string(pl.progress_properties.size()) + " properties");
+      if (!std::isfinite(sample[0]) || !(sample[0] > last_time))
+        log_error(where + ": progress times of run " + std::to_string(r) +
+                  " must be finite and increasing, got " + real(sample[0]) + " after " + real(last_time));
+      last_time = sample[0];
+      for (std::size_t i = 0; i < sample.size(); ++i) {
+        const auto& p = pl.progress_properties[i];
+        out_ += value(sample[i], p.type, enum_size(p.name),
+                      where + " progress of run " + std::to_string(r) + " \"" + p.name + "\"");
+        out_ += ",";
+      }
+      out_ += ";";
+    }
+    out_ += "\n";
+  }
+
+  const BenchmarkLog& log_;
+  std::string out_;
+  Types run_types_, progress_types_;
+};
+
+}  // namespace detail
+
+/// The log text of `log` in OMPL's format; throws InvalidArgument for anything OMPL's reader would misread.
+inline std::string benchmark_log_text(const BenchmarkLog& log) {
+  return detail::LogWriter(log).text();
 }
 
 /// Resamples a run's progress, given as rows (time first, then values) at increasing times, onto the grid

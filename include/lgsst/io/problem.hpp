@@ -9,6 +9,7 @@
 /// kMaxTimeLimit (1e9 s), polygons <= kMaxPolygonPoints (10000) vertices.
 
 #include <lgsst/core/error.hpp>
+#include <lgsst/core/format.hpp>
 #include <lgsst/core/geometry.hpp>
 #include <lgsst/io/map.hpp>
 #include <lgsst/planner/options.hpp>
@@ -111,11 +112,6 @@ inline std::string child(const std::string& path, std::size_t index) {
   return path + "/" + std::to_string(index);
 }
 
-/// The library's number text (core/format.hpp), under its old name here.
-inline std::string num(double v) {
-  return format_number(v);
-}
-
 /// Deepest JSON nesting a problem file may have (a real one needs 6); deeper input is rejected while
 /// parsing, so no recursive nlohmann routine (dump, copy, ==) ever sees an unbounded document.
 inline constexpr std::size_t kMaxJsonDepth = 256;
@@ -204,19 +200,19 @@ inline const json& require(const json& obj, const std::string& path, std::string
 inline double number(const json& j, const std::string& path) {
   if (!j.is_number()) fail(path, "expected a number, got " + describe(j));
   const double v = j.get<double>();
-  if (!std::isfinite(v)) fail(path, "must be finite, got " + num(v));
+  if (!std::isfinite(v)) fail(path, "must be finite, got " + format_number(v));
   return v;
 }
 
 inline double positive(const json& j, const std::string& path) {
   const double v = number(j, path);
-  if (!(v > 0.0)) fail(path, "must be > 0, got " + num(v));
+  if (!(v > 0.0)) fail(path, "must be > 0, got " + format_number(v));
   return v;
 }
 
 inline double non_negative(const json& j, const std::string& path) {
   const double v = number(j, path);
-  if (!(v >= 0.0)) fail(path, "must be >= 0, got " + num(v));
+  if (!(v >= 0.0)) fail(path, "must be >= 0, got " + format_number(v));
   return v;
 }
 
@@ -268,8 +264,8 @@ inline std::array<double, 2> pair(const json& j, const std::string& path, const 
 inline std::array<double, 2> interval(const json& j, const std::string& path, bool strict) {
   const auto v = pair(j, path, "2 numbers [min, max]");
   if (strict ? !(v[0] < v[1]) : !(v[0] <= v[1]))
-    fail(path, std::string("min must be ") + (strict ? "<" : "<=") + " max, got [" + num(v[0]) + ", " +
-                   num(v[1]) + "]");
+    fail(path, std::string("min must be ") + (strict ? "<" : "<=") + " max, got [" + format_number(v[0]) +
+                   ", " + format_number(v[1]) + "]");
   return v;
 }
 
@@ -307,7 +303,7 @@ inline RobotSpec parse_robot(const json& j, const std::string& path) {
     r.steering = interval(*v, child(path, "steering"), false);
     for (double s : r.steering)
       if (!(std::abs(s) < std::numbers::pi / 2))
-        fail(child(path, "steering"), "steering angles must lie in (-pi/2, pi/2), got " + num(s));
+        fail(child(path, "steering"), "steering angles must lie in (-pi/2, pi/2), got " + format_number(s));
   }
   if (const json* v = find(j, "radius")) r.radius = non_negative(*v, child(path, "radius"));
   if (const json* v = find(j, "turn_rate")) r.turn_rate = interval(*v, child(path, "turn_rate"), false);
@@ -337,8 +333,9 @@ inline world::Shape parse_obstacle(const json& j, const std::string& path) {
     const Vec2 lo = point(require(j, path, "min"), child(path, "min"));
     const Vec2 hi = point(require(j, path, "max"), child(path, "max"));
     if (!(lo.x() < hi.x()) || !(lo.y() < hi.y()))
-      fail(child(path, "max"), "must be > min in both axes, got min [" + num(lo.x()) + ", " + num(lo.y()) +
-                                   "], max [" + num(hi.x()) + ", " + num(hi.y()) + "]");
+      fail(child(path, "max"), "must be > min in both axes, got min [" + format_number(lo.x()) + ", " +
+                                   format_number(lo.y()) + "], max [" + format_number(hi.x()) + ", " +
+                                   format_number(hi.y()) + "]");
     return world::Box{lo, hi};
   }
   if (type == "circle") {
@@ -398,7 +395,8 @@ inline world::Workspace parse_workspace(const json& j, const std::string& path, 
   }
   world::Workspace& ws = *made;
   if (2 * robot_radius >= ws.hi().x() - ws.lo().x() || 2 * robot_radius >= ws.hi().y() - ws.lo().y())
-    fail("/robot/radius", "the robot (radius " + num(robot_radius) + ") does not fit in the workspace");
+    fail("/robot/radius",
+         "the robot (radius " + format_number(robot_radius) + ") does not fit in the workspace");
   if (const json* obs = find(j, "obstacles")) {
     const std::string op = child(path, "obstacles");
     if (!obs->is_array()) fail(op, "expected an array of obstacles, got " + describe(*obs));
@@ -480,11 +478,12 @@ inline std::vector<double> parse_start(const json& j, const std::string& path, c
   std::vector<double> s;
   for (std::size_t i = 0; i < j.size(); ++i) s.push_back(number(j[i], child(path, i)));
   const Vec2 p(s[0], s[1]);
-  const std::string where = "start (" + num(p.x()) + ", " + num(p.y()) + ")";
+  const std::string where = "start (" + format_number(p.x()) + ", " + format_number(p.y()) + ")";
   if (!ws.in_bounds(p))
-    fail(path, where + " is out of bounds: the workspace is [" + num(ws.lo().x()) + ", " + num(ws.hi().x()) +
-                   "] x [" + num(ws.lo().y()) + ", " + num(ws.hi().y()) + "]" +
-                   (ws.robot_radius() > 0 ? " shrunk by the robot radius " + num(ws.robot_radius())
+    fail(path, where + " is out of bounds: the workspace is [" + format_number(ws.lo().x()) + ", " +
+                   format_number(ws.hi().x()) + "] x [" + format_number(ws.lo().y()) + ", " +
+                   format_number(ws.hi().y()) + "]" +
+                   (ws.robot_radius() > 0 ? " shrunk by the robot radius " + format_number(ws.robot_radius())
                                           : std::string()));
   const auto& obs = ws.obstacles();
   for (std::size_t i = 0; i < obs.size(); ++i)
@@ -493,25 +492,27 @@ inline std::vector<double> parse_start(const json& j, const std::string& path, c
            where + " is in collision with obstacle " + std::to_string(i) + " (" + shape_name(obs[i]) + ")");
   if (const world::OccupancyGrid* map = ws.map(); map != nullptr && map->hits(p, ws.robot_radius())) {
     const int c = map->col(p.x()), r = map->row(p.y());
-    fail(path, where + " is in collision with /workspace/map" + " (robot radius " + num(ws.robot_radius()) +
-                   "; the start lies in cell column " + std::to_string(c) + ", row " +
-                   std::to_string(map->height() - 1 - r) + " of the image, " +
+    fail(path, where + " is in collision with /workspace/map" + " (robot radius " +
+                   format_number(ws.robot_radius()) + "; the start lies in cell column " + std::to_string(c) +
+                   ", row " + std::to_string(map->height() - 1 - r) + " of the image, " +
                    (map->blocked(c, r) ? "a non-free cell" : "next to a non-free cell") + ")");
   }
   if (robot.model == "second-order-car") {
     if (s[3] < robot.speed[0] || s[3] > robot.speed[1])
-      fail(child(path, std::size_t{3}), "initial speed " + num(s[3]) + " is outside robot speed [" +
-                                            num(robot.speed[0]) + ", " + num(robot.speed[1]) + "]");
+      fail(child(path, std::size_t{3}), "initial speed " + format_number(s[3]) + " is outside robot speed [" +
+                                            format_number(robot.speed[0]) + ", " +
+                                            format_number(robot.speed[1]) + "]");
     if (s[4] < robot.steering[0] || s[4] > robot.steering[1])
-      fail(child(path, std::size_t{4}), "initial steering " + num(s[4]) + " is outside robot steering [" +
-                                            num(robot.steering[0]) + ", " + num(robot.steering[1]) + "]");
+      fail(child(path, std::size_t{4}),
+           "initial steering " + format_number(s[4]) + " is outside robot steering [" +
+               format_number(robot.steering[0]) + ", " + format_number(robot.steering[1]) + "]");
   }
   if (robot.model == "double-integrator") {
     for (std::size_t i : {std::size_t{2}, std::size_t{3}})
       if (s[i] < robot.velocity[0] || s[i] > robot.velocity[1])
-        fail(child(path, i), std::string("initial ") + (i == 2 ? "vx " : "vy ") + num(s[i]) +
-                                 " is outside robot velocity [" + num(robot.velocity[0]) + ", " +
-                                 num(robot.velocity[1]) + "]");
+        fail(child(path, i), std::string("initial ") + (i == 2 ? "vx " : "vy ") + format_number(s[i]) +
+                                 " is outside robot velocity [" + format_number(robot.velocity[0]) + ", " +
+                                 format_number(robot.velocity[1]) + "]");
   }
   return s;
 }

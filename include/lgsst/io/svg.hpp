@@ -453,7 +453,20 @@ class SvgScene {
            "M" + f(kLeft) + " " + f(sy - 5) + "v10M" + f(kLeft + scale_) + " " + f(sy - 5) + "v10\"/></g>\n";
     out += "<text x=\"" + f(kLeft + scale_ + 8) + "\" y=\"" + f(sy + 4) +
            "\" font-size=\"12\" fill=\"#212121\">1 m</text>\n";
-    // Legend panel.
+    legend_panel(out, panel_x);
+    out += "</svg>\n";
+    return out;
+  }
+
+  /// Writes str() to `path` through a temporary file and a rename (a failure leaves no partial file;
+  /// see write_file_atomic). Throws lgsst::Error naming the path.
+  void write(const std::string& path) const { write_file_atomic(path, str()); }
+
+ private:
+  /// The legend panel at x = panel_x: entries, notes and, when set, the time colour bar.
+  void legend_panel(std::string& out, double panel_x) const {
+    using svg_detail::escape;
+    using svg_detail::f;
     double y = top() + 8;
     out += "<text x=\"" + f(panel_x) + "\" y=\"" + f(y) +
            "\" font-size=\"13\" font-weight=\"bold\" fill=\"#212121\">Legend</text>\n";
@@ -469,46 +482,43 @@ class SvgScene {
              escape(n) + "</text>\n";
       y += 18;
     }
-    if (colour_bar_) {
-      y += 10;
-      const double bw = kPanel - 60;
-      out += "<text x=\"" + f(panel_x) + "\" y=\"" + f(y) +
-             "\" font-size=\"12\" fill=\"#212121\">time along the trajectory (s)</text>\n";
-      y += 8;
-      out += "<defs><linearGradient id=\"lgsst-time\" x1=\"0\" x2=\"1\" y1=\"0\" y2=\"0\">";
-      for (int k = 0; k <= 8; ++k)
-        out += "<stop offset=\"" + f(k / 8.0) + "\" stop-color=\"" + svg_detail::viridis(k / 8.0) + "\"/>";
-      out += "</linearGradient></defs>\n";
-      out += "<rect x=\"" + f(panel_x) + "\" y=\"" + f(y) + "\" width=\"" + f(bw) +
-             "\" height=\"14\" fill=\"url(#lgsst-time)\" stroke=\"#616161\"/>\n";
-      const auto [t0, t1] = *colour_bar_;
-      // Round tick values: a step of 1, 2 or 5 times a power of ten giving at most 6 ticks.
-      const double range = t1 > t0 ? t1 - t0 : 1.0;
-      double step = std::pow(10.0, std::floor(std::log10(range)));
-      for (double m : {0.2, 0.5, 1.0}) {
-        if (range / (step * m) <= 6) {
-          step *= m;
-          break;
-        }
-      }
-      if (range / step > 6) step *= 2;
-      for (double t = std::ceil(t0 / step) * step; t <= t1 + 1e-9 * range; t += step) {
-        const double x = panel_x + bw * (t - t0) / range;
-        out += "<path d=\"M" + f(x) + " " + f(y + 14) + "v4\" stroke=\"#616161\"/>";
-        out += "<text x=\"" + f(x) + "\" y=\"" + f(y + 30) +
-               "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#212121\">" +
-               svg_detail::label_num(std::abs(t) < 1e-12 * range ? 0.0 : t) + "</text>\n";
-      }
-    }
-    out += "</svg>\n";
-    return out;
+    if (colour_bar_) colour_bar(out, panel_x, y);
   }
 
-  /// Writes str() to `path` through a temporary file and a rename (a failure leaves no partial file;
-  /// see write_file_atomic). Throws lgsst::Error naming the path.
-  void write(const std::string& path) const { write_file_atomic(path, str()); }
+  /// The colour bar of trajectory time under the legend (y: the top of its title), with round ticks.
+  void colour_bar(std::string& out, double panel_x, double y) const {
+    using svg_detail::f;
+    y += 10;
+    const double bw = kPanel - 60;
+    out += "<text x=\"" + f(panel_x) + "\" y=\"" + f(y) +
+           "\" font-size=\"12\" fill=\"#212121\">time along the trajectory (s)</text>\n";
+    y += 8;
+    out += "<defs><linearGradient id=\"lgsst-time\" x1=\"0\" x2=\"1\" y1=\"0\" y2=\"0\">";
+    for (int k = 0; k <= 8; ++k)
+      out += "<stop offset=\"" + f(k / 8.0) + "\" stop-color=\"" + svg_detail::viridis(k / 8.0) + "\"/>";
+    out += "</linearGradient></defs>\n";
+    out += "<rect x=\"" + f(panel_x) + "\" y=\"" + f(y) + "\" width=\"" + f(bw) +
+           "\" height=\"14\" fill=\"url(#lgsst-time)\" stroke=\"#616161\"/>\n";
+    const auto [t0, t1] = *colour_bar_;
+    // Round tick values: a step of 1, 2 or 5 times a power of ten giving at most 6 ticks.
+    const double range = t1 > t0 ? t1 - t0 : 1.0;
+    double step = std::pow(10.0, std::floor(std::log10(range)));
+    for (double m : {0.2, 0.5, 1.0}) {
+      if (range / (step * m) <= 6) {
+        step *= m;
+        break;
+      }
+    }
+    if (range / step > 6) step *= 2;
+    for (double t = std::ceil(t0 / step) * step; t <= t1 + 1e-9 * range; t += step) {
+      const double x = panel_x + bw * (t - t0) / range;
+      out += "<path d=\"M" + f(x) + " " + f(y + 14) + "v4\" stroke=\"#616161\"/>";
+      out += "<text x=\"" + f(x) + "\" y=\"" + f(y + 30) +
+             "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#212121\">" +
+             svg_detail::label_num(std::abs(t) < 1e-12 * range ? 0.0 : t) + "</text>\n";
+    }
+  }
 
- private:
   enum class Z : int {
     Inflated,
     Obstacles,

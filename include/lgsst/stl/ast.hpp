@@ -352,78 +352,87 @@ inline int Formula::add_node(Node n, std::span<const int> kids) {
   return static_cast<int>(nodes_.size() - 1);
 }
 
-inline std::string Formula::to_string(int id) const {
-  check(id);
-  // Explicit work stack of "print this node (maybe in parentheses)" and "print this text" items,
-  // so that formulas as deep as the parser accepts (and chains of any length) print safely.
+namespace detail {
+
+/// Formula::to_string's printer. An explicit work stack of "print this node (maybe in parentheses)"
+/// and "print this text" items, so that formulas as deep as the parser accepts (and chains of any
+/// length) print safely. Items are pushed in reverse order of printing.
+class FormulaPrinter {
+ public:
+  explicit FormulaPrinter(const Formula& f) : f_(f) {}
+
+  std::string print(int id) && {
+    node(id, false);
+    while (!work_.empty()) {
+      Item it = std::move(work_.back());
+      work_.pop_back();
+      if (it.node < 0) {
+        out_ += it.text;
+        continue;
+      }
+      if (it.parens) {
+        out_ += '(';
+        text(")");
+      }
+      const Node& n = f_.node(it.node);
+      if (is_expression(n.kind))
+        expression(n, f_.children(it.node));
+      else
+        formula(n, f_.children(it.node));
+    }
+    return std::move(out_);
+  }
+
+ private:
   struct Item {
     int node;  // -1: literal text
     bool parens;
     std::string text;
   };
-  std::string out;
-  std::vector<Item> work;
-  work.push_back({id, false, {}});
-  auto push_text = [&](std::string s) { work.push_back({-1, false, std::move(s)}); };
-  auto push_node = [&](int v, bool p) { work.push_back({v, p, {}}); };
-  while (!work.empty()) {
-    Item it = std::move(work.back());
-    work.pop_back();
-    if (it.node < 0) {
-      out += it.text;
-      continue;
-    }
-    const Node& n = nodes_[static_cast<std::size_t>(it.node)];
-    const auto kids = children(it.node);
-    if (it.parens) {
-      out += '(';
-      push_text(")");
-    }
-    const int prec = detail::precedence(n.kind);
-    auto prec_of = [&](int v) { return detail::precedence(nodes_[static_cast<std::size_t>(v)].kind); };
-    // Items are pushed in reverse order of printing.
+
+  void text(std::string s) { work_.push_back({-1, false, std::move(s)}); }
+  void node(int v, bool parens) { work_.push_back({v, parens, {}}); }
+  int prec_of(int v) const { return precedence(f_.node(v).kind); }
+
+  void expression(const Node& n, std::span<const int> kids) {
+    const int prec = precedence(n.kind);
     switch (n.kind) {
       case Kind::Number:
-        out += n.number < 0 || std::signbit(n.number) ? "(" + detail::format_number(n.number) + ")"
-                                                      : detail::format_number(n.number);
+        out_ += n.number < 0 || std::signbit(n.number) ? "(" + detail::format_number(n.number) + ")"
+                                                       : detail::format_number(n.number);
         break;
       case Kind::Signal:
-        out += n.signal < names_.size() ? names_[n.signal] : "signal" + std::to_string(n.signal);
-        break;
-      case Kind::True:
-        out += "true";
-        break;
-      case Kind::False:
-        out += "false";
+        out_ += n.signal < f_.signal_names().size() ? f_.signal_names()[n.signal]
+                                                    : "signal" + std::to_string(n.signal);
         break;
       case Kind::Neg:
-        out += '-';
-        push_node(kids[0], prec_of(kids[0]) < 3);
+        out_ += '-';
+        node(kids[0], prec_of(kids[0]) < 3);
         break;
       case Kind::Abs:
       case Kind::Sqrt:
-        out += n.kind == Kind::Abs ? "abs(" : "sqrt(";
-        push_text(")");
-        push_node(kids[0], false);
+        out_ += n.kind == Kind::Abs ? "abs(" : "sqrt(";
+        text(")");
+        node(kids[0], false);
         break;
       case Kind::Min:
       case Kind::Max:
-        out += n.kind == Kind::Min ? "min(" : "max(";
-        push_text(")");
-        push_node(kids[1], false);
-        push_text(", ");
-        push_node(kids[0], false);
+        out_ += n.kind == Kind::Min ? "min(" : "max(";
+        text(")");
+        node(kids[1], false);
+        text(", ");
+        node(kids[0], false);
         break;
       case Kind::Dist: {
-        out += "dist((";
+        out_ += "dist((";
         const std::size_t dim = kids.size() / 2;
-        push_text("))");
+        text("))");
         for (std::size_t i = kids.size(); i-- > 0;) {
-          push_node(kids[i], false);
+          node(kids[i], false);
           if (i == dim)
-            push_text("), (");
+            text("), (");
           else if (i > 0)
-            push_text(", ");
+            text(", ");
         }
         break;
       }
@@ -433,50 +442,76 @@ inline std::string Formula::to_string(int id) const {
       case Kind::Div:
         // Left-associative: a right operand of the same level keeps its parentheses
         // (floating-point + and * are not associative, so the structure is kept exactly).
-        push_node(kids[1], prec_of(kids[1]) <= prec);
-        push_text(std::string(detail::op_text(n.kind)));
-        push_node(kids[0], prec_of(kids[0]) < prec);
+        node(kids[1], prec_of(kids[1]) <= prec);
+        text(std::string(detail::op_text(n.kind)));
+        node(kids[0], prec_of(kids[0]) < prec);
+        break;
+      default:
+        break;
+    }
+  }
+
+  void formula(const Node& n, std::span<const int> kids) {
+    const int prec = precedence(n.kind);
+    switch (n.kind) {
+      case Kind::True:
+        out_ += "true";
+        break;
+      case Kind::False:
+        out_ += "false";
         break;
       case Kind::Ge:
       case Kind::Gt:
       case Kind::Le:
       case Kind::Lt:
-        push_node(kids[1], false);
-        push_text(std::string(detail::op_text(n.kind)));
-        push_node(kids[0], false);
+        node(kids[1], false);
+        text(std::string(detail::op_text(n.kind)));
+        node(kids[0], false);
         break;
       case Kind::Not:
       case Kind::Eventually:
       case Kind::Always: {
-        out += n.kind == Kind::Not ? "!" : n.kind == Kind::Eventually ? "F" : "G";
-        if (n.kind != Kind::Not) out += detail::interval_text(n.interval);
-        const Kind ck = nodes_[static_cast<std::size_t>(kids[0])].kind;
+        out_ += n.kind == Kind::Not ? "!" : n.kind == Kind::Eventually ? "F" : "G";
+        if (n.kind != Kind::Not) out_ += detail::interval_text(n.interval);
+        const Kind ck = f_.node(kids[0]).kind;
         // Readability: F[0,2](x >= 1), !(x >= 1), G(!(x >= 1)). The parser does not count a '('
         // right after !, F or G as a nesting level, so printing never nests deeper than the source.
         const bool p = prec_of(kids[0]) < 5 || is_comparison(ck) || (n.kind != Kind::Not && ck == Kind::Not);
-        push_node(kids[0], p);
-        if (!p && n.kind != Kind::Not) push_text(" ");  // F G(x >= 1), F true
+        node(kids[0], p);
+        if (!p && n.kind != Kind::Not) text(" ");  // F G(x >= 1), F true
         break;
       }
       case Kind::And:
       case Kind::Or:
-        push_node(kids[1], prec_of(kids[1]) <= prec);
-        push_text(std::string(detail::op_text(n.kind)));
-        push_node(kids[0], prec_of(kids[0]) < prec);
+        node(kids[1], prec_of(kids[1]) <= prec);
+        text(std::string(detail::op_text(n.kind)));
+        node(kids[0], prec_of(kids[0]) < prec);
         break;
       case Kind::Implies:  // right-associative
-        push_node(kids[1], prec_of(kids[1]) < prec);
-        push_text(" -> ");
-        push_node(kids[0], prec_of(kids[0]) <= prec);
+        node(kids[1], prec_of(kids[1]) < prec);
+        text(" -> ");
+        node(kids[0], prec_of(kids[0]) <= prec);
         break;
       case Kind::Until:
-        push_node(kids[1], prec_of(kids[1]) <= prec);
-        push_text(" U" + detail::interval_text(n.interval) + " ");
-        push_node(kids[0], prec_of(kids[0]) < prec);
+        node(kids[1], prec_of(kids[1]) <= prec);
+        text(" U" + detail::interval_text(n.interval) + " ");
+        node(kids[0], prec_of(kids[0]) < prec);
+        break;
+      default:
         break;
     }
   }
-  return out;
+
+  const Formula& f_;
+  std::string out_;
+  std::vector<Item> work_;
+};
+
+}  // namespace detail
+
+inline std::string Formula::to_string(int id) const {
+  check(id);
+  return detail::FormulaPrinter(*this).print(id);
 }
 
 }  // namespace lgsst::stl

@@ -89,6 +89,98 @@ inline long decimal_magnitude(std::string_view s) {
   return mag;
 }
 
+constexpr bool is_digit(char c) {
+  return c >= '0' && c <= '9';
+}
+constexpr bool is_ident_start(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+}
+constexpr bool is_ident(char c) {
+  return is_ident_start(c) || is_digit(c);
+}
+constexpr bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+}
+
+/// Reads the number at text[i] ("12", "1.5", ".5", "2e-3") into t; returns the index after it.
+inline std::size_t lex_number(std::string_view text, std::size_t i, Token& t) {
+  const std::size_t n = text.size();
+  const std::size_t start = i;
+  while (i < n && is_digit(text[i])) ++i;
+  if (i < n && text[i] == '.') {
+    ++i;
+    while (i < n && is_digit(text[i])) ++i;
+  }
+  if (i < n && (text[i] == 'e' || text[i] == 'E')) {
+    std::size_t j = i + 1;
+    if (j < n && (text[j] == '+' || text[j] == '-')) ++j;
+    if (j < n && is_digit(text[j])) {
+      i = j;
+      while (i < n && is_digit(text[i])) ++i;
+    }
+  }
+  t.kind = Tok::Number;
+  const std::string_view lex = text.substr(start, i - start);
+  // from_chars does not accept a leading '.', so read ".5" as "0.5".
+  std::string buf = lex.front() == '.' ? "0" + std::string(lex) : std::string(lex);
+  const auto r = std::from_chars(buf.data(), buf.data() + buf.size(), t.number);
+  if (r.ec == std::errc::result_out_of_range && decimal_magnitude(buf) < 0) {
+    t.number = 0.0;  // underflow to zero is harmless
+  } else if (r.ec != std::errc() || r.ptr != buf.data() + buf.size() || !std::isfinite(t.number)) {
+    throw SpecError(t.line, t.column, "number '" + std::string(lex) + "' is out of range");
+  }
+  return i;
+}
+
+/// Reads the operator or punctuation at text[i] into t.kind; returns the index after it. Throws
+/// SpecError for '=' (with the comparisons that exist) and any character outside the language.
+inline std::size_t lex_symbol(std::string_view text, std::size_t i, Token& t) {
+  struct Single {
+    char c;
+    Tok kind;
+  };
+  static constexpr Single kSingles[] = {
+      {'(', Tok::LParen}, {')', Tok::RParen}, {'[', Tok::LBracket}, {']', Tok::RBracket}, {',', Tok::Comma},
+      {':', Tok::Colon},  {'!', Tok::Bang},   {'+', Tok::Plus},     {'*', Tok::Star},     {'/', Tok::Slash}};
+  const char c = text[i++];
+  const bool more = i < text.size();
+  const char next = more ? text[i] : '\0';
+  for (const Single& s : kSingles) {
+    if (s.c != c) continue;
+    t.kind = s.kind;
+    return i;
+  }
+  switch (c) {
+    case '&':  // & or &&
+      t.kind = Tok::AndOp;
+      return next == '&' ? i + 1 : i;
+    case '|':  // | or ||
+      t.kind = Tok::OrOp;
+      return next == '|' ? i + 1 : i;
+    case '-':  // - or ->
+      t.kind = next == '>' ? Tok::Arrow : Tok::Minus;
+      return next == '>' ? i + 1 : i;
+    case '>':
+      t.kind = next == '=' ? Tok::Ge : Tok::Gt;
+      return next == '=' ? i + 1 : i;
+    case '<':
+      t.kind = next == '=' ? Tok::Le : Tok::Lt;
+      return next == '=' ? i + 1 : i;
+    case '=':
+      throw SpecError(t.line, t.column,
+                      next == '=' ? "unexpected '==': comparisons are '<=', '<', '>=' and '>'"
+                                  : "unexpected '=': comparisons are '<=', '<', '>=' and '>'");
+    default: {
+      const auto byte = static_cast<unsigned char>(c);
+      std::string shown = byte >= 0x20 && byte < 0x7f
+                              ? "'" + std::string(1, c) + "'"
+                              : "byte 0x" + std::string(1, "0123456789abcdef"[byte >> 4]) +
+                                    std::string(1, "0123456789abcdef"[byte & 15]);
+      throw SpecError(t.line, t.column, "unexpected character " + shown);
+    }
+  }
+}
+
 }  // namespace detail
 
 /// Split `text` into tokens (the last one is End); throws SpecError on a character outside the language.
@@ -99,17 +191,11 @@ inline std::vector<Token> tokenize(std::string_view text) {
   std::size_t line_start = 0;
   std::size_t i = 0;
   const std::size_t n = text.size();
-  auto is_digit = [](char c) { return c >= '0' && c <= '9'; };
-  auto is_ident_start = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
-  auto is_ident = [&](char c) { return is_ident_start(c) || is_digit(c); };
   while (true) {
-    while (i < n && (text[i] == ' ' || text[i] == '\t' || text[i] == '\n' || text[i] == '\r' ||
-                     text[i] == '\f' || text[i] == '\v')) {
-      if (text[i] == '\n') {
-        ++line;
-        line_start = i + 1;
-      }
-      ++i;
+    for (; i < n && detail::is_space(text[i]); ++i) {
+      if (text[i] != '\n') continue;
+      ++line;
+      line_start = i + 1;
     }
     Token t;
     t.line = line;
@@ -122,110 +208,13 @@ inline std::vector<Token> tokenize(std::string_view text) {
     }
     const char c = text[i];
     const std::size_t start = i;
-    if (is_ident_start(c)) {
-      while (i < n && is_ident(text[i])) ++i;
+    if (detail::is_ident_start(c)) {
+      while (i < n && detail::is_ident(text[i])) ++i;
       t.kind = Tok::Ident;
-    } else if (is_digit(c) || (c == '.' && i + 1 < n && is_digit(text[i + 1]))) {
-      while (i < n && is_digit(text[i])) ++i;
-      if (i < n && text[i] == '.') {
-        ++i;
-        while (i < n && is_digit(text[i])) ++i;
-      }
-      if (i < n && (text[i] == 'e' || text[i] == 'E')) {
-        std::size_t j = i + 1;
-        if (j < n && (text[j] == '+' || text[j] == '-')) ++j;
-        if (j < n && is_digit(text[j])) {
-          i = j;
-          while (i < n && is_digit(text[i])) ++i;
-        }
-      }
-      t.kind = Tok::Number;
-      const std::string_view lex = text.substr(start, i - start);
-      // from_chars does not accept a leading '.', so read ".5" as "0.5".
-      std::string buf = lex.front() == '.' ? "0" + std::string(lex) : std::string(lex);
-      const auto r = std::from_chars(buf.data(), buf.data() + buf.size(), t.number);
-      if (r.ec == std::errc::result_out_of_range && detail::decimal_magnitude(buf) < 0) {
-        t.number = 0.0;  // underflow to zero is harmless
-      } else if (r.ec != std::errc() || r.ptr != buf.data() + buf.size() || !std::isfinite(t.number)) {
-        throw SpecError(t.line, t.column, "number '" + std::string(lex) + "' is out of range");
-      }
+    } else if (detail::is_digit(c) || (c == '.' && i + 1 < n && detail::is_digit(text[i + 1]))) {
+      i = detail::lex_number(text, i, t);
     } else {
-      ++i;
-      switch (c) {
-        case '(':
-          t.kind = Tok::LParen;
-          break;
-        case ')':
-          t.kind = Tok::RParen;
-          break;
-        case '[':
-          t.kind = Tok::LBracket;
-          break;
-        case ']':
-          t.kind = Tok::RBracket;
-          break;
-        case ',':
-          t.kind = Tok::Comma;
-          break;
-        case ':':
-          t.kind = Tok::Colon;
-          break;
-        case '!':
-          t.kind = Tok::Bang;
-          break;
-        case '+':
-          t.kind = Tok::Plus;
-          break;
-        case '*':
-          t.kind = Tok::Star;
-          break;
-        case '/':
-          t.kind = Tok::Slash;
-          break;
-        case '&':
-          t.kind = Tok::AndOp;
-          if (i < n && text[i] == '&') ++i;
-          break;
-        case '|':
-          t.kind = Tok::OrOp;
-          if (i < n && text[i] == '|') ++i;
-          break;
-        case '-':
-          if (i < n && text[i] == '>') {
-            ++i;
-            t.kind = Tok::Arrow;
-          } else {
-            t.kind = Tok::Minus;
-          }
-          break;
-        case '>':
-          t.kind = Tok::Gt;
-          if (i < n && text[i] == '=') {
-            ++i;
-            t.kind = Tok::Ge;
-          }
-          break;
-        case '<':
-          t.kind = Tok::Lt;
-          if (i < n && text[i] == '=') {
-            ++i;
-            t.kind = Tok::Le;
-          }
-          break;
-        case '=':
-          throw SpecError(t.line, t.column,
-                          i < n && text[i] == '='
-                              ? "unexpected '==': comparisons are '<=', '<', '>=' and '>'"
-                              : "unexpected '=': comparisons are '<=', '<', '>=' and '>'");
-        default: {
-          const auto byte = static_cast<unsigned char>(c);
-          std::string shown = byte >= 0x20 && byte < 0x7f
-                                  ? "'" + std::string(1, c) + "'"
-                                  : "byte 0x" + std::string(1, "0123456789abcdef"[byte >> 4]) +
-                                        std::string(1, "0123456789abcdef"[byte & 15]);
-          throw SpecError(t.line, t.column, "unexpected character " + shown);
-        }
-      }
+      i = detail::lex_symbol(text, i, t);
     }
     t.text = text.substr(start, i - start);
     if (t.kind == Tok::LParen) open.push_back(out.size());

@@ -225,6 +225,94 @@ struct Scratch {
 
 }  // namespace detail
 
+namespace detail {
+
+/// dist((x_i, x_j), (c0, c1)) with signals and numbers: compiled into one instruction (Dist2SC).
+inline bool fused_dist(const Formula& f, int v) {
+  const Node& n = f.node(v);
+  if (n.kind != Kind::Dist || n.child_count != 4) return false;
+  const auto k = f.children(v);
+  return f.node(k[0]).kind == Kind::Signal && f.node(k[1]).kind == Kind::Signal &&
+         f.node(k[2]).kind == Kind::Number && f.node(k[3]).kind == Kind::Number;
+}
+
+/// Appends to `code` the instruction of the non-temporal node `v`, whose operands are already
+/// compiled (postorder); returns the change of the stack depth. A comparison with a constant is
+/// folded into the constant's instruction instead (nothing appended).
+inline int append_instruction(const Formula& f, int v, std::vector<Instr>& code) {
+  const Node& n = f.node(v);
+  Instr in;
+  auto push = [&](const Instr& i, int delta) {
+    code.push_back(i);
+    return delta;
+  };
+  switch (n.kind) {
+    case Kind::Number:
+      in.op = Op::Const;
+      in.c0 = n.number;
+      return push(in, 1);
+    case Kind::True:
+      in.op = Op::Const;
+      in.c0 = kPosInf;
+      return push(in, 1);
+    case Kind::False:
+      in.op = Op::Const;
+      in.c0 = -kPosInf;
+      return push(in, 1);
+    case Kind::Signal:
+      in.op = Op::Sig;
+      in.i0 = n.signal;
+      return push(in, 1);
+    case Kind::Neg:
+    case Kind::Not:
+      in.op = Op::Neg;
+      return push(in, 0);
+    case Kind::Abs:
+      in.op = Op::Abs;
+      return push(in, 0);
+    case Kind::Sqrt:
+      in.op = Op::Sqrt;
+      return push(in, 0);
+    case Kind::Dist:
+      if (fused_dist(f, v)) {
+        const auto k = f.children(v);
+        in.op = Op::Dist2SC;
+        in.i0 = f.node(k[0]).signal;
+        in.i1 = f.node(k[1]).signal;
+        in.c0 = f.node(k[2]).number;
+        in.c1 = f.node(k[3]).number;
+        return push(in, 1);
+      }
+      in.op = Op::Dist;
+      in.n = n.child_count / 2;
+      return push(in, 1 - static_cast<int>(n.child_count));
+    case Kind::Ge:
+    case Kind::Gt:
+    case Kind::Le:
+    case Kind::Lt: {
+      const bool ge = n.kind == Kind::Ge || n.kind == Kind::Gt;
+      if (code.back().op == Op::Const && f.node(f.child(v, 1)).kind == Kind::Number) {
+        // e >= c / e <= c: fold the constant into the comparison (same arithmetic).
+        code.back().op = ge ? Op::SubC : Op::RSubC;
+        return -1;
+      }
+      in.op = ge ? Op::Cmp : Op::RCmp;
+      return push(in, -1);
+    }
+    default:
+      in.op = n.kind == Kind::Add                            ? Op::Add
+              : n.kind == Kind::Sub                          ? Op::Sub
+              : n.kind == Kind::Mul                          ? Op::Mul
+              : n.kind == Kind::Div                          ? Op::Div
+              : (n.kind == Kind::Min || n.kind == Kind::And) ? Op::Min
+              : (n.kind == Kind::Max || n.kind == Kind::Or)  ? Op::Max
+                                                             : Op::Implies;
+      return push(in, -1);
+  }
+}
+
+}  // namespace detail
+
 /// Incremental robustness monitor; immutable after construction, so one instance may serve many
 /// threads (each with its own records).
 class Monitor {
@@ -454,101 +542,15 @@ class Monitor {
   /// Append the stack program of the non-temporal subtree `id` to code_.
   void compile(const Formula& f, int id) {
     std::size_t depth = 0;
-    auto emit = [&](detail::Instr in, int delta) {
-      code_.push_back(in);
-      depth = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(depth) + delta);
-      stack_need_ = std::max(stack_need_, depth + 1);
-    };
-    // dist((x_i, x_j), (c0, c1)) with signals and numbers becomes one instruction.
-    auto fused_dist = [&](int v) {
-      const Node& n = f.node(v);
-      if (n.kind != Kind::Dist || n.child_count != 4) return false;
-      const auto k = f.children(v);
-      return f.node(k[0]).kind == Kind::Signal && f.node(k[1]).kind == Kind::Signal &&
-             f.node(k[2]).kind == Kind::Number && f.node(k[3]).kind == Kind::Number;
-    };
     for_each_postorder(
         f, id,
         [&](int v) {
-          const Node& n = f.node(v);
-          detail::Instr in;
-          switch (n.kind) {
-            case Kind::Number:
-              in.op = detail::Op::Const;
-              in.c0 = n.number;
-              emit(in, 1);
-              break;
-            case Kind::True:
-              in.op = detail::Op::Const;
-              in.c0 = detail::kPosInf;
-              emit(in, 1);
-              break;
-            case Kind::False:
-              in.op = detail::Op::Const;
-              in.c0 = -detail::kPosInf;
-              emit(in, 1);
-              break;
-            case Kind::Signal:
-              in.op = detail::Op::Sig;
-              in.i0 = n.signal;
-              emit(in, 1);
-              break;
-            case Kind::Neg:
-            case Kind::Not:
-              in.op = detail::Op::Neg;
-              emit(in, 0);
-              break;
-            case Kind::Abs:
-              in.op = detail::Op::Abs;
-              emit(in, 0);
-              break;
-            case Kind::Sqrt:
-              in.op = detail::Op::Sqrt;
-              emit(in, 0);
-              break;
-            case Kind::Dist:
-              if (fused_dist(v)) {
-                const auto k = f.children(v);
-                in.op = detail::Op::Dist2SC;
-                in.i0 = f.node(k[0]).signal;
-                in.i1 = f.node(k[1]).signal;
-                in.c0 = f.node(k[2]).number;
-                in.c1 = f.node(k[3]).number;
-                emit(in, 1);
-              } else {
-                in.op = detail::Op::Dist;
-                in.n = n.child_count / 2;
-                emit(in, 1 - static_cast<int>(n.child_count));
-              }
-              break;
-            case Kind::Ge:
-            case Kind::Gt:
-            case Kind::Le:
-            case Kind::Lt: {
-              const bool ge = n.kind == Kind::Ge || n.kind == Kind::Gt;
-              if (code_.back().op == detail::Op::Const && f.node(f.child(v, 1)).kind == Kind::Number) {
-                // e >= c / e <= c: fold the constant into the comparison (same arithmetic).
-                code_.back().op = ge ? detail::Op::SubC : detail::Op::RSubC;
-                depth -= 1;
-              } else {
-                in.op = ge ? detail::Op::Cmp : detail::Op::RCmp;
-                emit(in, -1);
-              }
-              break;
-            }
-            default:
-              in.op = n.kind == Kind::Add                            ? detail::Op::Add
-                      : n.kind == Kind::Sub                          ? detail::Op::Sub
-                      : n.kind == Kind::Mul                          ? detail::Op::Mul
-                      : n.kind == Kind::Div                          ? detail::Op::Div
-                      : (n.kind == Kind::Min || n.kind == Kind::And) ? detail::Op::Min
-                      : (n.kind == Kind::Max || n.kind == Kind::Or)  ? detail::Op::Max
-                                                                     : detail::Op::Implies;
-              emit(in, -1);
-              break;
-          }
+          const std::size_t before = code_.size();
+          depth = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(depth) +
+                                           detail::append_instruction(f, v, code_));
+          if (code_.size() > before) stack_need_ = std::max(stack_need_, depth + 1);
         },
-        [&](int v) { return !fused_dist(v); });
+        [&](int v) { return !detail::fused_dist(f, v); });
   }
 
   std::vector<detail::Instr> code_;
