@@ -7,9 +7,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <string>
 #include <vector>
+
+#include "lgsst/core/format.hpp"
 
 namespace lgsst::bench {
 
@@ -60,6 +63,37 @@ inline Stats stats_of(std::vector<double> v) {
   s.median = n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
   if (std::isnan(s.median)) s.median = v[n / 2];  // -inf + inf
   return s;
+}
+
+/// One planner's line in the programs' summary table.
+struct Summary {
+  std::string name;
+  int runs = 0;  ///< finished runs (fewer than asked for when stopped by a signal)
+  int solved = 0;
+  std::vector<double> first, rho, states, rate;  ///< per run (NaN: no value)
+};
+
+/// "median [min, max]" with `digits` significant digits ("-" for NaN).
+inline std::string summary_cell(const Stats& s, int digits) {
+  auto f = [&](double v) { return std::isnan(v) ? std::string("-") : lgsst::format_significant(v, digits); };
+  return f(s.median) + " [" + f(s.min) + ", " + f(s.max) + "]";
+}
+
+/// Prints the summary table of lgsst-bench and ompl-sst-stl: solved runs, then median [min, max] of the
+/// first-solution time, robustness, graph states and iterations per second.
+inline void print_summary(const std::vector<Summary>& rows) {
+  int width = 12;  // the planner column fits the longest name (lg-sst-stl-kdtree)
+  for (const auto& s : rows) width = std::max(width, static_cast<int>(s.name.size()));
+  std::printf("%-*s %7s  %-30s %-30s %-30s %-30s\n", width, "planner", "solved", "first solution (s)",
+              "robustness", "graph states", "iterations/s");
+  std::printf("%-*s %7s  %-30s %-30s %-30s %-30s\n", width, "", "", "median [min, max]", "median [min, max]",
+              "median [min, max]", "median [min, max]");
+  for (const auto& s : rows) {
+    const std::string solved = std::to_string(s.solved) + "/" + std::to_string(s.runs);
+    std::printf("%-*s %7s  %-30s %-30s %-30s %-30s\n", width, s.name.c_str(), solved.c_str(),
+                summary_cell(stats_of(s.first), 3).c_str(), summary_cell(stats_of(s.rho), 3).c_str(),
+                summary_cell(stats_of(s.states), 3).c_str(), summary_cell(stats_of(s.rate), 3).c_str());
+  }
 }
 
 }  // namespace lgsst::bench

@@ -125,4 +125,17 @@ int guarded_main(const char* program, const char* usage, Parse&& parse, Run&& ru
   return 2;
 }
 
+/// guarded_main() of the programs that plan a problem file: `parse(argc, argv)` gives the arguments,
+/// then `args.problem` is loaded and `run(model, problem, args)` called with the problem's concrete
+/// robot model.
+template <class Parse, class Run>
+int problem_main(const char* program, const char* usage, int argc, char** argv, Parse&& parse, Run&& run) {
+  return guarded_main(
+      program, usage, [&] { return parse(argc, argv); },
+      [&](const auto& args) {
+        const io::Problem problem = io::load_problem(args.problem);
+        return io::visit_model(problem.robot, [&](const auto& model) { return run(model, problem, args); });
+      });
+}
+
 }  // namespace lgsst::cli

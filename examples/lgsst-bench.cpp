@@ -119,16 +119,11 @@ Args parse_args(int argc, char** argv) {
                                             });
 }
 
-using lgsst::bench::heap_in_use;
-using lgsst::bench::host_name;
-using lgsst::bench::now_text;
-using lgsst::bench::one_word;
-using lgsst::bench::Stats;
-using lgsst::bench::stats_of;
+using namespace lgsst::bench;  // NOLINT(google-build-using-namespace): this program's own helpers
 using lgsst::cli::fmt;
 
 std::string num17(double v) {
-  return lgsst::io::round_trip(v);
+  return lgsst::format_number(v);  // the shortest text that reads back to v (OMPL's reader parses it)
 }
 
 std::string cpu_info() {
@@ -153,45 +148,17 @@ std::string cpu_info() {
   return out;
 }
 
-/// Every planner parameter, with the problem file's key names (docs/formats.md section 3).
+/// Every planner option under its problem-file key (docs/formats.md section 3.5; the seed as the
+/// range of seeds run), and how the benchmark ran: neighbour index and progress period.
 std::vector<std::pair<std::string, std::string>> common_properties(const lgsst::PlannerOptions& o, int runs,
                                                                    bool kdtree) {
-  auto b = [](bool v) { return std::string(v ? "true" : "false"); };
-  return {{"algorithm", lgsst::to_string(o.algorithm)},
-          {"neighbour_index", kdtree ? "kdtree" : "grid"},
-          {"time_limit", num17(o.time_limit)},
-          {"seeds", "1.." + std::to_string(runs)},
-          {"threads", std::to_string(o.threads)},
-          {"step", num17(o.step)},
-          {"min_steps", std::to_string(o.min_steps)},
-          {"max_steps", std::to_string(o.max_steps)},
-          {"selection_radius", num17(o.selection_radius)},
-          {"pruning_radius", num17(o.pruning_radius)},
-          {"sampler_radius", num17(o.sampler_radius)},
-          {"propagation_radius", num17(o.propagation_radius)},
-          {"goal_bias", num17(o.goal_bias)},
-          {"stop_at_first", b(o.stop_at_first)},
-          {"cost", lgsst::to_string(o.cost)},
-          {"prune", b(o.prune)},
-          {"time_weight", num17(o.time_weight)},
-          {"angle_weight", num17(o.angle_weight)},
-          {"spatial_bias", b(o.spatial_bias)},
-          {"propagation_check", b(o.propagation_check)},
-          {"layer_check", b(o.layer_check)},
-          {"integration", lgsst::to_string(o.integration)},
-          {"max_iterations", std::to_string(o.max_iterations)},
-          {"lead_iterations", std::to_string(o.lead_iterations)},
-          {"lead_margin", num17(o.lead_margin)},
-          {"horizon", num17(o.horizon)},
-          {"timed_lead", b(o.timed_lead)},
-          {"nominal_speed", num17(o.nominal_speed)},
-          {"time_spread", num17(o.time_spread)},
-          {"speed_bias", num17(o.speed_bias)},
-          {"blossom", std::to_string(o.blossom)},
-          {"sst_star", b(o.sst_star)},
-          {"sst_star_iterations", std::to_string(o.sst_star_iterations)},
-          {"sst_star_factor", num17(o.sst_star_factor)},
-          {"progress_period", num17(kProgressPeriod)}};
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const lgsst::OptionSpec& s : lgsst::planner_options())
+    out.emplace_back(s.name == "seed" ? "seeds" : std::string(s.name),
+                     s.name == "seed" ? "1.." + std::to_string(runs) : lgsst::option_text(s, o));
+  out.emplace_back("neighbour_index", kdtree ? "kdtree" : "grid");
+  out.emplace_back("progress_period", num17(kProgressPeriod));
+  return out;
 }
 
 template <lgsst::Dynamics D>
@@ -244,12 +211,6 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
   const auto count = static_cast<std::size_t>(std::max(1.0, std::round(base.time_limit / kProgressPeriod)));
   const auto t_all = Clock::now();
 
-  struct Summary {
-    std::string name;
-    int runs = 0;  // finished runs (fewer than --runs when stopped by a signal)
-    int solved = 0;
-    std::vector<double> first, rho, states, rate;
-  };
   std::vector<Summary> summaries;
 
   for (const BenchPlanner& bench_planner : args.algorithms) {
@@ -386,32 +347,13 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
 
   std::printf("%s: %d runs per planner, %.3g s each, log %s\n", log.experiment.c_str(), args.runs,
               base.time_limit, log_path.c_str());
-  int width = 12;  // the planner column fits the longest name (lg-sst-stl-kdtree)
-  for (const auto& s : summaries) width = std::max(width, static_cast<int>(s.name.size()));
-  std::printf("%-*s %7s  %-30s %-30s %-30s %-30s\n", width, "planner", "solved", "first solution (s)",
-              "robustness", "graph states", "iterations/s");
-  std::printf("%-*s %7s  %-30s %-30s %-30s %-30s\n", width, "", "", "median [min, max]", "median [min, max]",
-              "median [min, max]", "median [min, max]");
-  auto cell = [](const Stats& s, int digits) {
-    return fmt(s.median, digits) + " [" + fmt(s.min, digits) + ", " + fmt(s.max, digits) + "]";
-  };
-  for (const auto& s : summaries) {
-    const std::string solved = std::to_string(s.solved) + "/" + std::to_string(s.runs);
-    std::printf("%-*s %7s  %-30s %-30s %-30s %-30s\n", width, s.name.c_str(), solved.c_str(),
-                cell(stats_of(s.first), 3).c_str(), cell(stats_of(s.rho), 3).c_str(),
-                cell(stats_of(s.states), 3).c_str(), cell(stats_of(s.rate), 3).c_str());
-  }
+  print_summary(summaries);
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return lgsst::cli::guarded_main(
-      "lgsst-bench", kUsage, [&] { return parse_args(argc, argv); },
-      [&](const Args& args) {
-        const lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
-        return lgsst::io::visit_model(problem.robot,
-                                      [&](const auto& model) { return run(model, problem, args); });
-      });
+  return lgsst::cli::problem_main("lgsst-bench", kUsage, argc, argv, parse_args,
+                                  [](const auto&... a) { return run(a...); });
 }

@@ -290,11 +290,6 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
 }  // namespace
 
 int main(int argc, char** argv) {
-  return lgsst::cli::guarded_main(
-      "lgsst-lead", kUsage, [&] { return parse_args(argc, argv); },
-      [&](const Args& args) {
-        const lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
-        return lgsst::io::visit_model(problem.robot,
-                                      [&](const auto& model) { return run(model, problem, args); });
-      });
+  return lgsst::cli::problem_main("lgsst-lead", kUsage, argc, argv, parse_args,
+                                  [](const auto&... a) { return run(a...); });
 }

@@ -129,12 +129,7 @@ Args parse_args(int argc, char** argv) {
                                             [](Args&, const std::string&, auto&&) { return false; });
 }
 
-using lgsst::bench::heap_in_use;
-using lgsst::bench::host_name;
-using lgsst::bench::now_text;
-using lgsst::bench::one_word;
-using lgsst::bench::Stats;
-using lgsst::bench::stats_of;
+using namespace lgsst::bench;  // NOLINT(google-build-using-namespace): this program's own helpers
 using lgsst::cli::fmt;
 
 /// A 32-bit seed for each RNG of run `seed` (splitmix64 finalizer; OMPL's RNG takes 32-bit seeds).
@@ -576,8 +571,7 @@ RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::P
     std::fprintf(stderr, "  warning: re-integrated path does not end where OMPL's path ends\n");
   if (sat != pdef->hasExactSolution())
     std::fprintf(stderr, "  warning: OMPL %s an exact solution, the re-integrated path has robustness %s\n",
-                 pdef->hasExactSolution() ? "reports" : "does not report",
-                 lgsst::io::round_trip(rho).c_str());
+                 pdef->hasExactSolution() ? "reports" : "does not report", lgsst::format_number(rho).c_str());
 
   RunOutput out;
   using C = lgsst::io::BenchColumn;
@@ -681,7 +675,7 @@ int run(const D& d, const lgsst::io::Problem& problem, const Args& args) {
 
     lgsst::io::LogPlanner planner;
     planner.name = kPlannerName;
-    auto num = [](double v) { return lgsst::io::round_trip(v); };
+    auto num = [](double v) { return lgsst::format_number(v); };
     planner.common = {{"algorithm", "ompl-sst-stl (OMPL control::SST, paper STL cost)"},
                       {"time_limit", num(o.time_limit)},
                       {"seeds", "1.." + std::to_string(args.runs)},
@@ -703,8 +697,8 @@ int run(const D& d, const lgsst::io::Problem& problem, const Args& args) {
     planner.run_properties = lgsst::io::bench_run_properties();
     planner.progress_properties = lgsst::io::bench_progress_properties();
     const auto grid = static_cast<std::size_t>(std::max(1.0, std::round(o.time_limit / kProgressPeriod)));
-    std::vector<double> first, rho, states, rate;
-    int solved = 0;
+    Summary summary;
+    summary.name = kPlannerName;
     const auto t_all = Clock::now();
     for (int i = 1; i <= args.runs; ++i) {
       RunOutput r =
@@ -714,11 +708,12 @@ int run(const D& d, const lgsst::io::Problem& problem, const Args& args) {
           kPlannerName, i, args.runs, i, r.satisfied ? "satisfied" : "NOT satisfied",
           fmt(r.robustness).c_str(), r.first >= 0 ? fmt(r.first, 3).c_str() : "-", r.states,
           fmt(r.rate, 3).c_str(), r.time);
-      if (r.satisfied) ++solved;
-      first.push_back(r.first >= 0 ? r.first : std::nan(""));
-      rho.push_back(r.robustness);
-      states.push_back(static_cast<double>(r.states));
-      rate.push_back(r.rate);
+      ++summary.runs;
+      if (r.satisfied) ++summary.solved;
+      summary.first.push_back(r.first >= 0 ? r.first : std::nan(""));
+      summary.rho.push_back(r.robustness);
+      summary.states.push_back(static_cast<double>(r.states));
+      summary.rate.push_back(r.rate);
       planner.runs.push_back(std::move(r.row));
       planner.progress.push_back(std::move(r.progress));
     }
@@ -729,17 +724,7 @@ int run(const D& d, const lgsst::io::Problem& problem, const Args& args) {
 
     std::printf("%s: %d runs, %.3g s each, log %s\n", log.experiment.c_str(), args.runs, o.time_limit,
                 log_path.c_str());
-    std::printf("%-12s %7s  %-26s %-26s %-26s %-26s\n", "planner", "solved", "first solution (s)",
-                "robustness", "graph states", "iterations/s");
-    std::printf("%-12s %7s  %-26s %-26s %-26s %-26s\n", "", "", "median [min, max]", "median [min, max]",
-                "median [min, max]", "median [min, max]");
-    auto cell = [](const Stats& s, int digits) {
-      return fmt(s.median, digits) + " [" + fmt(s.min, digits) + ", " + fmt(s.max, digits) + "]";
-    };
-    const std::string solved_text = std::to_string(solved) + "/" + std::to_string(args.runs);
-    std::printf("%-12s %7s  %-26s %-26s %-26s %-26s\n", kPlannerName, solved_text.c_str(),
-                cell(stats_of(first), 3).c_str(), cell(stats_of(rho), 3).c_str(),
-                cell(stats_of(states), 3).c_str(), cell(stats_of(rate), 3).c_str());
+    print_summary({summary});
     return 0;
   }
 }
@@ -747,11 +732,6 @@ int run(const D& d, const lgsst::io::Problem& problem, const Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return lgsst::cli::guarded_main(
-      "ompl-sst-stl", kUsage, [&] { return parse_args(argc, argv); },
-      [&](const Args& args) {
-        const lgsst::io::Problem problem = lgsst::io::load_problem(args.problem);
-        return lgsst::io::visit_model(problem.robot,
-                                      [&](const auto& model) { return run(model, problem, args); });
-      });
+  return lgsst::cli::problem_main("ompl-sst-stl", kUsage, argc, argv, parse_args,
+                                  [](const auto&... a) { return run(a...); });
 }

@@ -5,6 +5,7 @@
 #include <lgsst/core/geometry.hpp>
 #include <lgsst/dynamics/detail/checks.hpp>
 #include <lgsst/dynamics/detail/constant_turn_rk4.hpp>
+#include <lgsst/dynamics/detail/planar_pose.hpp>
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -16,26 +17,17 @@
 namespace lgsst::dynamics {
 
 /// Kinematic car with wheelbase L, speed v in [vmin, vmax] and steering angle in [smin, smax].
-class Ackermann {
+class Ackermann : public detail::PlanarPose {
  public:
-  static constexpr int kStateDim = 3;
-  static constexpr int kControlDim = 2;
-  static constexpr int kAngleCount = 1;    ///< theta
-  static constexpr int kSpeedControl = 0;  ///< control v is the forward speed (schedule pacing)
-  using State = Eigen::Matrix<double, kStateDim, 1>;
-  using Control = Eigen::Matrix<double, kControlDim, 1>;
-
   /// Throws InvalidArgument (naming the value) unless wheelbase > 0, all bounds are finite with lo <= hi,
   /// and |steering| < pi/2.
   Ackermann(double wheelbase, std::array<double, 2> speed, std::array<double, 2> steering)
-      : wheelbase_(wheelbase), speed_(speed), steering_(steering) {
+      : PlanarPose(speed), wheelbase_(wheelbase), steering_(steering) {
     detail::check_positive("ackermann", "wheelbase", wheelbase);
     detail::check_interval("ackermann", "speed", speed);
     detail::check_steering("ackermann", "steering", steering);
   }
 
-  /// "x", "y", "theta".
-  std::span<const std::string_view> state_names() const noexcept { return kStateNames; }
   /// "v", "steer".
   std::span<const std::string_view> control_names() const noexcept { return kControlNames; }
   /// (vmin, smin).
@@ -55,27 +47,15 @@ class Ackermann {
     Rk4Stepper(const Ackermann& car, const State& x0, const Control& u, double h) noexcept
         : ConstantTurnRk4(x0, u[0], u[0] * std::tan(u[1]) / car.wheelbase_, h) {}
   };
-  /// (x, y).
-  Vec2 position(const State& x) const noexcept { return x.head<2>(); }
-  /// Wraps theta to [-pi, pi).
-  void normalize(State& x) const noexcept { x[2] = wrap_angle(x[2]); }
-  /// Only theta (index 2) is an angle.
-  bool is_angle(int i) const noexcept { return i == 2; }
-  /// max(|vmin|, |vmax|).
-  double max_speed() const noexcept { return std::max(std::abs(speed_[0]), std::abs(speed_[1])); }
 
   /// Wheelbase L (m).
   double wheelbase() const noexcept { return wheelbase_; }
-  /// Speed bounds [vmin, vmax].
-  const std::array<double, 2>& speed() const noexcept { return speed_; }
   /// Steering angle bounds [smin, smax] (rad).
   const std::array<double, 2>& steering() const noexcept { return steering_; }
 
  private:
-  static constexpr std::array<std::string_view, kStateDim> kStateNames{"x", "y", "theta"};
   static constexpr std::array<std::string_view, kControlDim> kControlNames{"v", "steer"};
   double wheelbase_;
-  std::array<double, 2> speed_;
   std::array<double, 2> steering_;
 };
 

@@ -5,6 +5,7 @@
 #include <lgsst/core/geometry.hpp>
 #include <lgsst/dynamics/detail/checks.hpp>
 #include <lgsst/dynamics/detail/constant_turn_rk4.hpp>
+#include <lgsst/dynamics/detail/planar_pose.hpp>
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -16,24 +17,15 @@
 namespace lgsst::dynamics {
 
 /// Unicycle with speed v in [vmin, vmax] and turn rate omega in [wmin, wmax].
-class Unicycle {
+class Unicycle : public detail::PlanarPose {
  public:
-  static constexpr int kStateDim = 3;
-  static constexpr int kControlDim = 2;
-  static constexpr int kAngleCount = 1;    ///< theta
-  static constexpr int kSpeedControl = 0;  ///< control v is the forward speed (schedule pacing)
-  using State = Eigen::Matrix<double, kStateDim, 1>;
-  using Control = Eigen::Matrix<double, kControlDim, 1>;
-
   /// Throws InvalidArgument (naming the value) unless all bounds are finite with lo <= hi.
   Unicycle(std::array<double, 2> speed, std::array<double, 2> turn_rate)
-      : speed_(speed), turn_rate_(turn_rate) {
+      : PlanarPose(speed), turn_rate_(turn_rate) {
     detail::check_interval("unicycle", "speed", speed);
     detail::check_interval("unicycle", "turn_rate", turn_rate);
   }
 
-  /// "x", "y", "theta".
-  std::span<const std::string_view> state_names() const noexcept { return kStateNames; }
   /// "v", "omega".
   std::span<const std::string_view> control_names() const noexcept { return kControlNames; }
   /// (vmin, wmin).
@@ -51,24 +43,12 @@ class Unicycle {
     Rk4Stepper(const Unicycle&, const State& x0, const Control& u, double h) noexcept
         : ConstantTurnRk4(x0, u[0], u[1], h) {}
   };
-  /// (x, y).
-  Vec2 position(const State& x) const noexcept { return x.head<2>(); }
-  /// Wraps theta to [-pi, pi).
-  void normalize(State& x) const noexcept { x[2] = wrap_angle(x[2]); }
-  /// Only theta (index 2) is an angle.
-  bool is_angle(int i) const noexcept { return i == 2; }
-  /// max(|vmin|, |vmax|).
-  double max_speed() const noexcept { return std::max(std::abs(speed_[0]), std::abs(speed_[1])); }
 
-  /// Speed bounds [vmin, vmax].
-  const std::array<double, 2>& speed() const noexcept { return speed_; }
   /// Turn-rate bounds [wmin, wmax] (rad/s).
   const std::array<double, 2>& turn_rate() const noexcept { return turn_rate_; }
 
  private:
-  static constexpr std::array<std::string_view, kStateDim> kStateNames{"x", "y", "theta"};
   static constexpr std::array<std::string_view, kControlDim> kControlNames{"v", "omega"};
-  std::array<double, 2> speed_;
   std::array<double, 2> turn_rate_;
 };
 

@@ -53,28 +53,12 @@ struct LeadPrimitive {
 
   /// Exact distance from p (0 inside a region).
   double distance(const Vec2& p) const noexcept {
-    switch (kind) {
-      case Kind::Segment: {
-        const double px = p.x() - a.x();
-        const double py = p.y() - a.y();
-        double t = (px * d.x() + py * d.y()) * inv_len2;
-        t = std::clamp(t, 0.0, 1.0);
-        const double qx = px - t * d.x();
-        const double qy = py - t * d.y();
-        return std::sqrt(qx * qx + qy * qy);
-      }
-      case Kind::Circle: {
-        const double dx = p.x() - a.x();
-        const double dy = p.y() - a.y();
-        return std::max(0.0, std::sqrt(dx * dx + dy * dy) - radius);
-      }
-      case Kind::Box: {
-        const double dx = std::max({a.x() - p.x(), 0.0, p.x() - d.x()});
-        const double dy = std::max({a.y() - p.y(), 0.0, p.y() - d.y()});
-        return std::sqrt(dx * dx + dy * dy);
-      }
+    if (kind == Kind::Circle) {  // not through distance_sq(): no square of a square root
+      const double dx = p.x() - a.x();
+      const double dy = p.y() - a.y();
+      return std::max(0.0, std::sqrt(dx * dx + dy * dy) - radius);
     }
-    return kInf;
+    return std::sqrt(distance_sq(p));
   }
 
   /// Squared distance (what the queries compare: no square root for segments and boxes).
