@@ -12,9 +12,11 @@
 /// it for the witness classes (layer, task progress) that must never share a witness.
 ///
 /// Every answer is exact in the Euclidean distance over all Dim coordinates; the cells only decide
-/// which points are looked at. Each cell lists its points in a doubly linked list over dense slots
-/// (removal swaps the last slot in), so nothing is allocated per operation beyond the amortised
-/// growth of the arrays and of the cell table.
+/// which points are looked at. Each cell stores its points and ids contiguously (removal moves the
+/// cell's last point into the hole), so a query reads each overlapped cell as one sequential run of
+/// memory: on SST-STL's dense trees the radius query is most of an iteration, and a linked list over
+/// scattered slots cost a cache miss per point (docs/benchmarks.md). Nothing is allocated per
+/// operation beyond the amortised growth of the cells' arrays and of the cell table.
 
 #include <lgsst/core/error.hpp>
 #include <lgsst/spatial/id_map.hpp>
@@ -72,22 +74,21 @@ class GridIndex {
         throw InvalidArgument("GridIndex::insert: point of id " + std::to_string(id) +
                               " has non-finite coordinate " + std::to_string(d) + " (" + format_number(p[d]) +
                               ")");
-    if (pts_.size() >= kMaxSlots)
+    if (slot_id_.size() >= kMaxSlots)
       throw InvalidArgument("GridIndex::insert: more than " + std::to_string(kMaxSlots) + " points");
-    const auto slot = static_cast<std::uint32_t>(pts_.size());
+    const auto slot = static_cast<std::uint32_t>(slot_id_.size());
     if (!where_.try_emplace(id, slot).second)
       throw InvalidArgument("GridIndex::insert: id " + std::to_string(id) + " is already in the index");
     Key k;
     k.tag = tag;
     for (int g = 0; g < G; ++g) k.c[g] = coord(p[dims_[g]]);
     const std::uint32_t c = find_or_add_cell(k);
-    pts_.push_back(p);
-    ids_.push_back(id);
-    cell_of_.push_back(c);
-    prev_.push_back(kNil);
-    next_.push_back(cells_[c].head);
-    if (cells_[c].head != kNil) prev_[cells_[c].head] = slot;
-    cells_[c].head = slot;
+    Cell& cell = cells_[c];
+    slot_cell_.push_back(c);
+    slot_pos_.push_back(static_cast<std::uint32_t>(cell.ids.size()));
+    slot_id_.push_back(id);
+    cell.pts.push_back(p);
+    cell.ids.push_back(id);
   }
 
   /// Remove id; throws InvalidArgument if it is not in the index.
@@ -96,35 +97,37 @@ class GridIndex {
     if (where == nullptr)
       throw InvalidArgument("GridIndex::remove: id " + std::to_string(id) + " is not in the index");
     const std::uint32_t s = *where;
-    unlink(s);
     where_.erase(id);
-    const auto last = static_cast<std::uint32_t>(pts_.size() - 1);
-    if (s != last) {  // move the last slot into the hole, re-pointing its list neighbours
-      pts_[s] = pts_[last];
-      ids_[s] = ids_[last];
-      cell_of_[s] = cell_of_[last];
-      prev_[s] = prev_[last];
-      next_[s] = next_[last];
-      if (prev_[s] != kNil)
-        next_[prev_[s]] = s;
-      else
-        cells_[cell_of_[s]].head = s;
-      if (next_[s] != kNil) prev_[next_[s]] = s;
-      *where_.find(ids_[s]) = s;
+    // Out of its cell: the cell's last point moves into the hole.
+    Cell& cell = cells_[slot_cell_[s]];
+    const std::uint32_t pos = slot_pos_[s];
+    const auto last_pos = static_cast<std::uint32_t>(cell.ids.size() - 1);
+    if (pos != last_pos) {
+      cell.pts[pos] = cell.pts[last_pos];
+      cell.ids[pos] = cell.ids[last_pos];
+      slot_pos_[*where_.find(cell.ids[pos])] = pos;
     }
-    pts_.pop_back();
-    ids_.pop_back();
-    cell_of_.pop_back();
-    prev_.pop_back();
-    next_.pop_back();
+    cell.pts.pop_back();
+    cell.ids.pop_back();
+    // Out of the dense slots: the last slot moves into the hole.
+    const auto last = static_cast<std::uint32_t>(slot_id_.size() - 1);
+    if (s != last) {
+      slot_cell_[s] = slot_cell_[last];
+      slot_pos_[s] = slot_pos_[last];
+      slot_id_[s] = slot_id_[last];
+      *where_.find(slot_id_[s]) = s;
+    }
+    slot_cell_.pop_back();
+    slot_pos_.pop_back();
+    slot_id_.pop_back();
   }
 
   /// True when id is in the index.
   bool contains(std::size_t id) const { return where_.find(id) != nullptr; }
   /// Number of points.
-  std::size_t size() const noexcept { return pts_.size(); }
+  std::size_t size() const noexcept { return slot_id_.size(); }
   /// True when the index holds no point.
-  bool empty() const noexcept { return pts_.empty(); }
+  bool empty() const noexcept { return slot_id_.empty(); }
   /// Number of cells ever occupied (cells are kept when they empty).
   std::size_t cells() const noexcept { return cells_.size(); }
 
@@ -132,13 +135,16 @@ class GridIndex {
   /// distance <= r * r, summed over the coordinates in order), in no particular order.
   template <class Visitor>
   void visit_within(const Point& q, double r, Visitor&& visit, std::uint64_t tag = 0) const {
-    if (pts_.empty() || !(r >= 0.0)) return;
+    if (empty() || !(r >= 0.0)) return;
     for (int d = 0; d < Dim; ++d)
       if (std::isnan(q[d])) return;  // no distance to a NaN is <= r
     const double r2 = r * r;
-    auto each = [&](std::uint32_t s) {
-      const double d2 = dist2(q, pts_[s]);
-      if (d2 <= r2) visit(ids_[s], d2);
+    auto each = [&](const Cell& cell) {
+      const std::size_t n = cell.ids.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        const double d2 = dist2(q, cell.pts[i]);
+        if (d2 <= r2) visit(cell.ids[i], d2);
+      }
     };
     // The cell range is computed for a slightly larger radius: a point accepted by the rounded
     // distance test may lie a few ulps outside the exact ball.
@@ -155,14 +161,12 @@ class GridIndex {
     if (cells > static_cast<double>(std::max<std::size_t>(kMinScanCells, cells_.size()))) {
       // A ball much larger than the cells: going through the occupied cells is cheaper than the lookups.
       for (const Cell& cell : cells_)
-        if (cell.key.tag == tag && cell.head != kNil && box_d2(q, cell.key) <= r2)
-          for (std::uint32_t s = cell.head; s != kNil; s = next_[s]) each(s);
+        if (cell.key.tag == tag && !cell.ids.empty() && box_d2(q, cell.key) <= r2) each(cell);
       return;
     }
     Key k = lo;
     for (;;) {
-      if (const std::uint32_t c = find_cell(k); c != kNil)
-        for (std::uint32_t s = cells_[c].head; s != kNil; s = next_[s]) each(s);
+      if (const std::uint32_t c = find_cell(k); c != kNil) each(cells_[c]);
       int g = 0;  // odometer over the G cell coordinates
       for (; g < G; ++g) {
         if (k.c[g] < hi.c[g]) {
@@ -177,7 +181,7 @@ class GridIndex {
 
   /// The closest point with `tag` to q (ties to the lower id), or nullopt when there is none.
   std::optional<Hit> nearest(const Point& q, std::uint64_t tag = 0) const {
-    if (pts_.empty()) return std::nullopt;
+    if (empty()) return std::nullopt;
     std::size_t best = 0;
     double best_d2 = std::numeric_limits<double>::infinity();
     bool found = false;
@@ -191,7 +195,8 @@ class GridIndex {
     for (int d = 0; d < Dim; ++d)
       if (std::isnan(q[d])) return std::nullopt;  // a NaN query has no nearest point
     auto visit_cell = [&](const Cell& cell) {
-      for (std::uint32_t s = cell.head; s != kNil; s = next_[s]) keep(ids_[s], dist2(q, pts_[s]));
+      const std::size_t n = cell.ids.size();
+      for (std::size_t i = 0; i < n; ++i) keep(cell.ids[i], dist2(q, cell.pts[i]));
     };
     // 1. The query's cell, then the shell of its neighbours (skipping cells whose box is already
     //    farther than the best), by lookup. After shell k every unseen point lies outside the block
@@ -238,7 +243,7 @@ class GridIndex {
       std::size_t first = cells_.size();
       double first_d2 = std::numeric_limits<double>::infinity();
       for (std::size_t c = 0; c < cells_.size(); ++c)
-        if (cells_[c].key.tag == tag && cells_[c].head != kNil)
+        if (cells_[c].key.tag == tag && !cells_[c].ids.empty())
           if (const double d2 = box_d2(q, cells_[c].key); first == cells_.size() || d2 < first_d2) {
             first = c;
             first_d2 = d2;
@@ -247,7 +252,7 @@ class GridIndex {
       visit_cell(cells_[first]);
     }
     for (const Cell& cell : cells_) {
-      if (cell.key.tag != tag || cell.head == kNil || box_d2(q, cell.key) > best_d2) continue;
+      if (cell.key.tag != tag || cell.ids.empty() || box_d2(q, cell.key) > best_d2) continue;
       bool seen = true;  // within shell k: visited above
       for (int g = 0; g < G; ++g)
         seen = seen && cell.key.c[g] >= centre.c[g] - k && cell.key.c[g] <= centre.c[g] + k;
@@ -259,11 +264,9 @@ class GridIndex {
 
   /// Remove every point and cell.
   void clear() {
-    pts_.clear();
-    ids_.clear();
-    cell_of_.clear();
-    prev_.clear();
-    next_.clear();
+    slot_cell_.clear();
+    slot_pos_.clear();
+    slot_id_.clear();
     cells_.clear();
     lo_.fill(std::numeric_limits<std::int64_t>::max());
     hi_.fill(std::numeric_limits<std::int64_t>::min());
@@ -292,7 +295,8 @@ class GridIndex {
   };
   struct Cell {
     Key key;
-    std::uint32_t head = kNil;
+    std::vector<Point> pts;        // the cell's points, contiguous (what a query reads)
+    std::vector<std::size_t> ids;  // their ids, in the same order
   };
 
   std::int64_t coord(double x) const noexcept {
@@ -380,7 +384,7 @@ class GridIndex {
     if (const std::uint32_t c = find_cell(k); c != kNil) return c;
     if (2 * (cells_.size() + 1) > table_.size()) grow_table();
     const auto c = static_cast<std::uint32_t>(cells_.size());
-    cells_.push_back(Cell{k, kNil});
+    cells_.push_back(Cell{k, {}, {}});
     for (int g = 0; g < G; ++g) {
       lo_[g] = std::min(lo_[g], k.c[g]);
       hi_[g] = std::max(hi_[g], k.c[g]);
@@ -401,22 +405,13 @@ class GridIndex {
     for (std::uint32_t c = 0; c < cells_.size(); ++c) place(c);
   }
 
-  void unlink(std::uint32_t s) noexcept {
-    if (prev_[s] != kNil)
-      next_[prev_[s]] = next_[s];
-    else
-      cells_[cell_of_[s]].head = next_[s];
-    if (next_[s] != kNil) prev_[next_[s]] = prev_[s];
-  }
-
   double cell_;
   double inv_cell_;
   std::array<int, G> dims_;
-  // Slots (dense: removal moves the last slot into the hole).
-  std::vector<Point> pts_;
-  std::vector<std::size_t> ids_;
-  std::vector<std::uint32_t> cell_of_;
-  std::vector<std::uint32_t> prev_, next_;  // the slot's neighbours in its cell's list
+  // One dense slot per point (removal moves the last slot into the hole): where it lies.
+  std::vector<std::uint32_t> slot_cell_;  // its cell
+  std::vector<std::uint32_t> slot_pos_;   // its index in the cell's arrays
+  std::vector<std::size_t> slot_id_;      // its id (to re-point where_ when a slot moves)
   // Cells and their open-addressing table (linear probing, load <= 1/2, cells never removed).
   std::vector<Cell> cells_;
   // Range of the cell coordinates of every cell ever made (cells are never removed): no point lies

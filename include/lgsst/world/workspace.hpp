@@ -297,8 +297,10 @@ class Workspace {
   double shapes_clearance(const Vec2& p) const noexcept {
     double best = wall_distance(p);
     // Outside the walls (or NaN): no obstacle can lower the (negative) wall term; NaN keeps the scan's value.
-    if (!(best >= 0.0) || !p.allFinite()) return shapes_clearance_scan(p);
-    if (prepared_.empty()) return best - r_;
+    // Few obstacles (one cell): the scan is cheaper than the ring walk (about 330 instructions a call
+    // on experiment 2's single obstacle; docs/benchmarks.md); the same value either way.
+    if (!(best >= 0.0) || !p.allFinite() || prepared_.size() < detail::ObstacleGrid::kLinear)
+      return shapes_clearance_scan(p);
     const double side = grid_.min_side();
     auto scan = [&](const std::vector<std::uint32_t>& cell) {
       for (const std::uint32_t i : cell) {
@@ -321,7 +323,7 @@ class Workspace {
     for (const auto& o : prepared_) {
       // The bounding-box distance is a lower bound on the exact one: skip obstacles that cannot win.
       const double lb2 = detail::box_distance_sq(o.lo, o.hi, p);
-      if (lb2 >= best * best && best >= 0.0) continue;
+      if (best >= 0.0 && lb2 > prune_bound_sq(best)) continue;  // the grid walk's bound: the same minimum
       best = std::min(best, obstacle_distance(o, p, lb2));
     }
     return best - r_;
