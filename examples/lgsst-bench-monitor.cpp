@@ -1,4 +1,5 @@
 // lgsst-bench-monitor [--problem PROBLEM.json] [--spec TEXT] [--samples N] [--chunk K] [--step DT]
+// lgsst-bench-monitor --conjuncts [--samples N] [--chunk K]
 //
 // Cost per sample of the incremental STL monitor (stl/monitor.hpp) as the planner uses it: one
 // record per tree node in a flat arena, a child = copy of its parent's record + step() for each
@@ -10,6 +11,8 @@
 // last 1000 samples only (flat = independent of the path length); verdict per edge record; offline
 // ns/s = robustness() of the whole path divided by its length; call/step = one offline evaluation
 // of the path (what a node at that depth would cost without the monitor) in monitor steps.
+// --conjuncts: the cost per sample against the size of the specification, 1..64 timed reach goals
+// (discs on a ring, staggered windows over [0, 150] s, every window active along the whole path).
 
 #include <algorithm>
 #include <chrono>
@@ -144,12 +147,54 @@ void bench(const std::string& label, const std::string& spec, std::size_t max_n,
   }
 }
 
+/// c timed reach goals F[a,b](dist((x,y),(cx,cy)) <= 0.3): discs on a ring in the [0,6] x [0,7]
+/// workspace, windows of 20 s staggered over [0, 150] s.
+std::string ring_spec(int c) {
+  std::string spec;
+  for (int i = 0; i < c; ++i) {
+    const double angle = 2.0 * 3.141592653589793 * i / c;
+    const double a = 130.0 * i / c;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%sF[%.6g,%.6g](dist((x,y),(%.6g,%.6g)) <= 0.3)", i == 0 ? "" : " & ", a,
+                  a + 20.0, 3.0 + 2.5 * std::cos(angle), 3.5 + 3.0 * std::sin(angle));
+    spec += buf;
+  }
+  return spec;
+}
+
+void sweep_conjuncts(std::size_t n, std::size_t chunk) {
+  const std::vector<std::string> names = {"x", "y", "theta"};
+  const double dt = 150.0 / static_cast<double>(n);  // the path spans every window
+  std::vector<double> t, s;
+  make_trajectory(n, dt, t, s);
+  std::printf("monitor cost against the number of conjuncts (%zu samples over 150 s, %zu per edge)\n", n,
+              chunk);
+  std::printf("  %9s %14s %16s %20s %16s %14s\n", "conjuncts", "record (dbl)", "step ns/sample",
+              "ns/sample/conjunct", "verdict ns/edge", "offline ns/s");
+  for (int c : {1, 2, 4, 8, 16, 32, 64}) {
+    const auto f = lgsst::stl::parse(ring_spec(c), names);
+    const lgsst::stl::Monitor mon(f);
+    const Result r = run_monitor(mon, t, s, n, chunk, 5);
+    const lgsst::stl::SignalView view{t, s, 3};
+    double off_best = 1e300, off_value = 0;
+    for (int rep = 0; rep < 3; ++rep) {
+      const auto o0 = Clock::now();
+      off_value = lgsst::stl::robustness(f, view);
+      off_best = std::min(off_best, std::chrono::duration<double, std::nano>(Clock::now() - o0).count());
+    }
+    std::printf("  %9d %14zu %16.1f %20.2f %16.1f %14.1f%s\n", c, mon.record_size(), r.ns_per_sample,
+                r.ns_per_sample / c, r.ns_verdict, off_best / static_cast<double>(n),
+                r.value == off_value ? "" : "  MISMATCH with offline");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string spec = kExp3, label = "paper experiment 3 (six timed F goals)";
   std::size_t samples = 100000, chunk = 10;
   double dt = 0.05;
+  bool conjuncts = false;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
@@ -170,6 +215,8 @@ int main(int argc, char** argv) {
         samples = std::stoul(next());
       } else if (a == "--chunk") {
         chunk = std::max<std::size_t>(1, std::stoul(next()));
+      } else if (a == "--conjuncts") {
+        conjuncts = true;
       } else if (a == "--step") {
         dt = std::stod(next());
       } else {
@@ -177,6 +224,10 @@ int main(int argc, char** argv) {
       }
     }
     if (samples < 1000) throw std::runtime_error("--samples must be at least 1000");
+    if (conjuncts) {
+      sweep_conjuncts(samples, chunk);
+      return 0;
+    }
     bench(label, spec, samples, chunk, dt);
     if (argc == 1) {  // default run: also the same spec with every window active, and other shapes
       bench("experiment 3, dense samples (all windows active over the whole path)", kExp3, samples, chunk,
