@@ -33,7 +33,13 @@ import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-_spec = importlib.util.spec_from_file_location("check_ompl_log", os.path.join(HERE, "check-ompl-log.py"))
+# The log parser is the one the tests check against OMPL's own reader (tests/tools/check-ompl-log.py).
+_CHECKER = next(
+    p
+    for p in (os.path.join(HERE, "check-ompl-log.py"), os.path.join(HERE, "..", "tests", "tools", "check-ompl-log.py"))
+    if os.path.exists(p)
+)
+_spec = importlib.util.spec_from_file_location("check_ompl_log", _CHECKER)
 _check = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(_check)
 parse_log = _check.parse_log

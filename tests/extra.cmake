@@ -79,6 +79,23 @@ if(LGSST_BUILD_EXAMPLES AND EXISTS "${LGSST_OMPL_READER}" AND EXISTS "${PROJECT_
   endif()
 endif()
 
+# --- examples/plot-benchmark.py draws a short lgsst-bench log (needs matplotlib; skipped without it) -------
+if(LGSST_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/lgsst-bench.cpp" AND
+   (NOT LGSST_EXAMPLE_FILTER OR "${PROJECT_SOURCE_DIR}/examples/lgsst-bench.cpp" MATCHES "${LGSST_EXAMPLE_FILTER}"))
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  if(Python3_Interpreter_FOUND)
+    set(lgsst_plot_dir "${CMAKE_CURRENT_BINARY_DIR}/plot")
+    add_test(NAME "bench:plot"
+             COMMAND sh -c "\"$1\" -c 'import matplotlib' 2>/dev/null || exit 77; rm -rf \"$4\" && mkdir -p \"$4\" && \
+\"$2\" \"$3\" --runs 2 --time-limit 0.3 --log \"$4/paper-exp2.log\" > /dev/null && \
+\"$1\" \"$5\" \"$4/paper-exp2.log\" --out \"$4\" && grep -q '<svg' \"$4/bench-paper-exp2.svg\""
+                     plot "${Python3_EXECUTABLE}" "$<TARGET_FILE:lgsst-bench>"
+                     "${PROJECT_SOURCE_DIR}/examples/problems/paper-exp2.json" "${lgsst_plot_dir}"
+                     "${PROJECT_SOURCE_DIR}/examples/plot-benchmark.py")
+    set_tests_properties("bench:plot" PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS bench)
+  endif()
+endif()
+
 # --- Stop and keep: SIGINT / SIGTERM to lgsst-plan and lgsst-bench (tests/tools/signal-test.py) -----------
 # The program runs as a child process and gets the signal; it must write its results as at the time limit.
 if(LGSST_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/lgsst-plan.cpp" AND
