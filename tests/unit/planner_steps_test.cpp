@@ -35,6 +35,29 @@ TEST_CASE("checked_start normalises the start and names bad ones", "[planner]") 
                       Catch::Contains("start (2.5, 2.5) is in collision"));
 }
 
+TEST_CASE("compile_task labels each goal with the template it comes from", "[planner]") {
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8));
+  const auto spec = parse(
+      "F[0,20](dist((x,y),(5,4)) <= 0.3) & F[5,25](G[0,3](dist((x,y),(9,2)) <= 0.5)) & "
+      "(!(x >= 7 & x <= 8 & y >= 3 & y <= 5)) U[0,40] (dist((x,y),(2,6)) <= 0.5) & "
+      "G[0,30](F[0,20](dist((x,y),(10,6)) <= 0.5))");
+  const auto task = lgsst::compile_task(kCar, ws, spec, Vec2(0.5, 4));
+  REQUIRE(task.goal_labels.size() == task.goals.size());
+  // The paper's reach goal first, then the templates' goals in the order of the conjuncts.
+  const auto visits = lgsst::task::recurrence_windows(0, 30, 20);
+  REQUIRE(visits.size() == 3);  // windows of 10 s (two visits would leave 5 s: one more is added)
+  REQUIRE(task.goals.size() == 3 + visits.size());  // reach, stay, key, and the visits
+  CHECK(task.goal_labels[0] == "G0 [0,20]");
+  CHECK(task.goal_labels[1] == "G1 [5,25] stay 3 s");  // the stay starts within [5, 25]
+  CHECK(task.goal_labels[2] == "G2 [0,40] key");
+  for (std::size_t k = 0; k < visits.size(); ++k) {
+    CHECK(task.goals[3 + k].a == visits[k].first);
+    CHECK(task.goal_labels[3 + k] == "G" + std::to_string(3 + k) + " [" +
+                                         lgsst::format_significant(visits[k].first, 4) + "," +
+                                         lgsst::format_significant(visits[k].second, 4) + "] visit");
+  }
+}
+
 TEST_CASE("compile_task: goals, keep-out regions, and a lead world without the ones that block the task",
           "[planner]") {
   const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8));

@@ -177,7 +177,7 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   const TaskWorld task = compile_task(dynamics, workspace, spec, p0);
   result.unguided_conjuncts = task.unguided;
   if (hooks.diagnostics || hooks.collect_tree)
-    result.diagnostics = PlanDiagnostics{task.goals, task.keep_out, {}, {}, {}};
+    result.diagnostics = PlanDiagnostics{task.goals, task.goal_labels, task.keep_out, {}, {}, {}};
   // Alg. 2: candidate orders, and the horizon of every tree.
   const detail::OrderPlan op = detail::order_plan(dynamics, task, p0, spec, options, t0, result.notes);
   const auto orders = op.orders();

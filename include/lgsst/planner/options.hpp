@@ -108,9 +108,7 @@ constexpr OptionRange between(double lo, double hi) {
 constexpr OptionRange unit_interval() {
   return {0, 1, false, false, true};
 }
-}  // namespace detail
 
-namespace detail {
 /// Every planner option, in the order of the problem file's documentation (a compile-time table).
 inline constexpr std::array<OptionSpec, 34> kPlannerOptions{{
     {"algorithm",

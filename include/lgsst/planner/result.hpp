@@ -52,6 +52,7 @@ struct PlanStatistics {
 /// Data for pictures and benchmark logs, filled only when PlanHooks::diagnostics is set.
 struct PlanDiagnostics {
   std::vector<TimedGoal> goals;                   ///< the fragment's goals
+  std::vector<std::string> goal_labels;           ///< what each goal is (TaskWorld::goal_labels)
   std::vector<Region> keep_out;                   ///< regions of the spec's G(!region) conjuncts
   std::optional<geometric::LeadPath> lead;        ///< the chosen order's lead path
   std::vector<std::pair<Vec2, Vec2>> tree_edges;  ///< the winning tree's edges, when PlanHooks::collect_tree

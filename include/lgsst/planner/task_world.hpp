@@ -90,10 +90,37 @@ inline constexpr double kKeepOutMargin = 0.3;
 /// is planned in.
 struct TaskWorld {
   std::vector<TimedGoal> goals;
+  /// One per goal, what it is for pictures: "G<i> [a,b]", with " stay <tau> s" (reach-and-stay),
+  /// " key" (the goal of an until: precedence) or " visit" (one visit of a bounded recurrence).
+  std::vector<std::string> goal_labels;
   std::vector<Region> keep_out;
   std::vector<std::string> unguided;  ///< top-level conjuncts no template covers (as the parser prints them)
   world::Workspace lead_world;        ///< the workspace plus the keep-out regions that do not block the task
 };
+
+namespace detail {
+
+/// The labels of TaskWorld::goal_labels. `extra` are the template goals, which come last in `goals`.
+inline std::vector<std::string> goal_labels(std::span<const TimedGoal> goals,
+                                            std::span<const task::TemplateGoal> extra) {
+  std::vector<std::string> out;
+  const std::size_t first_extra = goals.size() - std::min(goals.size(), extra.size());
+  for (std::size_t i = 0; i < goals.size(); ++i) {
+    const TimedGoal& g = goals[i];
+    std::string label = "G" + std::to_string(i) + " [" + format_significant(g.a, 4) + "," +
+                        format_significant(g.b, 4) + (g.bounded() ? "]" : ")");
+    if (i >= first_extra) {
+      const task::TemplateGoal& t = extra[i - first_extra];
+      if (t.kind == task::Template::ReachAndStay) label += " stay " + format_significant(t.dwell, 4) + " s";
+      if (t.kind == task::Template::Precedence) label += " key";
+      if (t.kind == task::Template::Recurrence) label += " visit";
+    }
+    out.push_back(std::move(label));
+  }
+  return out;
+}
+
+}  // namespace detail
 
 /// Compiles the task of `spec` for a model whose position is (x, y); without such signals the task
 /// has no goals (the planner then runs without a lead path). Throws InvalidArgument (field "spec")
@@ -101,7 +128,7 @@ struct TaskWorld {
 template <Dynamics D>
 TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, const stl::Formula& spec,
                        const Vec2& p0) {
-  TaskWorld task{{}, {}, {}, workspace};
+  TaskWorld task{{}, {}, {}, {}, workspace};
   const int xi = detail::signal_index(dynamics, "x");
   const int yi = detail::signal_index(dynamics, "y");
   if (xi >= 0 && yi >= 0) {
@@ -110,6 +137,7 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
     const task::Tasks tasks = task::compile(spec, x, y);
     const stl::Fragment& fragment = tasks.guidance.fragment;
     task.goals = fragment.goals;
+    task.goal_labels = detail::goal_labels(fragment.goals, tasks.extra);
     task.keep_out = tasks.guidance.lead_obstacles;
     task.unguided = tasks.guidance.unguided;
     // The lead path avoids, besides the obstacles, the regions of safety conjuncts G(!region)
