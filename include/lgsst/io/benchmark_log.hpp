@@ -445,18 +445,26 @@ class LogWriter {
     out_ += ".\n";
   }
 
-  void runs(const LogPlanner& pl, const std::string& where) {
-    std::set<std::string> cols{"id", "experimentid", "plannerid"};
-    out_ += std::to_string(pl.run_properties.size()) + " properties for each run\n";
-    for (const auto& p : pl.run_properties) {
+  /// The run or progress properties `props` (`what`: "run" or "progress") as columns: none twice or
+  /// reserved (`cols`), every ENUM with its enum, every type as an earlier planner gave it.
+  void check_columns(const std::vector<LogProperty>& props, std::set<std::string> cols, std::string_view what,
+                     Types& types, const std::string& where) {
+    const std::string enum_what = what == "run" ? "ENUM property" : "ENUM " + std::string(what) + " property";
+    for (const auto& p : props) {
       const std::string col = run_column(p.name, where);
       if (!cols.insert(col).second)
-        log_error(where + ": run property \"" + p.name + "\" is a duplicate or reserved column");
+        log_error(where + ": " + std::string(what) + " property \"" + p.name +
+                  "\" is a duplicate or reserved column");
       if (p.type == LogType::Enum && enum_size(p.name) == 0)
-        log_error(where + ": ENUM property \"" + p.name + "\" has no enum of that name");
-      check_type(run_types_, col, p.type, where);
-      out_ += p.name + " " + to_string(p.type) + "\n";
+        log_error(where + ": " + enum_what + " \"" + p.name + "\" has no enum of that name");
+      check_type(types, col, p.type, where);
     }
+  }
+
+  void runs(const LogPlanner& pl, const std::string& where) {
+    check_columns(pl.run_properties, {"id", "experimentid", "plannerid"}, "run", run_types_, where);
+    out_ += std::to_string(pl.run_properties.size()) + " properties for each run\n";
+    for (const auto& p : pl.run_properties) out_ += p.name + " " + to_string(p.type) + "\n";
     out_ += std::to_string(pl.runs.size()) + " runs\n";
     for (std::size_t r = 0; r < pl.runs.size(); ++r) {
       const auto& row = pl.runs[r];
@@ -476,15 +484,7 @@ class LogWriter {
   void progress(const LogPlanner& pl, const std::string& where) {
     if (pl.progress_properties.front().name != "time" || pl.progress_properties.front().type != LogType::Real)
       log_error(where + ": the first progress property must be \"time\" REAL");
-    std::set<std::string> pcols{"runid"};
-    for (const auto& p : pl.progress_properties) {
-      const std::string col = run_column(p.name, where);
-      if (!pcols.insert(col).second)
-        log_error(where + ": progress property \"" + p.name + "\" is a duplicate or reserved column");
-      if (p.type == LogType::Enum && enum_size(p.name) == 0)
-        log_error(where + ": ENUM progress property \"" + p.name + "\" has no enum of that name");
-      check_type(progress_types_, col, p.type, where);
-    }
+    check_columns(pl.progress_properties, {"runid"}, "progress", progress_types_, where);
     if (pl.progress.size() != pl.runs.size())
       log_error(where + ": progress data for " + std::to_string(pl.progress.size()) + " runs, but " +
                 std::to_string(pl.runs.size()) + " runs");
