@@ -1,6 +1,7 @@
 // Structural invariants of the SST tree (Li et al. 2016) and of the paper's modifications (Alg. 4),
 // checked on real runs, plus the monitor record of every node against the offline evaluator.
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <lgsst/dynamics/ackermann.hpp>
@@ -69,6 +70,31 @@ std::vector<double> flatten(const std::vector<Car::State>& xs) {
   return f;
 }
 
+/// Alg. 6 among the layers a node may join, by brute force over every layer: adjacent to its parent's
+/// and, after the first k goals of the lead's order, 2k-1 .. 2k+1 (the last goal lies in layer L-1);
+/// the nearest of all layers when it is one of them, else the nearest of them (within r_prop).
+int expected_layer(const lgsst::geometric::LeadPath& lead, const Vec2& p, int parent_layer,
+                   std::uint32_t progress, const lgsst::kinodynamic::SstOptions& o) {
+  const int last = lead.num_layers() - 1;
+  int k = 0;
+  while (k < static_cast<int>(lead.order().size()) &&
+         (progress >> lead.order()[static_cast<std::size_t>(k)]) & 1u)
+    ++k;
+  int lo = std::max(parent_layer - 1, 0), hi = std::min(parent_layer + 1, last);
+  const int plo = std::min(k > 0 ? 2 * k - 1 : 0, last), phi = std::min(2 * k + 1, last);
+  if (!lead.order().empty() && std::max(lo, plo) <= std::min(hi, phi)) {
+    lo = std::max(lo, plo);
+    hi = std::min(hi, phi);
+  }
+  std::vector<double> d(static_cast<std::size_t>(last + 1));
+  for (int l = 0; l <= last; ++l) d[static_cast<std::size_t>(l)] = lead.layer_distance(p, l);
+  const auto nearest = static_cast<int>(std::min_element(d.begin(), d.end()) - d.begin());
+  if (nearest >= lo && nearest <= hi) return nearest;
+  const auto among = static_cast<int>(std::min_element(d.begin() + lo, d.begin() + hi + 1) - d.begin());
+  REQUIRE(d[static_cast<std::size_t>(among)] <= o.propagation_radius + 1e-9);
+  return among;
+}
+
 void check_tree(const Sst& sst, const World& w, const lgsst::kinodynamic::SstOptions& o,
                 const lgsst::geometric::LeadPath* lead, bool expect_pruning) {
   struct N {
@@ -104,9 +130,9 @@ void check_tree(const Sst& sst, const World& w, const lgsst::kinodynamic::SstOpt
     REQUIRE((n.progress & par.progress) == par.progress);  // goals once met stay met
     REQUIRE(w.ws.valid(n.p));
     if (lead != nullptr) {
-      REQUIRE(std::abs(n.layer - par.layer) <= 1);                  // Alg. 4 line 11
-      REQUIRE(lead->distance(n.p) <= o.propagation_radius + 1e-9);  // Alg. 4 line 9
-      REQUIRE(n.layer == lead->assign_layer(n.p));                  // Alg. 6
+      REQUIRE(std::abs(n.layer - par.layer) <= 1);                               // Alg. 4 line 11
+      REQUIRE(lead->distance(n.p) <= o.propagation_radius + 1e-9);               // Alg. 4 line 9
+      REQUIRE(n.layer == expected_layer(*lead, n.p, par.layer, n.progress, o));  // Alg. 6
     }
     if (expect_pruning && n.alive && !n.active) REQUIRE(children[i] > 0);  // inactive leaves are deleted
   }
@@ -308,4 +334,49 @@ TEST_CASE("bad SST options are rejected with the value named", "[kino]") {
   o = {};
   REQUIRE_THROWS_AS(Sst(w.car, w.ws, Car::State(2.3, 1.5, 0), mon, w.goals, nullptr, o, 1),
                     lgsst::InvalidArgument);
+}
+
+TEST_CASE("a lead path that runs back over itself: the tree follows it back (goals on both sides)",
+          "[kino]") {
+  // Two goals on opposite sides of the start, wide windows: every lead path drives out to one goal
+  // and back over its own first sub-path to the other, so layers 0 and 2 lie on top of each other.
+  // With Alg. 6's nearest layer alone, a node driving back was labelled 0 or 2 by a hair and
+  // rejected wherever it flipped 0 -> 2 (not adjacent): 0 of 5 seeds solved in 5 s (1.7M
+  // iterations) before the fix; now the layer is chosen among those the node may join. Measured with
+  // this lead: seeds 1-10 all solve within 2M iterations (8.6k to 790k; 7 of 10 under 120k); the
+  // test runs three of them with a 200k budget.
+  lgsst::world::Workspace ws{Vec2(0, 0), Vec2(20, 20)};
+  const Car car{0.4, {0.0, 1.5}, {-0.5, 0.5}};
+  const auto f = lgsst::stl::parse("F[0,36](dist((x,y),(17,10)) <= 0.5) & F[0,36](dist((x,y),(3,10)) <= 0.5)",
+                                   {"x", "y", "theta"});
+  const auto goals = lgsst::stl::extract_fragment(f, 0, 1).goals;
+  const lgsst::stl::Monitor mon(f);
+  const std::vector<int> order{0, 1};
+  lgsst::Rng rng(1);
+  const auto lead = lgsst::geometric::LeadPath::plan(ws, Vec2(10, 10), goals, order, {}, rng);
+  REQUIRE(lead.order() == order);
+  const lgsst::geometric::TimedLead schedule(lead, goals, 0.9 * car.max_speed());
+  lgsst::kinodynamic::SstOptions o;
+  o.horizon = 36;
+  o.max_iterations = 200000;
+  o.stop_at_first = true;
+  int solved = 0;
+  for (const std::uint64_t seed : {1u, 3u, 5u}) {
+    Sst sst(car, ws, Car::State(10, 10, 0), mon, goals, &lead, o, seed, &schedule);
+    sst.run(std::chrono::steady_clock::now() + std::chrono::hours(1));
+    INFO("seed " << seed << " iterations " << sst.stats().iterations);
+    solved += sst.solved() ? 1 : 0;
+    // Every node's layer is the one expected (brute force over the layers).
+    std::vector<int> layer;
+    std::size_t checked = 0;
+    sst.for_each_node([&](const Sst::NodeView& n) {
+      layer.push_back(n.layer);
+      if (n.parent < 0 || !n.alive) return;
+      REQUIRE(n.layer == expected_layer(lead, car.position(n.state),
+                                        layer[static_cast<std::size_t>(n.parent)], n.progress, o));
+      ++checked;
+    });
+    CHECK(checked > 100);
+  }
+  CHECK(solved == 3);
 }

@@ -153,17 +153,22 @@ class LeadPath {
       regions.push_back(region);
       from = to;
     }
-    return LeadPath(std::move(subpaths), std::move(regions));
+    return LeadPath(std::move(subpaths), std::move(regions), std::vector<int>(order.begin(), order.end()));
   }
 
   /// Direct construction: subpaths[i] ends in goal_regions[i] (sizes equal, >= 1; each sub-path has at
-  /// least one point, all finite). Throws InvalidArgument otherwise.
-  LeadPath(std::vector<std::vector<Vec2>> subpaths, std::vector<Region> goal_regions)
-      : subpaths_(std::move(subpaths)), regions_(std::move(goal_regions)) {
+  /// least one point, all finite). `order` (optional) names the goal, in the planner's numbering, that
+  /// each sub-path leads to; empty when unknown. Throws InvalidArgument otherwise.
+  LeadPath(std::vector<std::vector<Vec2>> subpaths, std::vector<Region> goal_regions,
+           std::vector<int> order = {})
+      : subpaths_(std::move(subpaths)), regions_(std::move(goal_regions)), order_(std::move(order)) {
     if (subpaths_.empty()) throw InvalidArgument("lead path: needs at least one sub-path");
     if (subpaths_.size() != regions_.size())
       throw InvalidArgument("lead path: " + std::to_string(subpaths_.size()) + " sub-paths but " +
                             std::to_string(regions_.size()) + " goal regions");
+    if (!order_.empty() && order_.size() != subpaths_.size())
+      throw InvalidArgument("lead path: an order of " + std::to_string(order_.size()) + " goals for " +
+                            std::to_string(subpaths_.size()) + " sub-paths");
     for (std::size_t i = 0; i < subpaths_.size(); ++i) {
       if (subpaths_[i].empty())
         throw InvalidArgument("lead path: sub-path " + std::to_string(i) + " is empty");
@@ -189,6 +194,20 @@ class LeadPath {
 
   /// Alg. 6: argmin over layers of dist(p, GP_l); goal layers' geometry is their region; ties -> lower layer.
   int assign_layer(const Vec2& p) const noexcept { return query(p).first; }
+
+  /// Alg. 6 restricted to the layers lo..hi (clamped to the valid ones): the nearest of them and its
+  /// distance, ties -> lower layer; {lo, inf} for an empty range. Measures each layer of the range
+  /// (for the rare point whose nearest layer is not one its parent may connect to).
+  std::pair<int, double> nearest_layer_among(const Vec2& p, int lo, int hi) const noexcept {
+    lo = std::max(lo, 0);
+    hi = std::min(hi, num_layers() - 1);
+    std::pair<int, double> best{lo, kInf};
+    for (int l = lo; l <= hi; ++l) {
+      const double d = layer_distance(p, l);
+      if (d < best.second) best = {l, d};
+    }
+    return best;
+  }
 
   /// assign_layer(p) and distance(p) in one grid look-up.
   std::pair<int, double> assign_layer_and_distance(const Vec2& p) const noexcept { return query(p); }
@@ -277,6 +296,8 @@ class LeadPath {
   const std::vector<std::vector<Vec2>>& subpaths() const noexcept { return subpaths_; }
   /// The goal regions, in visiting order (regions[i] is where sub-path i ends).
   const std::vector<Region>& goal_regions() const noexcept { return regions_; }
+  /// The goal (planner numbering) of each sub-path, in visiting order; empty when not known.
+  const std::vector<int>& order() const noexcept { return order_; }
   /// All sub-paths joined into one polyline (shared joints once).
   std::vector<Vec2> polyline() const {
     std::vector<Vec2> out;
@@ -454,6 +475,7 @@ class LeadPath {
 
   std::vector<std::vector<Vec2>> subpaths_;
   std::vector<Region> regions_;
+  std::vector<int> order_;
   std::vector<Prim> prims_;
   std::vector<double> seg_len_;                                       // per primitive (0 for regions)
   std::vector<std::pair<std::uint32_t, std::uint32_t>> layer_prims_;  // [begin, end) per layer

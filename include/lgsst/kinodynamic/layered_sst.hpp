@@ -112,6 +112,14 @@ class LayeredSst {
     dyn_.normalize(s);
     if (!workspace.valid(dyn_.position(s)))
       throw InvalidArgument("start state is not valid (out of bounds or in collision)");
+    if (lead != nullptr)
+      for (int g : lead->order()) {
+        if (g < 0 || static_cast<std::size_t>(g) >= goals.size()) {
+          order_bits_.clear();  // a lead for other goals: its layers are not tied to the progress
+          break;
+        }
+        order_bits_.push_back(1u << g);
+      }
     edge_.resize(static_cast<std::size_t>(opt_.max_steps));
     candidate_.resize(static_cast<std::size_t>(opt_.max_steps));
     record_.resize(nodes_.record_size());
@@ -171,19 +179,18 @@ class LayeredSst {
     const SelectionPoint sq = selection_point(sample.state, sample.time);
     // Line 4: SST best-near selection among active nodes.
     const NodeId parent = best_near(sq);
-    // Lines 5-11: the new edge (random control and duration, propagated, tested, layer assigned).
+    // Lines 5-11: the new edge (random control and duration, propagated, tested, task progress and
+    // layer assigned).
     const Edge e = extend(parent, sq);
     if (e.steps == 0) return;
-    // Line 12: incremental STL monitor over every sample of the edge, and the task progress.
+    // Line 12: incremental STL monitor over every sample of the edge.
     const std::int64_t k0 = nodes_.step_index(parent);
     std::copy_n(nodes_.record(parent), nodes_.record_size(), record_.data());
-    std::uint32_t progress = nodes_.progress(parent);
     for (int s = 0; s < e.steps; ++s) {
       const double t = static_cast<double>(k0 + s + 1) * opt_.step;
-      const State& xs = edge_[static_cast<std::size_t>(s)];
-      mon_.step(record_.data(), t, xs.data());
-      if (progress != all_goals_) progress |= goals_met(t, dyn_.position(xs), progress);
+      mon_.step(record_.data(), t, edge_[static_cast<std::size_t>(s)].data());
     }
+    const std::uint32_t progress = e.progress;
     const stl::Verdict verdict = mon_.verdict(record_.data());
     const double cost = node_cost(opt_.cost, nodes_.cost(parent), verdict.star);
     // Lines 13-16 with SST's witness test (IsNodeLocallyBest): keep only locally best nodes.
@@ -308,6 +315,7 @@ class LayeredSst {
     Control control;
     int steps;
     int layer;
+    std::uint32_t progress;  ///< goals met by the end of the edge
   };
 
   static const SstOptions& checked(const SstOptions& o, bool guided) {
@@ -325,7 +333,7 @@ class LayeredSst {
     const std::int64_t k0 = nodes_.step_index(parent);
     const int parent_layer = nodes_.layer(parent);
     const State& parent_state = nodes_.state(parent);
-    Edge best{Control::Zero(), 0, 0};
+    Edge best{Control::Zero(), 0, 0, 0};
     double best_d2 = kInf;
     for (int b = 0; b < std::max(1, opt_.blossom); ++b) {
       const Control u = guide_.control(rng_, parent_layer, parent_state, time_of(parent));
@@ -336,13 +344,15 @@ class LayeredSst {
         continue;
       }
       const State& end = candidate_[static_cast<std::size_t>(prop.steps - 1)];
+      std::uint32_t progress = nodes_.progress(parent);
+      for (int s = 0; s < prop.steps && progress != all_goals_; ++s) {
+        const double t = static_cast<double>(k0 + s + 1) * opt_.step;
+        progress |= goals_met(t, dyn_.position(candidate_[static_cast<std::size_t>(s)]), progress);
+      }
       int layer = 0;
-      if (guide_.lead() != nullptr) {
-        layer = guide_.lead()->assign_layer(dyn_.position(end));
-        if (opt_.layer_check && std::abs(layer - parent_layer) > 1) {
-          ++stats_.rejected_layer;
-          continue;
-        }
+      if (guide_.lead() != nullptr && !child_layer(dyn_.position(end), parent_layer, progress, layer)) {
+        ++stats_.rejected_layer;
+        continue;
       }
       if (opt_.blossom > 1) {
         const SelectionPoint cq = selection_point(end, static_cast<double>(k0 + prop.steps) * opt_.step);
@@ -351,11 +361,46 @@ class LayeredSst {
         if (!(d2 < best_d2)) continue;
         best_d2 = d2;
       }
-      best = {u, prop.steps, layer};
+      best = {u, prop.steps, layer, progress};
       std::swap(candidate_, edge_);
       if (opt_.blossom <= 1) break;
     }
     return best;
+  }
+
+  /// Alg. 4 lines 10-11: the layer of a new node at `p` whose parent is in `parent_layer`; false when
+  /// it may not join the tree. The paper takes the nearest layer (Alg. 6) and rejects it unless it is
+  /// the parent's or adjacent. Where the lead path runs back over itself (goals on both sides of the
+  /// start), two layers that are not adjacent lie on top of each other, Alg. 6 picks either, and a
+  /// tree coming back from a goal is rejected wherever it picks the earlier one. So the choice is made
+  /// among the layers the node may join: adjacent to the parent's and consistent with the goals met in
+  /// the lead's order (after k of them, layers 2k-1 .. 2k+1: still in the last goal, on the way to
+  /// the next, or in it). Where the nearest layer is one of those, the answer is the paper's; else the
+  /// nearest allowed layer is taken if the point is within r_prop of it.
+  bool child_layer(const Vec2& p, int parent_layer, std::uint32_t progress, int& layer) const noexcept {
+    const geometric::LeadPath& lead = *guide_.lead();
+    const int nearest = lead.assign_layer(p);
+    layer = nearest;
+    if (!opt_.layer_check) return true;
+    int lo = parent_layer - 1, hi = parent_layer + 1;
+    if (!order_bits_.empty()) {
+      int k = 0;
+      while (k < static_cast<int>(order_bits_.size()) &&
+             (progress & order_bits_[static_cast<std::size_t>(k)]) != 0)
+        ++k;
+      // The last goal has no layer of its own: it lies in the last sub-path's layer L - 1.
+      const int last = lead.num_layers() - 1;
+      const int plo = std::min(k > 0 ? 2 * k - 1 : 0, last), phi = std::min(2 * k + 1, last);
+      // An edge that meets two goals at once can leave the range empty: then adjacency alone decides.
+      if (std::max(lo, plo) <= std::min(hi, phi)) {
+        lo = std::max(lo, plo);
+        hi = std::min(hi, phi);
+      }
+    }
+    if (nearest >= lo && nearest <= hi) return true;
+    const auto [l, d] = lead.nearest_layer_among(p, lo, hi);
+    layer = l;
+    return d <= opt_.propagation_radius;
   }
 
   void count(Rejection r) noexcept {
@@ -589,6 +634,7 @@ class LayeredSst {
   Metric metric_;
   Rng rng_;
   std::uint32_t all_goals_ = 0;
+  std::vector<std::uint32_t> order_bits_;  ///< progress bit of the lead's i-th goal (empty: unknown)
   NodeStore<D> nodes_;
   SelectionIndex selection_;  // active nodes
   WitnessSet<WitnessIndex, kWitDim> witnesses_;
