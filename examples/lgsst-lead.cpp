@@ -13,6 +13,7 @@
 #include <lgsst/io/models.hpp>
 #include <lgsst/io/problem.hpp>
 #include <lgsst/io/svg.hpp>
+#include <lgsst/planner/task_world.hpp>
 #include <lgsst/stl/stl.hpp>
 #include <lgsst/task/candidate_plans.hpp>
 #include <lgsst/task/templates.hpp>
@@ -174,6 +175,7 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
     tasks = lgsst::task::compile(formula, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
   const std::vector<lgsst::TimedGoal>& goals = tasks.guidance.fragment.goals;
   const std::size_t first_template = goals.size() - tasks.extra.size();
+  const std::vector<std::string> labels = lgsst::goal_labels(goals, tasks.extra);  // as lgsst-plan draws them
   const Vec2 start(problem.start[0], problem.start[1]);
   const double heading =
       problem.start.size() > 2 && model.is_angle(2) ? problem.start[2] : 0.0;  // 0: no heading
@@ -226,7 +228,7 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
 
     if (plans.orders.empty()) {
       scene.set_title(problem.name + ": no visiting order meets the deadlines");
-      scene.add_goals(goals);
+      scene.add_goals(goals, labels);
       status = 1;
     } else if (args.order >= plans.orders.size()) {
       throw lgsst::InvalidArgument("--order " + std::to_string(args.order) + ": there are only " +
@@ -265,7 +267,7 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
         scene.set_title(problem.name + ": lead path for order " + arrows + " (" +
                         std::to_string(lead.num_layers()) + " layers)");
         scene.add_lead_path(lead, popt.sampler_radius, popt.propagation_radius);
-        scene.add_goals(goals);
+        scene.add_goals(goals, labels);
         scene.add_note("candidate orders: " + std::to_string(plans.orders.size()) + " of " +
                        std::to_string(plans.permutations) + " permutations");
         scene.add_note("lead path length " + std::to_string(lead.length()).substr(0, 6) + " m");
@@ -275,7 +277,7 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
       } catch (const lgsst::Error& e) {
         std::printf("\nno lead path: %s\n", e.what());
         scene.set_title(problem.name + ": no lead path found");
-        scene.add_goals(goals);
+        scene.add_goals(goals, labels);
         status = 1;
       }
     }

@@ -98,9 +98,9 @@ struct TaskWorld {
   world::Workspace lead_world;        ///< the workspace plus the keep-out regions that do not block the task
 };
 
-namespace detail {
-
-/// The labels of TaskWorld::goal_labels. `extra` are the template goals, which come last in `goals`.
+/// What each goal is, for pictures and programs (TaskWorld::goal_labels): "G<i> [a,b]", plus " stay
+/// <tau> s", " key" or " visit" for template goals. `extra` are the template goals, which come last
+/// in `goals` (task::compile).
 inline std::vector<std::string> goal_labels(std::span<const TimedGoal> goals,
                                             std::span<const task::TemplateGoal> extra) {
   std::vector<std::string> out;
@@ -120,8 +120,6 @@ inline std::vector<std::string> goal_labels(std::span<const TimedGoal> goals,
   return out;
 }
 
-}  // namespace detail
-
 /// Compiles the task of `spec` for a model whose position is (x, y); without such signals the task
 /// has no goals (the planner then runs without a lead path). Throws InvalidArgument (field "spec")
 /// when a goal lies outside the workspace.
@@ -137,7 +135,7 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
     const task::Tasks tasks = task::compile(spec, x, y);
     const stl::Fragment& fragment = tasks.guidance.fragment;
     task.goals = fragment.goals;
-    task.goal_labels = detail::goal_labels(fragment.goals, tasks.extra);
+    task.goal_labels = goal_labels(fragment.goals, tasks.extra);
     task.keep_out = tasks.guidance.lead_obstacles;
     task.unguided = tasks.guidance.unguided;
     // The lead path avoids, besides the obstacles, the regions of safety conjuncts G(!region)
