@@ -216,9 +216,12 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
     std::printf("the specification has no F[a,b](region) conjuncts: no lead path\n");
     scene.set_title(problem.name + ": no goals of the fragment");
   } else {
+    const auto e0 = std::chrono::steady_clock::now();
     const auto plans = lgsst::task::candidate_plans(goals, start, model.max_speed());
-    std::printf("\ncandidate orders (Alg. 2 + straight-line deadline test):\n%s\n",
-                plans.explanation.c_str());
+    const double enumeration_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - e0).count();
+    std::printf("\ncandidate orders (Alg. 2 + straight-line deadline test, enumerated in %.1f ms):\n%s\n",
+                enumeration_ms, plans.explanation.c_str());
     for (std::size_t k = 0; k < plans.orders.size() && k < 20; ++k) {
       const auto& o = plans.orders[k];
       std::printf("  #%zu %-40s length >= %7.3f m, last goal at t >= %7.3f s\n", k,

@@ -241,10 +241,18 @@ TEST_CASE("candidate_plans: bad input and edge cases", "[task]") {
   const auto best = lgsst::task::candidate_plans(free_goals, Vec2(-1, 0), 1.0, o);
   REQUIRE(all.orders.size() == 120);
   REQUIRE(best.orders.size() == 3);
-  REQUIRE(best.feasible == 120);
+  // Branch and bound (prune_rank, the default) cuts what could not rank among the best 3.
+  REQUIRE(best.feasible + best.pruned_by_rank == 120);
+  REQUIRE(best.pruned_by_rank > 0);
   for (std::size_t i = 0; i < 3; ++i) REQUIRE(best.orders[i].order == all.orders[i].order);
+  o.prune_rank = false;
+  const auto every = lgsst::task::candidate_plans(free_goals, Vec2(-1, 0), 1.0, o);
+  REQUIRE(every.feasible == 120);
+  REQUIRE(every.pruned_by_rank == 0);
+  for (std::size_t i = 0; i < 3; ++i) REQUIRE(every.orders[i].order == all.orders[i].order);
   REQUIRE(all.orders[0].order == std::vector<int>{0, 1, 2, 3, 4});
-  // Node budget stops the search instead of hanging.
+  // Node budget stops the search instead of hanging (without the bound, which would finish these
+  // collinear goals in a few nodes).
   std::vector<TimedGoal> many;
   for (int i = 0; i < 14; ++i) many.push_back(disc(i, 0, 0, lgsst::kInf, 0.1));
   o.max_nodes = 10000;
@@ -253,6 +261,7 @@ TEST_CASE("candidate_plans: bad input and edge cases", "[task]") {
   REQUIRE(cut.explanation.find("incomplete") != std::string::npos);
   // So does a deadline (checked every 65,536 nodes), and the explanation says which stopped it.
   CandidateOptions timed;
+  timed.prune_rank = false;  // the bound would finish these collinear goals quickly
   timed.deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
   const auto t0 = std::chrono::steady_clock::now();
   const auto late = lgsst::task::candidate_plans(many, Vec2(-1, 0), 1.0, timed);
@@ -336,4 +345,40 @@ TEST_CASE("candidate_plans: the deadline test never removes a feasible order", "
     const auto p = lgsst::task::candidate_plans(goals, start, 1.0);
     REQUIRE(order_set(p).count(perm) == 1);
   }
+}
+
+TEST_CASE("candidate_plans: branch and bound keeps exactly the orders of the full enumeration", "[task]") {
+  // Random instances, many of them with wide windows (many feasible orders), and a small max_orders so
+  // that the bound cuts: the kept orders (goals, bounds, rank) must equal those kept without it, and
+  // every complete order is counted once.
+  lgsst::Rng rng(99);
+  std::uint64_t cut = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = static_cast<int>(rng.uniform_int(1, 7));
+    std::vector<TimedGoal> goals;
+    for (int i = 0; i < n; ++i) {
+      const double a = rng.bernoulli(0.5) ? 0.0 : static_cast<double>(rng.uniform_int(0, 30));
+      const double b = rng.bernoulli(0.5) ? 200.0 : a + static_cast<double>(rng.uniform_int(0, 40));
+      goals.push_back(disc(rng.uniform(0, 10), rng.uniform(0, 10), a, b, rng.uniform(0.1, 1.0)));
+    }
+    // Duplicated regions give equal bounds: ties must be broken the same way.
+    if (n >= 3 && rng.bernoulli(0.3)) goals[1].region = goals[0].region;
+    const Vec2 start(rng.uniform(0, 10), rng.uniform(0, 10));
+    CandidateOptions with, without;
+    with.max_orders = without.max_orders = static_cast<std::size_t>(rng.uniform_int(1, 30));
+    without.prune_rank = false;
+    const auto p = lgsst::task::candidate_plans(goals, start, 1.2, with);
+    const auto q = lgsst::task::candidate_plans(goals, start, 1.2, without);
+    REQUIRE(p.orders.size() == q.orders.size());
+    for (std::size_t i = 0; i < p.orders.size(); ++i) {
+      REQUIRE(p.orders[i].order == q.orders[i].order);
+      REQUIRE(p.orders[i].lower_bound == q.orders[i].lower_bound);
+      REQUIRE(p.orders[i].earliest_finish == q.orders[i].earliest_finish);
+    }
+    REQUIRE(p.feasible + p.pruned_by_precedence + p.pruned_by_deadline + p.pruned_by_rank == p.permutations);
+    REQUIRE(p.feasible <= q.feasible);
+    REQUIRE(q.pruned_by_rank == 0);
+    cut += p.pruned_by_rank;
+  }
+  REQUIRE(cut > 1000);  // the bound did cut
 }

@@ -11,11 +11,16 @@
 ///    gap = Euclidean distance between the two regions (0 when they overlap; from the start point for the
 ///    first goal). By induction this is a lower bound of any trajectory's visiting time, so "t_g > b_g"
 ///    proves the order infeasible;
-///  - survivors are ranked by the sum of those gaps, a lower bound of the path length (ties: lexicographic).
+///  - survivors are ranked by the sum of those gaps, a lower bound of the path length (ties: lexicographic);
+///  - once max_orders orders are kept, a branch whose length bound (the prefix's gaps plus, for every goal
+///    still to visit, the smallest gap into it) exceeds the worst kept order's is cut (branch and bound):
+///    none of its orders could be kept, so the kept orders are exactly those of the full enumeration, found
+///    in a fraction of the nodes when many orders are feasible (goals with wide windows).
 ///
 /// Counting: a pruned DFS branch removes every complete order below it, so pruned_by_* count complete orders
-/// ((n - depth - 1)! per pruned child) and survivors + pruned_by_precedence + pruned_by_deadline = n! when
-/// the enumeration is complete. At one position the precedence test runs before the deadline test.
+/// ((n - depth - 1)! per pruned child) and feasible + pruned_by_precedence + pruned_by_deadline +
+/// pruned_by_rank = n! when the enumeration is complete. At one position the precedence test runs before
+/// the deadline test, and both before the rank bound.
 ///
 /// Goals are numbered from 0 (their index in `goals`) in every message, as in `CandidateOrder::order`.
 
@@ -49,7 +54,8 @@ struct CandidatePlans {
   std::uint64_t permutations = 0;          ///< n! (saturating at UINT64_MAX)
   std::uint64_t pruned_by_precedence = 0;  ///< complete orders removed because they break a precedence
   std::uint64_t pruned_by_deadline = 0;    ///< complete orders removed because a window cannot be met
-  std::uint64_t feasible = 0;              ///< orders surviving both tests (>= orders.size())
+  std::uint64_t pruned_by_rank = 0;  ///< complete orders not enumerated: they could not rank among the kept
+  std::uint64_t feasible = 0;        ///< enumerated orders surviving both tests (>= orders.size())
   bool complete = true;  ///< false when CandidateOptions::max_nodes or ::deadline stopped the search
   std::vector<std::pair<int, int>> precedences;  ///< (i, j): goal i must be visited before goal j
   std::string explanation;                       ///< human-readable: precedences, deadline failures, summary
@@ -57,7 +63,8 @@ struct CandidatePlans {
 
 /// Options of candidate_plans().
 struct CandidateOptions {
-  bool prune_deadlines = true;      ///< apply the straight-line, top-speed deadline test
+  bool prune_deadlines = true;  ///< apply the straight-line, top-speed deadline test
+  bool prune_rank = true;  ///< branch and bound on the length bound once max_orders are kept (same orders)
   std::size_t max_orders = 100000;  ///< keep at most this many (the best-ranked) orders
   std::uint64_t max_nodes =
       50000000;  ///< DFS node budget: a guard against hanging on huge unconstrained sets
@@ -106,6 +113,7 @@ struct CandidateSearch {
   std::vector<std::uint64_t> pred_mask;  // pred_mask[j]: goals that must come before j
   std::vector<double> start_gap;         // gap start -> goal
   std::vector<double> gap;               // n x n region gaps
+  std::vector<double> min_in;            // smallest gap into each goal (from the start or any other goal)
   std::vector<std::uint64_t> factorial;  // saturating k!
   std::vector<int> prefix;
   std::vector<CandidateOrder> heap;  // max-heap by "worse"
@@ -132,18 +140,31 @@ struct CandidateSearch {
   }
 
   void keep(double length, double finish) {
-    CandidateOrder c{prefix, length, finish};
     if (heap.size() < options.max_orders) {
-      heap.push_back(std::move(c));
+      heap.push_back(CandidateOrder{prefix, length, finish});
       std::push_heap(heap.begin(), heap.end(), worse);
-    } else if (!heap.empty() && worse(c, heap.front())) {
-      std::pop_heap(heap.begin(), heap.end(), worse);
-      heap.back() = std::move(c);
-      std::push_heap(heap.begin(), heap.end(), worse);
+      return;
     }
+    if (heap.empty()) return;
+    // Compared before anything is copied: most orders of a large enumeration are not kept.
+    const CandidateOrder& top = heap.front();
+    if (!(length < top.lower_bound || (length == top.lower_bound && prefix < top.order))) return;
+    std::pop_heap(heap.begin(), heap.end(), worse);
+    heap.back().order.assign(prefix.begin(), prefix.end());  // reuses the evicted order's storage
+    heap.back().lower_bound = length;
+    heap.back().earliest_finish = finish;
+    std::push_heap(heap.begin(), heap.end(), worse);
   }
 
-  void dfs(std::uint64_t placed, int last, double time, double length) {
+  // True when every order below a prefix of length bound `bound` ranks after the worst kept order (the
+  // tolerance keeps an order whose true length equals the bound up to rounding).
+  bool cannot_rank(double bound) const noexcept {
+    if (!options.prune_rank || heap.size() < options.max_orders || heap.empty()) return false;
+    const double worst = heap.front().lower_bound;
+    return bound > worst + 1e-9 * std::max(1.0, std::abs(worst));
+  }
+
+  void dfs(std::uint64_t placed, int last, double time, double length, double rest) {
     const std::size_t depth = prefix.size();
     if (depth == n()) {
       out->feasible = saturating_add(out->feasible, 1);
@@ -181,8 +202,14 @@ struct CandidateSearch {
         }
         continue;
       }
+      // Branch and bound: the gaps still to drive are at least the smallest gap into each remaining goal.
+      const double rest_after = rest - min_in[g];
+      if (cannot_rank(length + d + std::max(0.0, rest_after))) {
+        out->pruned_by_rank = saturating_add(out->pruned_by_rank, below);
+        continue;
+      }
       prefix.push_back(static_cast<int>(g));
-      dfs(placed | bit, static_cast<int>(g), arrival, length + d);
+      dfs(placed | bit, static_cast<int>(g), arrival, length + d, rest_after);
       prefix.pop_back();
       if (!out->complete) return;
     }
@@ -243,8 +270,16 @@ inline CandidatePlans candidate_plans(std::span<const TimedGoal> goals, const Ve
     for (std::size_t j = 0; j < n; ++j)
       s.gap[i * n + j] = detail::region_gap(goals[i].region, goals[j].region);
   }
+  s.min_in.assign(n, kInf);
+  double rest = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    s.min_in[j] = s.start_gap[j];
+    for (std::size_t i = 0; i < n; ++i)
+      if (i != j) s.min_in[j] = std::min(s.min_in[j], s.gap[i * n + j]);
+    rest += s.min_in[j];
+  }
   s.prefix.reserve(n);
-  s.dfs(0, -1, 0.0, 0.0);
+  s.dfs(0, -1, 0.0, 0.0, rest);
 
   std::sort_heap(s.heap.begin(), s.heap.end(), detail::CandidateSearch::worse);
   out.orders = std::move(s.heap);
@@ -261,6 +296,9 @@ inline CandidatePlans candidate_plans(std::span<const TimedGoal> goals, const Ve
   text += std::to_string(out.feasible) + " of " + std::to_string(out.permutations) +
           " orders survive: " + std::to_string(out.pruned_by_precedence) + " removed by precedence, " +
           std::to_string(out.pruned_by_deadline) + " by deadlines";
+  if (out.pruned_by_rank > 0)
+    text += ", " + std::to_string(out.pruned_by_rank) +
+            " not enumerated (they could not rank among the best " + std::to_string(options.max_orders) + ")";
   if (out.orders.size() < out.feasible) text += ", best " + std::to_string(out.orders.size()) + " kept";
   if (!out.complete)
     text +=
