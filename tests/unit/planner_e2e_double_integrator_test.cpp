@@ -22,22 +22,7 @@ using lgsst::Vec2;
 using lgsst::dynamics::DoubleIntegrator;
 using State = DoubleIntegrator::State;
 
-/// The samples of a control sequence by the closed form of every edge, evaluated at each step's time.
-std::vector<State> closed_form(const State& start, const std::vector<DoubleIntegrator::Control>& controls,
-                               const std::vector<int>& steps, double h, std::array<double, 2> v) {
-  std::vector<State> out{start};
-  State x0 = start;
-  for (std::size_t i = 0; i < controls.size(); ++i) {
-    for (int s = 1; s <= steps[i]; ++s) {
-      const double T = s * h;
-      const auto ax = plantest::saturated_axis(x0[0], x0[2], controls[i][0], T, v[0], v[1]);
-      const auto ay = plantest::saturated_axis(x0[1], x0[3], controls[i][1], T, v[0], v[1]);
-      out.emplace_back(ax[0], ay[0], ax[1], ay[1]);
-    }
-    x0 = out.back();
-  }
-  return out;
-}
+using plantest::closed_form;
 
 }  // namespace
 

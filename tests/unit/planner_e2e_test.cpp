@@ -37,30 +37,7 @@ double slowdown() {
 }
 const double kSlowdown = slowdown();
 
-// Independent Ackermann RK4 (not the library's integrator).
-Eigen::Vector3d car_derivative(const Eigen::Vector3d& x, const Eigen::Vector2d& u, double wheelbase) {
-  return Eigen::Vector3d(u[0] * std::cos(x[2]), u[0] * std::sin(x[2]), u[0] * std::tan(u[1]) / wheelbase);
-}
-
-std::vector<Eigen::Vector3d> reintegrate(const Eigen::Vector3d& start,
-                                         const std::vector<Eigen::Vector2d>& controls,
-                                         const std::vector<int>& steps, double h, double wheelbase) {
-  std::vector<Eigen::Vector3d> out{start};
-  Eigen::Vector3d x = start;
-  for (std::size_t i = 0; i < controls.size(); ++i) {
-    for (int s = 0; s < steps[i]; ++s) {
-      const auto& u = controls[i];
-      const Eigen::Vector3d k1 = car_derivative(x, u, wheelbase);
-      const Eigen::Vector3d k2 = car_derivative(x + 0.5 * h * k1, u, wheelbase);
-      const Eigen::Vector3d k3 = car_derivative(x + 0.5 * h * k2, u, wheelbase);
-      const Eigen::Vector3d k4 = car_derivative(x + h * k3, u, wheelbase);
-      x += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
-      x[2] = std::remainder(x[2], 2 * M_PI);
-      out.push_back(x);
-    }
-  }
-  return out;
-}
+using plantest::reintegrate;
 
 struct Checked {
   bool satisfied;

@@ -129,26 +129,7 @@ TEST_CASE("the unguided job leaves the paper's experiments alone when their guid
 namespace {
 
 // Independent unicycle integration: the exact arc of a constant (v, w) control (not the library's RK4).
-std::vector<Eigen::Vector3d> unicycle_arcs(const Eigen::Vector3d& start,
-                                           const std::vector<Eigen::Vector2d>& u,
-                                           const std::vector<int>& steps, double h) {
-  std::vector<Eigen::Vector3d> out{start};
-  Eigen::Vector3d x = start;
-  for (std::size_t i = 0; i < u.size(); ++i)
-    for (int s = 0; s < steps[i]; ++s) {
-      const double v = u[i][0], w = u[i][1];
-      if (std::abs(w) < 1e-9) {
-        x[0] += v * h * std::cos(x[2]);
-        x[1] += v * h * std::sin(x[2]);
-      } else {
-        x[0] += v / w * (std::sin(x[2] + w * h) - std::sin(x[2]));
-        x[1] -= v / w * (std::cos(x[2] + w * h) - std::cos(x[2]));
-        x[2] = std::remainder(x[2] + w * h, 2 * M_PI);
-      }
-      out.push_back(x);
-    }
-  return out;
-}
+using plantest::unicycle_arcs;
 
 bool in_box(const Eigen::Vector3d& p, double x0, double x1, double y0, double y1) {
   return p[0] >= x0 && p[0] <= x1 && p[1] >= y0 && p[1] <= y1;

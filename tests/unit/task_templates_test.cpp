@@ -102,3 +102,36 @@ TEST_CASE("bounded recurrence: unrolled visits, and non-templates stay unguided"
   CHECK(u.extra.empty());
   CHECK(u.guidance.unguided.size() == 3);
 }
+
+TEST_CASE("sequence: one goal per step, windows shifted by the delays, any depth", "[task][templates]") {
+  // Box first, disc last; and box last (a box is itself a conjunction).
+  for (const char* text :
+       {"F[0,25](x >= 7 & x <= 8 & y >= 1 & y <= 2 & F[3,30](dist((x,y),(2,8)) <= 0.5))",
+        "F[0,25](dist((x,y),(7.5,1.5)) <= 0.5 & F[3,30](x >= 1.5 & x <= 2.5 & y >= 7.5 & y <= 8.5))",
+        "F[0,25](F[3,30](dist((x,y),(2,8)) <= 0.5) & dist((x,y),(7.5,1.5)) <= 0.5)"}) {
+    INFO(text);
+    const auto t = compile(text);
+    REQUIRE(t.extra.size() == 2);
+    for (const auto& g : t.extra) CHECK(g.kind == lgsst::task::Template::Sequence);
+    CHECK(t.extra[0].goal.a == 0.0);
+    CHECK(t.extra[0].goal.b == 25.0);
+    CHECK(t.extra[1].goal.a == 3.0);
+    CHECK(t.extra[1].goal.b == 55.0);
+    CHECK(t.extra[0].goal.region.contains(lgsst::Vec2(7.5, 1.5)));
+    CHECK(t.extra[1].goal.region.contains(lgsst::Vec2(2, 8)));
+    CHECK(t.guidance.unguided.empty());
+  }
+  const auto three = compile(
+      "F[1,10](dist((x,y),(1,1)) <= 0.5 & F[2,4](dist((x,y),(5,5)) <= 0.5 & F[0,6](dist((x,y),(9,1)) <= "
+      "0.5)))");
+  REQUIRE(three.extra.size() == 3);
+  CHECK(three.extra[2].goal.a == 3.0);
+  CHECK(three.extra[2].goal.b == 20.0);
+  CHECK(three.extra[2].goal.region.center == lgsst::Vec2(9, 1));
+  // Not sequences: a step that is not a region, a second F beside the region, a non-F next step.
+  const auto u = compile(
+      "F[0,5](theta <= 1 & F[1,2](dist((x,y),(1,1)) <= 0.5)) & "
+      "F[0,5](dist((x,y),(1,1)) <= 0.5 & G[1,2](dist((x,y),(2,2)) <= 0.5))");
+  CHECK(u.extra.empty());
+  CHECK(u.guidance.unguided.size() == 2);
+}

@@ -91,7 +91,8 @@ inline constexpr double kKeepOutMargin = 0.3;
 struct TaskWorld {
   std::vector<TimedGoal> goals;
   /// One per goal, what it is for pictures: "G<i> [a,b]", with " stay <tau> s" (reach-and-stay),
-  /// " key" (the goal of an until: precedence) or " visit" (one visit of a bounded recurrence).
+  /// " key" (the goal of an until: precedence), " visit" (one visit of a bounded recurrence) or " then"
+  /// (a step of a sequence).
   std::vector<std::string> goal_labels;
   std::vector<Region> keep_out;
   std::vector<std::string> unguided;  ///< top-level conjuncts no template covers (as the parser prints them)
@@ -99,8 +100,8 @@ struct TaskWorld {
 };
 
 /// What each goal is, for pictures and programs (TaskWorld::goal_labels): "G<i> [a,b]", plus " stay
-/// <tau> s", " key" or " visit" for template goals. `extra` are the template goals, which come last
-/// in `goals` (task::compile).
+/// <tau> s", " key", " visit" or " then" (a step of a sequence) for template goals. `extra` are the template
+/// goals, which come last in `goals` (task::compile).
 inline std::vector<std::string> goal_labels(std::span<const TimedGoal> goals,
                                             std::span<const task::TemplateGoal> extra) {
   std::vector<std::string> out;
@@ -114,6 +115,7 @@ inline std::vector<std::string> goal_labels(std::span<const TimedGoal> goals,
       if (t.kind == task::Template::ReachAndStay) label += " stay " + format_significant(t.dwell, 4) + " s";
       if (t.kind == task::Template::Precedence) label += " key";
       if (t.kind == task::Template::Recurrence) label += " visit";
+      if (t.kind == task::Template::Sequence) label += " then";
     }
     out.push_back(std::move(label));
   }

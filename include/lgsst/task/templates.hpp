@@ -7,7 +7,11 @@
 /// - precedence `phi U[a,b] K`: K is a goal with window [a,b] (until needs K then); the door phi is
 ///   left to the cost (partly guided);
 /// - bounded recurrence `G[a,b] F[0,c] R`: unrolled into the fewest visits of R with fixed windows
-///   such that every t in [a,b] has a visit in [t, t+c] (a sufficient condition, so fully guided).
+///   such that every t in [a,b] has a visit in [t, t+c] (a sufficient condition, so fully guided);
+/// - sequence `F[a,b](R1 & F[c,d] R2)`, nested to any depth (`F[a,b](R1 & F[c,d](R2 & F[e,f] R3))`):
+///   goal R1 in [a,b], R2 in [a+c, b+d], R3 in [a+c+e, b+d+f], ... (where each can be, given when
+///   the one before can be; the delay between consecutive visits is left to the offline check:
+///   partly guided).
 ///
 /// Goals only guide: the formula planned and checked stays the original one.
 
@@ -24,7 +28,7 @@
 namespace lgsst::task {
 
 /// Which template a goal comes from.
-enum class Template { Reach, ReachAndStay, Precedence, Recurrence };
+enum class Template { Reach, ReachAndStay, Precedence, Recurrence, Sequence };
 
 inline const char* to_string(Template t) {
   switch (t) {
@@ -34,6 +38,8 @@ inline const char* to_string(Template t) {
       return "reach-and-stay";
     case Template::Precedence:
       return "precedence";
+    case Template::Sequence:
+      return "sequence";
     default:
       return "recurrence";
   }
@@ -88,6 +94,30 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
     g.dwell = dwell;
     out.push_back(g);
   };
+  if (n.kind == Kind::Eventually && f.node(f.child(id, 0)).kind == Kind::And) {
+    // Sequence: F[a,b](R1 & F[c,d](...)), each step a region and the next F, the last a region
+    // (a box is itself a conjunction: the whole body is tried as a region first).
+    double a = n.interval.a, b = n.interval.b;
+    int body = f.child(id, 0);
+    for (;;) {
+      if (const auto r = stl::detail::region_of(f, body, xi, yi)) {
+        if (out.empty()) return out;  // F[a,b](R): the paper's reach, not a sequence
+        add(*r, a, b, Template::Sequence, 0.0);
+        return out;
+      }
+      const auto kids = f.children(body);
+      if (f.node(body).kind != Kind::And || kids.size() != 2) return {};
+      // One child is the region, the other the next F (either order).
+      const bool first_is_next = f.node(kids[0]).kind == Kind::Eventually;
+      const int next = first_is_next ? kids[0] : kids[1];
+      const auto r = stl::detail::region_of(f, first_is_next ? kids[1] : kids[0], xi, yi);
+      if (f.node(next).kind != Kind::Eventually || !r) return {};
+      add(*r, a, b, Template::Sequence, 0.0);
+      a += f.node(next).interval.a;
+      b += f.node(next).interval.b;
+      body = f.child(next, 0);
+    }
+  }
   if (n.kind == Kind::Eventually) {
     const int inner = f.child(id, 0);
     const stl::Node& m = f.node(inner);
