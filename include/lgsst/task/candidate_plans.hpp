@@ -129,9 +129,13 @@ struct CandidateSearch {
 
   std::size_t n() const noexcept { return goals.size(); }
 
+  // Rank: shorter length bound first, ties lexicographic.
+  static bool ranks_before(double length, const std::vector<int>& order, const CandidateOrder& y) noexcept {
+    if (length != y.lower_bound) return length < y.lower_bound;
+    return order < y.order;
+  }
   static bool worse(const CandidateOrder& x, const CandidateOrder& y) noexcept {
-    if (x.lower_bound != y.lower_bound) return x.lower_bound < y.lower_bound;
-    return x.order < y.order;  // heap top = the worst kept order
+    return ranks_before(x.lower_bound, x.order, y);  // heap top = the worst kept order
   }
 
   // Deadline tolerance: floating error in gap/v must never remove a feasible order.
@@ -147,8 +151,7 @@ struct CandidateSearch {
     }
     if (heap.empty()) return;
     // Compared before anything is copied: most orders of a large enumeration are not kept.
-    const CandidateOrder& top = heap.front();
-    if (!(length < top.lower_bound || (length == top.lower_bound && prefix < top.order))) return;
+    if (!ranks_before(length, prefix, heap.front())) return;
     std::pop_heap(heap.begin(), heap.end(), worse);
     heap.back().order.assign(prefix.begin(), prefix.end());  // reuses the evicted order's storage
     heap.back().lower_bound = length;
