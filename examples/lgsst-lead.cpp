@@ -13,6 +13,7 @@
 #include <lgsst/io/models.hpp>
 #include <lgsst/io/problem.hpp>
 #include <lgsst/io/svg.hpp>
+#include <lgsst/planner/geo_planner.hpp>
 #include <lgsst/planner/task_world.hpp>
 #include <lgsst/stl/stl.hpp>
 #include <lgsst/task/candidate_plans.hpp>
@@ -206,7 +207,18 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
                 r.kind == lgsst::Region::Kind::Circle ? "disc" : "box", r.center.x(), r.center.y(),
                 r.max.x() - r.min.x(), r.max.y() - r.min.y());
   }
-  for (const auto& u : tasks.guidance.unguided) std::printf("  unguided: %s\n", u.c_str());
+  // The task exactly as the planner compiles it (planner/task_world.hpp): the lead world, doors, waits.
+  const lgsst::TaskWorld task = lgsst::compile_task(model, problem.workspace, formula, start);
+  for (const auto& d : task.doors) {
+    const auto& r = d.region;
+    std::printf(
+        "  door of G%zu (shut for the sub-paths before it, margin %g m): %s centre (%g, %g) size %g x %g\n",
+        d.key, lgsst::kKeepOutMargin, r.kind == lgsst::Region::Kind::Circle ? "disc" : "box", r.center.x(),
+        r.center.y(), r.max.x() - r.min.x(), r.max.y() - r.min.y());
+  }
+  for (const auto& k : task.timed_keep_out)
+    std::printf("  time-varying keep-out during [%g, %g]: the schedule waits before it\n", k.a, k.b);
+  for (const auto& u : task.unguided) std::printf("  unguided: %s\n", u.c_str());
 
   lgsst::io::SvgScene scene(problem.workspace);
   scene.add_workspace(problem.workspace);
@@ -244,8 +256,7 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
       lgsst::Rng rng(lead_seed(seed, args.order));
       try {
         const auto t0 = std::chrono::steady_clock::now();
-        const auto lead =
-            lgsst::geometric::LeadPath::plan(problem.workspace, start, goals, chosen.order, ropt, rng);
+        const auto lead = lgsst::plan_lead_path(task, start, chosen.order, ropt, rng);
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         std::printf(
@@ -263,6 +274,24 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
               2 * i, g, lead.subpaths()[i].size(), g, times[i],
               window(goals[static_cast<std::size_t>(g)]).c_str());
           if (i + 1 < lead.subpaths().size()) std::printf("  layer %2zu: region of G%d\n", 2 * i + 1, g);
+        }
+        if (popt.timed_lead) {
+          // The schedule the sampler draws times from (geometric/timed_lead.hpp), as the planner builds it.
+          const auto schedule =
+              lgsst::schedule_lead_path(task, lead, chosen.order, popt.nominal_speed * model.max_speed());
+          std::printf("schedule at %g m/s (nominal_speed %g of the top speed):\n",
+                      popt.nominal_speed * model.max_speed(), popt.nominal_speed);
+          for (std::size_t i = 0; i < lead.subpaths().size(); ++i) {
+            const auto& ks = schedule.knot_lengths(i);
+            const auto& kt = schedule.knot_times(i);
+            std::printf("  sub-path %zu: leave at t = %.2f s", i, schedule.departures()[i]);
+            for (std::size_t k = 1; k + 1 < ks.size(); k += 2)
+              std::printf(", wait %.2f-%.2f m along it from t = %.2f to %.2f s", ks[k], ks[k + 1], kt[k],
+                          kt[k + 1]);
+            std::printf(", arrive at G%d at t = %.2f s", chosen.order[i], schedule.arrivals()[i]);
+            if (schedule.dwells()[i] > 0) std::printf(", stay %.2f s", schedule.dwells()[i]);
+            std::printf("\n");
+          }
         }
         std::string arrows = order_text(chosen.order);
         for (std::size_t k = 0; (k = arrows.find("->", k)) != std::string::npos;)

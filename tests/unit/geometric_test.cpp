@@ -1,11 +1,13 @@
 #include <lgsst/core/random.hpp>
 #include <lgsst/geometric/lead_path.hpp>
 #include <lgsst/geometric/rrt_star.hpp>
+#include <lgsst/geometric/timed_lead.hpp>
 #include <lgsst/world/workspace.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <tuple>
 #include <vector>
 
 #include "catch.hpp"
@@ -450,4 +452,135 @@ TEST_CASE("lead path: plan() on the paper's experiment 2 workspace", "[geometric
                       Catch::Contains("to goal 2"));
   const std::vector<int> bad_order{0, 0};
   REQUIRE_THROWS_AS(LeadPath::plan(ws, Vec2(0.5, 1.0), goals, bad_order, o, rng), lgsst::InvalidArgument);
+}
+
+// ------------------------------------------------------------------------------------------ schedule
+
+namespace {
+
+/// A random lead path of `n` goals in a 10 x 10 room (straight-line sub-paths of 2-4 vertices).
+LeadPath random_lead(Rng& rng, std::size_t n, std::vector<TimedGoal>& goals) {
+  std::vector<std::vector<Vec2>> subs;
+  std::vector<Region> regions;
+  Vec2 from(rng.uniform(0, 10), rng.uniform(0, 10));
+  goals.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<Vec2> sub{from};
+    const auto inner = rng.uniform_int(0, 2);
+    for (std::int64_t k = 0; k < inner; ++k) sub.emplace_back(rng.uniform(0, 10), rng.uniform(0, 10));
+    const Vec2 to(rng.uniform(0, 10), rng.uniform(0, 10));
+    sub.push_back(to);
+    subs.push_back(sub);
+    regions.push_back(Region::circle(to, 0.5));
+    TimedGoal g;
+    g.region = regions.back();
+    g.a = rng.uniform(0, 20);
+    g.b = rng.bernoulli(0.3) ? lgsst::kInf : g.a + rng.uniform(0.5, 30);
+    goals.push_back(g);
+    from = to;
+  }
+  return LeadPath(subs, regions);
+}
+
+}  // namespace
+
+TEST_CASE("schedule: without waits or dwell, the linear time of the paper's sub-paths",
+          "[geometric][schedule]") {
+  // Reference: depart_i + (s / L_i) (arrive_i - depart_i), arrive_i = the nominal arrival clamped into
+  // the goal's window less its margin, desired speed = remaining length / time left (inf when late).
+  Rng rng(7);
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<TimedGoal> goals;
+    const LeadPath lead = random_lead(rng, static_cast<std::size_t>(rng.uniform_int(1, 4)), goals);
+    const double v = rng.uniform(0.3, 2.0);
+    const lgsst::geometric::TimedLead sched(lead, goals, v);
+    REQUIRE_FALSE(sched.waits());
+    double t = 0;
+    for (std::size_t i = 0; i < lead.subpaths().size(); ++i) {
+      const double L = path_length(lead.subpaths()[i]);
+      const TimedGoal& g = goals[i];
+      const double width = g.bounded() ? g.b - g.a : 4.0;
+      const double m = std::min(1.0, 0.25 * width);
+      const double arrive =
+          std::clamp(t + L / v, g.a + m, std::max(g.a + m, g.bounded() ? g.b - m : lgsst::kInf));
+      REQUIRE(sched.departures()[i] == Approx(t));
+      REQUIRE(sched.arrivals()[i] == Approx(arrive));
+      for (int k = 0; k < 10; ++k) {
+        const Vec2 p(rng.uniform(0, 10), rng.uniform(0, 10));
+        const double s = sched.arc_length(i, p);
+        const int layer = 2 * static_cast<int>(i);
+        CHECK(sched.time_at(layer, p) == Approx(t + (L > 0 ? s / L : 1.0) * (arrive - t)));
+        const double now = rng.uniform(0, 40);
+        const double left = arrive - now;
+        const double want = left <= 1e-9 ? (L - s > 1e-9 ? lgsst::kInf : 0.0) : std::max(0.0, L - s) / left;
+        CHECK(sched.desired_speed(layer, p, now) == Approx(want));
+      }
+      t = arrive;
+    }
+  }
+}
+
+TEST_CASE("schedule: a time-varying keep-out is entered only after it ends, a goal left after its dwell",
+          "[geometric][schedule]") {
+  // Straight sub-path (0,5) -> (10,5) through a keep-out box [4,6] x [3,7] active during [0, 15].
+  const LeadPath lead({{Vec2(0, 5), Vec2(10, 5)}, {Vec2(10, 5), Vec2(10, 0)}},
+                      {Region::circle(Vec2(10, 5), 0.5), Region::circle(Vec2(10, 0), 0.5)});
+  std::vector<TimedGoal> goals(2);
+  goals[0].region = lead.goal_regions()[0];
+  goals[0].a = 0;
+  goals[0].b = 60;
+  goals[1].region = lead.goal_regions()[1];
+  goals[1].a = 0;
+  goals[1].b = 90;
+  const Region box = Region::box(Vec2(4, 3), Vec2(6, 7));
+  const double v = 1.0;
+  const std::vector<double> dwell{3.0, 0.0};
+  for (const auto& [a, b, must_wait] :
+       std::vector<std::tuple<double, double, bool>>{{0.0, 15.0, true},
+                                                     {2.0, 30.0, true},
+                                                     {0.0, 3.0, false},
+                                                     {7.0, 9.0, false},
+                                                     {0.0, lgsst::kInf, false}}) {
+    INFO("keep-out during [" << a << ", " << b << "]");
+    const std::vector<lgsst::TimedRegion> keep{{box, a, b}};
+    const lgsst::geometric::TimedLead sched(lead, goals, v, dwell, keep);
+    CHECK(sched.waits() == must_wait);
+    const auto& ks = sched.knot_lengths(0);
+    const auto& kt = sched.knot_times(0);
+    REQUIRE(ks.size() == kt.size());
+    for (std::size_t k = 1; k < ks.size(); ++k) {
+      CHECK(ks[k] >= ks[k - 1]);
+      CHECK(kt[k] >= kt[k - 1]);
+    }
+    // Walk the sub-path: wherever it is inside the box, the scheduled time is outside [a, b]; a state on
+    // schedule drives at the nominal speed up to the wait, and on the wait's stretch (the metre before
+    // the box) slowly enough not to enter the box before it ends.
+    for (int i = 0; i <= 1000; ++i) {
+      const double x = 0.01 * i;
+      const Vec2 p(x, 5);
+      const double t = sched.time_at(0, p);
+      if (box.contains(p) && std::isfinite(b)) CHECK((t >= b || t <= a));
+      const double speed = sched.desired_speed(0, p, t);
+      if (i < 999 && (i < 299 || i > 401 || !must_wait)) {
+        CHECK(speed == Approx(v));
+      } else if (i > 301 && i < 399) {
+        CHECK(t + (4 - x) / std::max(speed, 1e-12) == Approx(b + lgsst::geometric::TimedLead::kWaitMargin));
+      }
+    }
+    if (must_wait) {
+      // Early at the wait: slow; the wait ends at the keep-out's end plus the margin.
+      CHECK(sched.desired_speed(0, Vec2(3.5, 5), 5.0) < 0.1);
+      CHECK(kt[kt.size() - 2] == Approx(b + lgsst::geometric::TimedLead::kWaitMargin));
+      CHECK(sched.arrivals()[0] == Approx(b + lgsst::geometric::TimedLead::kWaitMargin + 6.0));
+    } else {
+      CHECK(sched.arrivals()[0] == Approx(10.0));
+    }
+    // The dwell: the next sub-path leaves 3 s after the arrival; in the goal the desired speed is 0 until
+    // then.
+    CHECK(sched.departures()[1] == Approx(sched.arrivals()[0] + 3.0));
+    CHECK(sched.dwells()[0] == 3.0);
+    CHECK(sched.time_at(1, Vec2(10, 5)) == Approx(sched.arrivals()[0] + 1.5));
+    CHECK(sched.desired_speed(1, Vec2(10, 5), sched.arrivals()[0] + 2.9) == 0.0);
+    CHECK(sched.desired_speed(1, Vec2(10, 5), sched.arrivals()[0] + 3.1) > 0.0);
+  }
 }

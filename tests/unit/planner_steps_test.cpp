@@ -77,6 +77,80 @@ TEST_CASE("compile_task: goals, keep-out regions, and a lead world without the o
                       Catch::Contains("lies outside the workspace"));
 }
 
+TEST_CASE("compile_task: doors of precedences, time-varying keep-outs, dwell times", "[planner]") {
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 10));
+  // A door written as !(box) and one as the box's outside; a keep-out during [0,15]; a stay of 3 s.
+  const auto spec = parse(
+      "(!(x >= 3.8 & x <= 4.2 & y >= 4 & y <= 6)) U[0,40] (dist((x,y),(2,8.5)) <= 0.5) & "
+      "(x <= 7.8 | x >= 8.2 | y <= 4 | y >= 6) U[0,60] (dist((x,y),(6,1.5)) <= 0.5) & "
+      "G[0,15](!(dist((x,y),(10,2)) <= 0.5)) & F[0,90](G[0,3](dist((x,y),(10.5,5)) <= 0.5))");
+  const auto task = lgsst::compile_task(kCar, ws, spec, Vec2(1, 1));
+  REQUIRE(task.goals.size() == 3);
+  CHECK(task.unguided.empty());
+  REQUIRE(task.doors.size() == 2);
+  CHECK(task.goals[task.doors[0].key].region.center == Vec2(2, 8.5));
+  CHECK(task.goals[task.doors[1].key].region.center == Vec2(6, 1.5));
+  // Grown by the keep-out margin; not obstacles of the lead world (they open).
+  CHECK(task.doors[0].region.min.x() == Approx(3.8 - lgsst::kKeepOutMargin));
+  CHECK(task.doors[1].region.contains(Vec2(8, 5)));
+  CHECK(task.lead_world.valid(Vec2(4, 5)));
+  REQUIRE(task.timed_keep_out.size() == 1);
+  CHECK(task.timed_keep_out[0].b == 15.0);
+  CHECK(task.timed_keep_out[0].region.radius == Approx(0.5 + lgsst::kKeepOutMargin));
+  CHECK(task.lead_world.valid(Vec2(10, 2)));
+  REQUIRE(task.dwell.size() == 3);
+  for (std::size_t i = 0; i < 3; ++i)
+    CHECK(task.dwell[i] == (task.goals[i].region.center == Vec2(10.5, 5) ? 3.0 : 0.0));
+}
+
+TEST_CASE("plan_lead_path: a door is shut for the sub-paths before its key, open after", "[planner]") {
+  // Two walls with a gap each (x = 4 and x = 8, gaps y in [4, 6]); the doors fill the gaps until their
+  // keys are visited: key 1 at (2, 8.5) left of the first wall, key 2 at (6, 1.5) between the walls.
+  lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 10));
+  for (double x : {3.8, 7.8}) {
+    ws.add(lgsst::world::Box{Vec2(x, 0), Vec2(x + 0.4, 4)});
+    ws.add(lgsst::world::Box{Vec2(x, 6), Vec2(x + 0.4, 10)});
+  }
+  const auto spec = parse(
+      "(!(x >= 3.8 & x <= 4.2 & y >= 4 & y <= 6)) U[0,40] (dist((x,y),(2,8.5)) <= 0.5) & "
+      "(!(x >= 7.8 & x <= 8.2 & y >= 4 & y <= 6)) U[0,60] (dist((x,y),(6,1.5)) <= 0.5) & "
+      "F[0,90](dist((x,y),(10.5,5)) <= 0.5)");
+  const Vec2 p0(1, 1);
+  const auto task = lgsst::compile_task(kCar, ws, spec, p0);
+  REQUIRE(task.goals.size() == 3);
+  REQUIRE(task.doors.size() == 2);
+  const int exit = 0, key1 = static_cast<int>(task.doors[0].key), key2 = static_cast<int>(task.doors[1].key);
+  lgsst::geometric::RrtStarOptions ropt;
+  ropt.iterations = 3000;
+  const auto shut = lgsst::shut_doors(task, std::vector<int>{key1, key2, exit});
+  CHECK(shut == std::vector<std::vector<bool>>{{true, true}, {false, true}, {false, false}});
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    lgsst::Rng rng(seed);
+    // The right order: every sub-path keeps out of the doors still shut.
+    const std::vector<int> good{key1, key2, exit};
+    const auto lead = lgsst::plan_lead_path(task, p0, good, ropt, rng);
+    for (std::size_t i = 0; i < good.size(); ++i)
+      for (const Vec2& q : lead.subpaths()[i])
+        for (std::size_t d = 0; d < task.doors.size(); ++d)
+          if (shut[i][d]) CHECK_FALSE(task.doors[d].region.contains(q));
+    // The first sub-path stays left of the first wall, the second between the walls' far sides.
+    for (const Vec2& q : lead.subpaths()[0]) CHECK(q.x() < 3.8);
+    for (const Vec2& q : lead.subpaths()[1]) CHECK(q.x() < 7.8);
+    // Orders that need a door before its key: no lead path (the door closes the only way).
+    for (const std::vector<int>& bad :
+         {std::vector<int>{key2, key1, exit}, std::vector<int>{exit, key1, key2},
+          std::vector<int>{key1, exit, key2}}) {
+      lgsst::Rng r2(seed);
+      CHECK_THROWS_AS(lgsst::plan_lead_path(task, p0, bad, ropt, r2), lgsst::Error);
+    }
+    // Without the doors (the paper's lead path) the same bad order has a lead path through the gap.
+    lgsst::TaskWorld open = task;
+    open.doors.clear();
+    lgsst::Rng r3(seed);
+    CHECK_NOTHROW(lgsst::plan_lead_path(open, p0, std::vector<int>{key2, key1, exit}, ropt, r3));
+  }
+}
+
 TEST_CASE("candidate_orders: an impossible deadline falls back to the precedence-respecting orders",
           "[planner]") {
   const auto possible = lgsst::compile_task(

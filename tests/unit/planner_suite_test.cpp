@@ -78,14 +78,7 @@ TEST_CASE("the problem suite: every problem solved, re-integrated and re-evaluat
       const auto r = lgsst::plan(model, problem.workspace, start, formula, problem.planner);
       INFO(name << ": " << problem.robot.model << ", robustness " << r.robustness << ", "
                 << r.statistics.iterations << " iterations; notes: " << r.notes);
-      // Known gap (issue 10): a keep-out active only for a while is in neither the lead path nor its
-      // schedule, so the tree is timed through the corridor while it is still closed (it opens at
-      // t = 15); the unguided job has not found the wait in this budget. Its result is still
-      // re-checked below.
-      if (name == "combo-timed-corridor" && !r.satisfied)
-        WARN(name << ": not solved (known gap: time-varying keep-outs in the lead path)");
-      else
-        CHECK(r.satisfied);
+      CHECK(r.satisfied);
       REQUIRE(r.trajectory.states.size() == r.trajectory.times.size());
       const int n = static_cast<int>(start.size());
       Eigen::VectorXd s(n);

@@ -116,14 +116,19 @@ TEST_CASE("guidance: keep-outs that hold for the whole lead path are obstacles, 
   CHECK(g.fragment.goals.size() == 1);
   CHECK(g.lead_obstacles.size() == 1);
   CHECK(g.unguided.empty());
-  // A keep-out that ends before the last deadline is time-varying: listed, not an obstacle.
+  // A keep-out that ends before the last deadline is time-varying: not an obstacle, but guided (the
+  // schedule waits for it); one without an end that starts later cannot be waited for: listed.
   g = lgsst::stl::guidance(
       lgsst::stl::parse(
-          "G[0,5](!(x >= 4 & x <= 6 & y >= 3 & y <= 7)) & F[0,12](x >= 8 & x <= 9 & y >= 4 & y <= 5)", names),
+          "G[0,5](!(x >= 4 & x <= 6 & y >= 3 & y <= 7)) & F[0,12](x >= 8 & x <= 9 & y >= 4 & y <= 5) & "
+          "G[3,inf](!(dist((x,y),(1,1)) <= 0.5))",
+          names),
       0, 1);
-  CHECK(g.keep_outs.size() == 1);
+  CHECK(g.keep_outs.size() == 2);
   CHECK(g.lead_obstacles.empty());
-  CHECK(g.unguided == std::vector<std::string>{"G[0,5](!(x >= 4 & x <= 6 & y >= 3 & y <= 7))"});
+  REQUIRE(g.timed_obstacles.size() == 1);
+  CHECK(g.timed_obstacles[0].interval.b == 5.0);
+  CHECK(g.unguided == std::vector<std::string>{"G[3,inf](!(dist((x, y), (1, 1)) <= 0.5))"});
   // Two keep-outs in one conjunct: guided; a keep-out with a non-spatial piece: listed whole.
   g = lgsst::stl::guidance(
       lgsst::stl::parse("F(dist((x,y),(9,9)) <= 0.5) & G(!(dist((x,y),(2,2)) <= 1) & "

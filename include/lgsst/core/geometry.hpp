@@ -71,6 +71,20 @@ struct Region {
   }
 };
 
+/// `r` grown by `m` metres on every side (a disc's radius, a box's corners).
+inline Region grown(const Region& r, double m) {
+  return r.kind == Region::Kind::Circle ? Region::circle(r.center, r.radius + m)
+                                        : Region::box(r.min.array() - m, r.max.array() + m);
+}
+
+/// A region the robot must stay out of during [a, b] only: a time-varying keep-out `G[a,b] !R`
+/// (beyond the paper; b = +inf for ever after a).
+struct TimedRegion {
+  Region region;
+  double a = 0.0;
+  double b = kInf;
+};
+
 /// One conjunct `F[a,b](x in region)` of the paper's fragment (Eq. fragment); b = +inf when unbounded.
 struct TimedGoal {
   Region region;

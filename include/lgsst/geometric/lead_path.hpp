@@ -121,6 +121,15 @@ class LeadPath {
   /// invalid, InvalidArgument for a bad order.
   static LeadPath plan(const world::Workspace& ws, const Vec2& start, std::span<const TimedGoal> goals,
                        std::span<const int> order, const RrtStarOptions& options, Rng& rng) {
+    return plan_per_subpath([&](std::size_t) -> const world::Workspace& { return ws; }, start, goals, order,
+                            options, rng);
+  }
+
+  /// The same, each sub-path i planned in its own world `world_for(i)` (a `const world::Workspace&`):
+  /// beyond the paper, obstacles that hold only until some goal has been visited (a precedence's door).
+  template <class WorldFor>
+  static LeadPath plan_per_subpath(WorldFor&& world_for, const Vec2& start, std::span<const TimedGoal> goals,
+                                   std::span<const int> order, const RrtStarOptions& options, Rng& rng) {
     if (order.empty()) throw InvalidArgument("lead path: the order is empty");
     std::vector<bool> seen(goals.size(), false);
     for (int g : order) {
@@ -131,13 +140,14 @@ class LeadPath {
         throw InvalidArgument("lead path: goal " + std::to_string(g) + " appears twice in the order");
       seen[static_cast<std::size_t>(g)] = true;
     }
-    if (!start.allFinite() || !ws.valid(start))
+    if (!start.allFinite() || !world_for(std::size_t{0}).valid(start))
       throw Error("lead path: start " + detail::point_text(start) + " is out of bounds or in collision");
     std::vector<std::vector<Vec2>> subpaths;
     std::vector<Region> regions;
     Vec2 from = start;
     for (std::size_t i = 0; i < order.size(); ++i) {
       const int g = order[i];
+      const world::Workspace& ws = world_for(i);
       const Region& region = goals[static_cast<std::size_t>(g)].region;
       const Vec2 to = region.center;
       if (!to.allFinite() || !ws.valid(to))

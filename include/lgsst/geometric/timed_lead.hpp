@@ -6,13 +6,20 @@
 /// place, and best-near selection then prefers nodes that are on time. The schedule: drive each
 /// sub-path at a nominal speed, arrive at goal i at tau_i = the earliest nominal arrival clamped into
 /// [a_i + m_i, b_i - m_i], where the margin m_i = min(1 s, (b_i - a_i) / 4) keeps the target inside
-/// the window; leave at once. A sample at arc length s of sub-path i gets the time interpolated
-/// linearly between the departure and the arrival of that sub-path, a sample in goal layer i the
-/// arrival time tau_i.
+/// the window; stay there for the goal's dwell time (reach-and-stay, 0 otherwise), then leave. A
+/// sample at arc length s of sub-path i gets the time interpolated linearly between the knots of
+/// that sub-path (its departure and arrival, and the waits below), a sample in goal layer i the middle
+/// of its stay.
+///
+/// Time-varying keep-outs (`G[a,b] !R`, issue 10): where a sub-path crosses R and the nominal
+/// traversal would overlap [a, b], the schedule waits on the stretch before R (kWaitStretch metres
+/// driven very slowly) so as to enter R only after b + kWaitMargin. The tree, paced by
+/// desired_speed(), then dawdles there instead of crossing R while it is forbidden.
 
 #include <algorithm>
 #include <cmath>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "lgsst/core/geometry.hpp"
@@ -23,13 +30,26 @@ namespace lgsst::geometric {
 /// Nominal departure/arrival times of every sub-path of a lead path, and the time of any point near it.
 class TimedLead {
  public:
-  /// `goals_in_order[i]` is the goal sub-path i ends at; `speed` is the nominal driving speed (m/s).
-  TimedLead(const LeadPath& lead, std::span<const TimedGoal> goals_in_order, double speed) : lead_(&lead) {
+  /// Metres before a time-varying keep-out over which the schedule waits (driven slowly).
+  static constexpr double kWaitStretch = 1.0;
+  /// Seconds after a keep-out's interval ends at which the schedule enters it.
+  static constexpr double kWaitMargin = 0.5;
+
+  /// `goals_in_order[i]` is the goal sub-path i ends at; `speed` is the nominal driving speed (m/s);
+  /// `dwell_in_order[i]` (missing = 0) the seconds to stay in goal i; `keep_outs` the time-varying
+  /// keep-outs to wait for (regions as the lead path should avoid them, margins included).
+  TimedLead(const LeadPath& lead, std::span<const TimedGoal> goals_in_order, double speed,
+            std::span<const double> dwell_in_order = {}, std::span<const TimedRegion> keep_outs = {})
+      : lead_(&lead) {
     const auto& subs = lead.subpaths();
     const std::size_t n = subs.size();
+    const double v = std::max(speed, 1e-9);
     depart_.resize(n);
     arrive_.resize(n);
+    dwell_.assign(n, 0.0);
     cumulative_.resize(n);
+    knot_s_.resize(n);
+    knot_t_.resize(n);
     double t = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       depart_[i] = t;
@@ -37,7 +57,13 @@ class TimedLead {
       cum.assign(1, 0.0);
       for (std::size_t k = 1; k < subs[i].size(); ++k)
         cum.push_back(cum.back() + (subs[i][k] - subs[i][k - 1]).norm());
-      const double earliest = t + cum.back() / std::max(speed, 1e-9);
+      auto& ks = knot_s_[i];
+      auto& kt = knot_t_[i];
+      ks.assign(1, 0.0);
+      kt.assign(1, t);
+      add_waits(i, keep_outs, v);
+      const bool waits = ks.size() > 1;
+      const double earliest = kt.back() + (cum.back() - ks.back()) / v;
       double target = earliest;
       if (i < goals_in_order.size()) {
         const TimedGoal& g = goals_in_order[i];
@@ -47,38 +73,55 @@ class TimedLead {
         const double hi = g.bounded() ? g.b - margin : kInf;
         target = std::clamp(earliest, lo, std::max(lo, hi));
       }
+      if (waits) target = std::max(target, kt.back());  // late after a wait: never back in time
+      ks.push_back(cum.back());
+      kt.push_back(target);
       arrive_[i] = target;
-      t = target;
+      if (i < dwell_in_order.size() && dwell_in_order[i] > 0) dwell_[i] = dwell_in_order[i];
+      t = target + dwell_[i];
     }
   }
 
-  /// Nominal time of a point `p` of layer `layer` (Alg. 5's sample): interpolated along the sub-path.
+  /// Nominal time of a point `p` of layer `layer` (Alg. 5's sample): interpolated along the sub-path's
+  /// knots; in a goal layer, the middle of the stay.
   double time_at(int layer, const Vec2& p) const noexcept {
-    if (layer % 2 == 1) return arrive_[static_cast<std::size_t>(layer / 2)];
-    const auto i = static_cast<std::size_t>(layer / 2);
-    const auto& cum = cumulative_[i];
-    const double s_best = arc_length(i, p);
-    const double total = cum.back();
-    const double frac = total > 0 ? s_best / total : 1.0;
-    return depart_[i] + frac * (arrive_[i] - depart_[i]);
-  }
-
-  /// Speed that would bring a state at `p` (of layer `layer`) at time `t` to the end of its sub-path on
-  /// schedule: 0 while early in a goal region, +inf when already late.
-  double desired_speed(int layer, const Vec2& p, double t) const noexcept {
-    std::size_t i;
-    double remaining;
     if (layer % 2 == 1) {
       const auto g = static_cast<std::size_t>(layer / 2);
-      if (t < arrive_[g]) return 0.0;  // wait inside the goal until its scheduled time
+      return arrive_[g] + 0.5 * dwell_[g];
+    }
+    const auto i = static_cast<std::size_t>(layer / 2);
+    const double s = arc_length(i, p);
+    const auto& ks = knot_s_[i];
+    const auto& kt = knot_t_[i];
+    std::size_t k = 1;
+    while (k + 1 < ks.size() && s > ks[k]) ++k;
+    const double len = ks[k] - ks[k - 1];
+    const double frac = len > 0 ? (s - ks[k - 1]) / len : 1.0;
+    return kt[k - 1] + frac * (kt[k] - kt[k - 1]);
+  }
+
+  /// Speed that would bring a state at `p` (of layer `layer`) at time `t` to the next knot of its
+  /// sub-path (a wait's start or end, the goal) on schedule: 0 while early in a goal region (or
+  /// staying there), +inf when already late.
+  double desired_speed(int layer, const Vec2& p, double t) const noexcept {
+    std::size_t i;
+    double s;
+    if (layer % 2 == 1) {
+      const auto g = static_cast<std::size_t>(layer / 2);
+      if (t < arrive_[g] + dwell_[g]) return 0.0;  // wait inside the goal until its scheduled departure
       i = g + 1;
       if (i >= arrive_.size()) return 0.0;
-      remaining = cumulative_[i].back();
+      s = 0.0;
     } else {
       i = static_cast<std::size_t>(layer / 2);
-      remaining = cumulative_[i].back() - arc_length(i, p);
+      s = arc_length(i, p);
     }
-    const double left = arrive_[i] - t;
+    const auto& ks = knot_s_[i];
+    const auto& kt = knot_t_[i];
+    std::size_t k = 1;
+    while (k + 1 < ks.size() && !(s < ks[k])) ++k;
+    const double remaining = ks[k] - s;
+    const double left = kt[k] - t;
     if (left <= 1e-9) return remaining > 1e-9 ? kInf : 0.0;
     return std::max(0.0, remaining) / left;
   }
@@ -136,11 +179,70 @@ class TimedLead {
 
   const std::vector<double>& departures() const noexcept { return depart_; }
   const std::vector<double>& arrivals() const noexcept { return arrive_; }
+  /// Whether the schedule waits anywhere before a time-varying keep-out.
+  bool waits() const noexcept {
+    for (const auto& ks : knot_s_)
+      if (ks.size() > 2) return true;
+    return false;
+  }
+  /// Seconds the schedule stays in each goal (reach-and-stay's dwell; 0 otherwise).
+  const std::vector<double>& dwells() const noexcept { return dwell_; }
+  /// Knots (arc length, time) of sub-path i: its departure, each wait's start and end, its arrival.
+  const std::vector<double>& knot_lengths(std::size_t i) const noexcept { return knot_s_[i]; }
+  const std::vector<double>& knot_times(std::size_t i) const noexcept { return knot_t_[i]; }
+
+  /// The stretches [s_in, s_out] (arc length) of sub-path i inside region r, found on a 2 cm walk.
+  std::vector<std::pair<double, double>> stretches_inside(std::size_t i, const Region& r) const {
+    std::vector<std::pair<double, double>> out;
+    const double total = cumulative_[i].back();
+    constexpr double h = 0.02;
+    const auto steps = static_cast<std::size_t>(std::ceil(total / h));
+    bool inside = false;
+    for (std::size_t k = 0; k <= steps; ++k) {
+      const double s = std::min(total, static_cast<double>(k) * h);
+      const bool in = r.contains(point_at(i, s));
+      if (in && !inside) out.emplace_back(s, s);
+      if (in) out.back().second = s;
+      inside = in;
+    }
+    return out;
+  }
 
  private:
+  /// Appends to sub-path i's knots, in order along it, a wait before every time-varying keep-out whose
+  /// nominal traversal would overlap its interval (keep-outs without an end, or entered at the
+  /// departure itself, cannot be waited for: left to the cost).
+  void add_waits(std::size_t i, std::span<const TimedRegion> keep_outs, double v) {
+    struct Crossing {
+      double s_in, s_out, a, b;
+    };
+    std::vector<Crossing> crossings;
+    for (const TimedRegion& k : keep_outs) {
+      if (!std::isfinite(k.b)) continue;
+      for (const auto& [s_in, s_out] : stretches_inside(i, k.region))
+        crossings.push_back({s_in, s_out, k.a, k.b});
+    }
+    std::sort(crossings.begin(), crossings.end(),
+              [](const Crossing& x, const Crossing& y) { return x.s_in < y.s_in; });
+    auto& ks = knot_s_[i];
+    auto& kt = knot_t_[i];
+    for (const Crossing& c : crossings) {
+      if (c.s_in <= ks.back() + 0.05) continue;
+      const double t_in = kt.back() + (c.s_in - ks.back()) / v;
+      const double t_out = t_in + (c.s_out - c.s_in) / v;
+      if (t_out <= c.a || t_in >= c.b + kWaitMargin) continue;  // crossed while it is not active
+      const double s_wait = std::max(ks.back(), c.s_in - kWaitStretch);
+      ks.push_back(s_wait);
+      kt.push_back(kt.back() + (s_wait - ks[ks.size() - 2]) / v);
+      ks.push_back(c.s_in);
+      kt.push_back(std::max(kt.back(), c.b + kWaitMargin));
+    }
+  }
+
   const LeadPath* lead_;
-  std::vector<double> depart_, arrive_;
+  std::vector<double> depart_, arrive_, dwell_;
   std::vector<std::vector<double>> cumulative_;
+  std::vector<std::vector<double>> knot_s_, knot_t_;  ///< per sub-path: arc lengths and times of its knots
 };
 
 }  // namespace lgsst::geometric

@@ -184,19 +184,11 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   result.statistics.candidates = orders.size();
 
   // Alg. 1 lines 2-8: per order a lead path (Alg. 3, lazily) and a tree (Alg. 4), scheduled in slices.
-  const detail::SearchInputs<D> inputs{dynamics,
-                                       workspace,
-                                       task.lead_world,
-                                       x0,
-                                       monitor,
-                                       spec,
-                                       task.goals,
-                                       orders,
-                                       options,
-                                       detail::sst_options(options, op.horizon),
-                                       t0,
-                                       hooks,
-                                       !task.unguided.empty()};
+  const detail::SearchInputs<D> inputs{dynamics, workspace, x0,
+                                       monitor,  spec,      task.goals,
+                                       orders,   options,   detail::sst_options(options, op.horizon),
+                                       t0,       hooks,     !task.unguided.empty(),
+                                       task};
   detail::OrderSearch<D, Indexes> search(inputs);
   search.run();
 

@@ -26,8 +26,10 @@
 #include "lgsst/geometric/lead_path.hpp"
 #include "lgsst/geometric/timed_lead.hpp"
 #include "lgsst/kinodynamic/layered_sst.hpp"
+#include "lgsst/planner/geo_planner.hpp"
 #include "lgsst/planner/options.hpp"
 #include "lgsst/planner/result.hpp"
+#include "lgsst/planner/task_world.hpp"
 #include "lgsst/task/candidate_plans.hpp"
 #include "lgsst/world/workspace.hpp"
 
@@ -86,13 +88,15 @@ inline std::uint64_t unguided_weight(std::size_t guided_orders, bool some_conjun
   return some_conjunct_unguided ? std::max<std::uint64_t>(guided_orders, 1) : 1;
 }
 
+/// The time weight (m/s) of the metrics of a tree whose schedule waits (OrderSearch::job_options).
+inline constexpr double kWaitTimeWeight = 0.3;
+
 /// What the search over orders needs from plan(): the problem, compiled.
 template <Dynamics D>
 struct SearchInputs {
   const D& dynamics;
-  const world::Workspace& workspace;   ///< where the tree grows
-  const world::Workspace& lead_world;  ///< where lead paths are planned (TaskWorld::lead_world)
-  const typename D::State& start;      ///< normalised
+  const world::Workspace& workspace;  ///< where the tree grows
+  const typename D::State& start;     ///< normalised
   const stl::Monitor& monitor;
   const stl::Formula& spec;  ///< what the monitor was compiled from (offline goal test when it is not exact)
   std::span<const TimedGoal> goals;
@@ -102,6 +106,8 @@ struct SearchInputs {
   std::chrono::steady_clock::time_point t0;  ///< when plan() started
   const PlanHooks& hooks;
   bool some_unguided = false;  ///< a top-level conjunct has no task template (TaskWorld::unguided)
+  const TaskWorld&
+      task;  ///< the goals' world for lead paths: lead world, doors, dwell, time-varying keep-outs
 };
 
 /// The scheduler over orders. run() grows the trees; then winner(), the jobs and the exact counters
@@ -259,8 +265,8 @@ class OrderSearch {
     ropt.margin = o.lead_margin;
     ropt.cancel = o.cancel;
     try {
-      job.lead = std::make_unique<geometric::LeadPath>(geometric::LeadPath::plan(
-          in_.lead_world, in_.dynamics.position(in_.start), in_.goals, order, ropt, lead_rng));
+      job.lead = std::make_unique<geometric::LeadPath>(
+          plan_lead_path(in_.task, in_.dynamics.position(in_.start), order, ropt, lead_rng));
     } catch (const Error& e) {
       job.failed = true;
       job.failure =
@@ -268,12 +274,21 @@ class OrderSearch {
       return false;
     }
     if (o.timed_lead) {
-      std::vector<TimedGoal> in_order;
-      for (int g : order) in_order.push_back(in_.goals[static_cast<std::size_t>(g)]);
-      job.schedule = std::make_unique<geometric::TimedLead>(*job.lead, in_order,
-                                                            o.nominal_speed * in_.dynamics.max_speed());
+      job.schedule = std::make_unique<geometric::TimedLead>(
+          schedule_lead_path(in_.task, *job.lead, order, o.nominal_speed * in_.dynamics.max_speed()));
     }
     return true;
+  }
+
+  /// The tree's options of a job. A schedule that waits (before a time-varying keep-out) needs states
+  /// that differ only in time: with the default time weight (0.1 m/s) a state that waited less than
+  /// pruning_radius / 0.1 = 3 s in place shares the witness of the one it waited from, at the same
+  /// (flat) cost, and is pruned; the tree then cannot wait on the schedule's clock (combo-timed-corridor:
+  /// 1 of 5 seeds solved in 5 s at 0.1, 5 of 5 at kWaitTimeWeight).
+  kinodynamic::SstOptions job_options(const Job& job) const {
+    kinodynamic::SstOptions s = in_.sst;
+    if (job.schedule && job.schedule->waits()) s.time_weight = std::max(s.time_weight, kWaitTimeWeight);
+    return s;
   }
 
   /// The job's planner, created at its first run (after its lead path, if guided).
@@ -282,7 +297,7 @@ class OrderSearch {
     if (job.failed) return false;
     if (job.order >= 0 && !plan_lead(job)) return false;
     job.planner = std::make_unique<Planner>(
-        in_.dynamics, in_.workspace, in_.start, in_.monitor, in_.goals, job.lead.get(), in_.sst,
+        in_.dynamics, in_.workspace, in_.start, in_.monitor, in_.goals, job.lead.get(), job_options(job),
         mix_seed(in_.options.seed, static_cast<std::uint64_t>(job.order + 1)), job.schedule.get(), &in_.spec);
     return true;
   }

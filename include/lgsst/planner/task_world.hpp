@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -82,6 +83,18 @@ typename D::State checked_start(const D& dynamics, const world::Workspace& works
 
 }  // namespace detail
 
+/// Adds region `r` to `ws` as an obstacle (a degenerate region, zero radius or an empty box, blocks
+/// nothing and is not added).
+inline void add_obstacle(world::Workspace& ws, const Region& r) {
+  try {
+    if (r.kind == Region::Kind::Circle)
+      ws.add(world::Circle{r.center, r.radius});
+    else
+      ws.add(world::Box{r.min, r.max});
+  } catch (const InvalidArgument&) {
+  }
+}
+
 /// How far the lead path keeps from the specification's keep-out regions beyond lead_margin (m).
 inline constexpr double kKeepOutMargin = 0.3;
 
@@ -97,6 +110,17 @@ struct TaskWorld {
   std::vector<Region> keep_out;
   std::vector<std::string> unguided;  ///< top-level conjuncts no template covers (as the parser prints them)
   world::Workspace lead_world;        ///< the workspace plus the keep-out regions that do not block the task
+  /// Time-varying keep-outs `G[a,b] !R` (b finite, not covering every goal window), grown by
+  /// kKeepOutMargin: the lead path may cross them, its schedule waits until they end (TimedLead).
+  std::vector<TimedRegion> timed_keep_out;
+  std::vector<double> dwell;  ///< per goal: seconds to stay (reach-and-stay), 0 otherwise
+  /// A precedence's door `!D U K` (grown by kKeepOutMargin): an obstacle for the lead path's sub-paths
+  /// until goal `key` has been visited.
+  struct Door {
+    Region region;
+    std::size_t key = 0;
+  };
+  std::vector<Door> doors;
 };
 
 /// What each goal is, for pictures and programs (TaskWorld::goal_labels): "G<i> [a,b]", plus " stay
@@ -128,7 +152,7 @@ inline std::vector<std::string> goal_labels(std::span<const TimedGoal> goals,
 template <Dynamics D>
 TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, const stl::Formula& spec,
                        const Vec2& p0) {
-  TaskWorld task{{}, {}, {}, {}, workspace};
+  TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}};
   const int xi = detail::signal_index(dynamics, "x");
   const int yi = detail::signal_index(dynamics, "y");
   if (xi >= 0 && yi >= 0) {
@@ -150,24 +174,35 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
       for (const auto& g : fragment.goals) blocks = blocks || r.contains(g.region.center);
       return blocks;
     };
-    for (const Region& bare : task.keep_out) {
-      Region r = bare;
-      if (r.kind == Region::Kind::Circle) {
-        r.radius += kKeepOutMargin;
+    // The region as the lead path avoids it: grown, else bare, else (it holds the start or a goal)
+    // not at all.
+    auto avoided = [&](const Region& bare) -> std::optional<Region> {
+      const Region r = grown(bare, kKeepOutMargin);
+      if (!blocks_task(r)) return r;
+      if (!blocks_task(bare)) return bare;
+      return std::nullopt;
+    };
+    for (const auto& k : tasks.guidance.timed_obstacles) {
+      if (const auto r = avoided(k.region)) {
+        task.timed_keep_out.push_back(TimedRegion{*r, k.interval.a, k.interval.b});
       } else {
-        r.min.array() -= kKeepOutMargin;
-        r.max.array() += kKeepOutMargin;
+        const std::string text = spec.to_string(k.origin);
+        if (std::find(task.unguided.begin(), task.unguided.end(), text) == task.unguided.end())
+          task.unguided.push_back(text);
       }
-      if (blocks_task(r)) r = bare;
-      if (blocks_task(r)) continue;
-      try {
-        if (r.kind == Region::Kind::Circle)
-          task.lead_world.add(world::Circle{r.center, r.radius});
-        else
-          task.lead_world.add(world::Box{r.min, r.max});
-      } catch (const InvalidArgument&) {
-        // a degenerate region (zero radius, empty box) blocks nothing
-      }
+    }
+    task.dwell.assign(task.goals.size(), 0.0);
+    const std::size_t first_extra = task.goals.size() - tasks.extra.size();
+    for (std::size_t j = 0; j < tasks.extra.size(); ++j) {
+      const task::TemplateGoal& t = tasks.extra[j];
+      if (t.kind == task::Template::ReachAndStay) task.dwell[first_extra + j] = t.dwell;
+      if (t.door)
+        if (const auto r = avoided(*t.door)) task.doors.push_back(TaskWorld::Door{*r, first_extra + j});
+    }
+    for (const Region& bare : task.keep_out) {
+      const auto avoid = avoided(bare);
+      if (!avoid) continue;
+      add_obstacle(task.lead_world, *avoid);
     }
   } else {
     task.unguided = stl::top_level_conjuncts(spec);

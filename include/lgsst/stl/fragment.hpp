@@ -252,13 +252,17 @@ struct Guidance {
   Fragment fragment;                   ///< goals (from the original formula, as before)
   std::vector<KeepOut> keep_outs;      ///< every keep-out of the normalised formula
   std::vector<Region> lead_obstacles;  ///< the keep-outs that hold for every lead path (covers_lead)
-  std::vector<std::string> unguided;   ///< original top-level conjuncts not (wholly) turned into guidance
+  /// The keep-outs active for part of the lead path only, with an end (`G[a,b] !R`, b finite): the lead
+  /// path's schedule waits for them (geometric/timed_lead.hpp).
+  std::vector<KeepOut> timed_obstacles;
+  std::vector<std::string> unguided;  ///< original top-level conjuncts not (wholly) turned into guidance
 };
 
 /// Goals, keep-outs and the unguided rest of `f` over signals x_index, y_index. An original top-level
 /// conjunct is guided when it is a goal, or when every piece of its normal form is a keep-out that
-/// holds for the whole lead path (`G(!A & !B)` is two of them); otherwise it is listed, as the parser
-/// prints it (FORMATS.md section 4, `unguided_conjuncts`).
+/// holds for the whole lead path (`G(!A & !B)` is two of them) or a keep-out with an end, which the
+/// schedule waits for; otherwise it is listed, as the parser prints it (FORMATS.md section 4,
+/// `unguided_conjuncts`).
 inline Guidance guidance(const Formula& f, std::size_t x_index, std::size_t y_index) {
   Guidance g;
   if (f.empty() || f.root() < 0) return g;
@@ -271,6 +275,9 @@ inline Guidance guidance(const Formula& f, std::size_t x_index, std::size_t y_in
     if (covers_lead(k.interval, g.fragment.goals)) {
       ++guided[static_cast<std::size_t>(k.origin)];
       g.lead_obstacles.push_back(k.region);
+    } else if (std::isfinite(k.interval.b)) {
+      ++guided[static_cast<std::size_t>(k.origin)];
+      g.timed_obstacles.push_back(k);
     }
   for (int id : g.fragment.other_conjuncts) {
     const auto i = static_cast<std::size_t>(id);

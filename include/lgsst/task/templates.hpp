@@ -4,8 +4,9 @@
 ///
 /// - reach-and-stay `F[a,b] G[c,d] R`: a goal R with window [a+c, b+c] (the stay must start then) and
 ///   a dwell of d - c (recorded; the schedule does not hold the robot there yet: partly guided);
-/// - precedence `phi U[a,b] K`: K is a goal with window [a,b] (until needs K then); the door phi is
-///   left to the cost (partly guided);
+/// - precedence `phi U[a,b] K`: K is a goal with window [a,b] (until needs K then); when phi keeps out
+///   of a region D (`!D`, or D's outside written out), D is K's *door*: an obstacle for the lead
+///   path's sub-paths before K (planner/order_search.hpp), free after; any other phi is left to the cost;
 /// - bounded recurrence `G[a,b] F[0,c] R`: unrolled into the fewest visits of R with fixed windows
 ///   such that every t in [a,b] has a visit in [t, t+c] (a sufficient condition, so fully guided);
 /// - sequence `F[a,b](R1 & F[c,d] R2)`, nested to any depth (`F[a,b](R1 & F[c,d](R2 & F[e,f] R3))`):
@@ -18,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -49,7 +51,8 @@ inline const char* to_string(Template t) {
 struct TemplateGoal {
   TimedGoal goal;  ///< goal.formula_node: the original top-level conjunct
   Template kind = Template::Reach;
-  double dwell = 0.0;  ///< reach-and-stay: seconds to stay in the region
+  double dwell = 0.0;          ///< reach-and-stay: seconds to stay in the region
+  std::optional<Region> door;  ///< precedence `!D U K`: the region D kept out of until K
 };
 
 /// The planner's trees track at most 32 goals (kinodynamic::LayeredSst): templates that would exceed it stay
@@ -84,7 +87,8 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
   using stl::Kind;
   std::vector<TemplateGoal> out;
   const stl::Node& n = f.node(id);
-  auto add = [&](const Region& r, double a, double b, Template kind, double dwell) {
+  auto add = [&](const Region& r, double a, double b, Template kind, double dwell,
+                 std::optional<Region> door = std::nullopt) {
     TemplateGoal g;
     g.goal.region = r;
     g.goal.a = a;
@@ -92,6 +96,7 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
     g.goal.formula_node = id;
     g.kind = kind;
     g.dwell = dwell;
+    g.door = door;
     out.push_back(g);
   };
   if (n.kind == Kind::Eventually && f.node(f.child(id, 0)).kind == Kind::And) {
@@ -126,8 +131,13 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
       add(*r, n.interval.a + m.interval.a, n.interval.b + m.interval.a, Template::ReachAndStay,
           m.interval.b - m.interval.a);
   } else if (n.kind == Kind::Until) {
-    if (const auto r = stl::detail::region_of(f, f.child(id, 1), xi, yi))
-      add(*r, n.interval.a, n.interval.b, Template::Precedence, 0.0);
+    if (const auto r = stl::detail::region_of(f, f.child(id, 1), xi, yi)) {
+      const int phi = f.child(id, 0);
+      const auto door = f.node(phi).kind == Kind::Not
+                            ? stl::detail::region_of(f, f.child(phi, 0), xi, yi)
+                            : stl::detail::region_of(f, phi, xi, yi, /*complement=*/true);
+      add(*r, n.interval.a, n.interval.b, Template::Precedence, 0.0, door);
+    }
   } else if (n.kind == Kind::Always && std::isfinite(n.interval.b)) {
     const int inner = f.child(id, 0);
     const stl::Node& m = f.node(inner);

@@ -1,0 +1,75 @@
+#pragma once
+/// \file Algorithm 3 (GeoPlanner) as the high-level planner runs it for one visiting order: the lead
+/// path through the goals in the task's lead world (geometric/lead_path.hpp), and its schedule
+/// (geometric/timed_lead.hpp). Beyond the paper, the task layer's extra knowledge enters here:
+/// a precedence's door `!D U K` is an obstacle for the sub-paths before K is visited and free after;
+/// the schedule stays in a reach-and-stay goal for its dwell time and waits before a time-varying
+/// keep-out until it ends. lgsst-lead prints and draws exactly what this returns.
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "lgsst/core/geometry.hpp"
+#include "lgsst/core/random.hpp"
+#include "lgsst/geometric/lead_path.hpp"
+#include "lgsst/geometric/rrt_star.hpp"
+#include "lgsst/geometric/timed_lead.hpp"
+#include "lgsst/planner/task_world.hpp"
+#include "lgsst/world/workspace.hpp"
+
+namespace lgsst {
+
+/// Which doors (TaskWorld::doors) are still shut before each sub-path of `order`: door d is shut before
+/// sub-path i when its key is not among order[0..i-1]. Entry [i][d].
+inline std::vector<std::vector<bool>> shut_doors(const TaskWorld& task, std::span<const int> order) {
+  std::vector<std::vector<bool>> out;
+  std::vector<bool> shut(task.doors.size(), true);
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    if (i > 0)
+      for (std::size_t d = 0; d < task.doors.size(); ++d)
+        if (task.doors[d].key == static_cast<std::size_t>(order[i - 1])) shut[d] = false;
+    out.push_back(shut);
+  }
+  return out;
+}
+
+/// Alg. 3 for `order`: the lead path from p0 through task.goals in that order, each sub-path planned in
+/// task.lead_world plus the doors still shut before it. Throws lgsst::Error when a sub-path cannot be
+/// planned (an order that would pass a door before its key usually cannot).
+inline geometric::LeadPath plan_lead_path(const TaskWorld& task, const Vec2& p0, std::span<const int> order,
+                                          const geometric::RrtStarOptions& options, Rng& rng) {
+  if (task.doors.empty())
+    return geometric::LeadPath::plan(task.lead_world, p0, task.goals, order, options, rng);
+  // One world per run of sub-paths with the same doors shut.
+  const auto shut = shut_doors(task, order);
+  std::vector<world::Workspace> worlds;
+  std::vector<std::size_t> world_of;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    if (worlds.empty() || shut[i] != shut[i - 1]) {
+      worlds.push_back(task.lead_world);
+      for (std::size_t d = 0; d < task.doors.size(); ++d)
+        if (shut[i][d]) add_obstacle(worlds.back(), task.doors[d].region);
+    }
+    world_of.push_back(worlds.size() - 1);
+  }
+  return geometric::LeadPath::plan_per_subpath(
+      [&](std::size_t i) -> const world::Workspace& { return worlds[world_of[i]]; }, p0, task.goals, order,
+      options, rng);
+}
+
+/// The schedule of `lead` (planned for `order`) at nominal speed `speed`: the goals' windows and dwell
+/// times in that order, and the time-varying keep-outs to wait for.
+inline geometric::TimedLead schedule_lead_path(const TaskWorld& task, const geometric::LeadPath& lead,
+                                               std::span<const int> order, double speed) {
+  std::vector<TimedGoal> in_order;
+  std::vector<double> dwell;
+  for (int g : order) {
+    const auto gi = static_cast<std::size_t>(g);
+    in_order.push_back(task.goals[gi]);
+    dwell.push_back(gi < task.dwell.size() ? task.dwell[gi] : 0.0);
+  }
+  return geometric::TimedLead(lead, in_order, speed, dwell, task.timed_keep_out);
+}
+
+}  // namespace lgsst
