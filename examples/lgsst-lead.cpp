@@ -192,6 +192,7 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
       const auto& t = tasks.extra[i - first_template];
       what = lgsst::task::to_string(t.kind);
       if (t.dwell > 0) what += ", dwell " + lgsst::cli::fmt(t.dwell) + " s";
+      if (!t.alternatives.empty()) what += ", " + std::to_string(t.alternatives.size()) + " regions (below)";
     }
     if (r.kind == lgsst::Region::Kind::Circle)
       std::printf("  G%zu: disc centre (%g, %g) radius %g, window %s (%s)\n", i, r.center.x(), r.center.y(),
@@ -199,6 +200,17 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
     else
       std::printf("  G%zu: box [%g, %g] x [%g, %g], window %s (%s)\n", i, r.min.x(), r.max.x(), r.min.y(),
                   r.max.y(), window(goals[i]).c_str(), what.c_str());
+    if (i < first_template) continue;
+    const auto& alternatives = tasks.extra[i - first_template].alternatives;
+    for (std::size_t a = 1; a < alternatives.size(); ++a) {
+      const auto& q = alternatives[a].region;
+      if (q.kind == lgsst::Region::Kind::Circle)
+        std::printf("    or disc centre (%g, %g) radius %g, window %s\n", q.center.x(), q.center.y(),
+                    q.radius, window(alternatives[a]).c_str());
+      else
+        std::printf("    or box [%g, %g] x [%g, %g], window %s\n", q.min.x(), q.max.x(), q.min.y(), q.max.y(),
+                    window(alternatives[a]).c_str());
+    }
   }
   for (const auto& k : tasks.guidance.keep_outs) {
     const auto& r = k.region;
@@ -229,14 +241,21 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
     scene.set_title(problem.name + ": no goals of the fragment");
   } else {
     const auto e0 = std::chrono::steady_clock::now();
-    const auto plans = lgsst::task::candidate_plans(goals, start, model.max_speed());
+    // As the planner enumerates them (every alternative of the either-or goals, ranked together), with
+    // no time budget.
+    const auto choice =
+        lgsst::candidate_orders(task, start, model.max_speed(), e0 + std::chrono::hours(24 * 365));
+    const auto& plans = choice.plans;
     const double enumeration_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - e0).count();
     std::printf("\ncandidate orders (Alg. 2 + straight-line deadline test, enumerated in %.1f ms):\n%s\n",
                 enumeration_ms, plans.explanation.c_str());
+    if (task.alternatives() > 1) std::printf("%s\n", choice.notes.c_str());
     for (std::size_t k = 0; k < plans.orders.size() && k < 20; ++k) {
       const auto& o = plans.orders[k];
-      std::printf("  #%zu %-40s length >= %7.3f m, last goal at t >= %7.3f s\n", k,
+      std::string alt;
+      if (task.alternatives() > 1) alt = "alternative " + std::to_string(o.alternative) + ": ";
+      std::printf("  #%zu %s%-40s length >= %7.3f m, last goal at t >= %7.3f s\n", k, alt.c_str(),
                   order_text(o.order).c_str(), o.lower_bound, o.earliest_finish);
     }
     if (plans.orders.size() > 20) std::printf("  ... %zu more\n", plans.orders.size() - 20);
@@ -250,13 +269,15 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
                                    std::to_string(plans.orders.size()) + " candidate orders");
     } else {
       const auto& chosen = plans.orders[args.order];
+      const std::vector<lgsst::TimedGoal> chosen_goals =
+          task.goals_of(static_cast<std::size_t>(chosen.alternative));
       lgsst::geometric::RrtStarOptions ropt;
       ropt.iterations = popt.lead_iterations;
       ropt.margin = popt.lead_margin;
       lgsst::Rng rng(lead_seed(seed, args.order));
       try {
         const auto t0 = std::chrono::steady_clock::now();
-        const auto lead = lgsst::plan_lead_path(task, start, chosen.order, ropt, rng);
+        const auto lead = lgsst::plan_lead_path(task, chosen_goals, start, chosen.order, ropt, rng);
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         std::printf(
@@ -277,8 +298,8 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
         }
         if (popt.timed_lead) {
           // The schedule the sampler draws times from (geometric/timed_lead.hpp), as the planner builds it.
-          const auto schedule =
-              lgsst::schedule_lead_path(task, lead, chosen.order, popt.nominal_speed * model.max_speed());
+          const auto schedule = lgsst::schedule_lead_path(task, chosen_goals, lead, chosen.order,
+                                                          popt.nominal_speed * model.max_speed());
           std::printf("schedule at %g m/s (nominal_speed %g of the top speed):\n",
                       popt.nominal_speed * model.max_speed(), popt.nominal_speed);
           for (std::size_t i = 0; i < lead.subpaths().size(); ++i) {
@@ -299,7 +320,8 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
         scene.set_title(problem.name + ": lead path for order " + arrows + " (" +
                         std::to_string(lead.num_layers()) + " layers)");
         scene.add_lead_path(lead, popt.sampler_radius, popt.propagation_radius);
-        scene.add_goals(goals, labels);
+        const auto drawn = lgsst::picture_goals(task, static_cast<std::size_t>(chosen.alternative));
+        scene.add_goals(drawn.first, drawn.second);
         scene.add_note("candidate orders: " + std::to_string(plans.orders.size()) + " of " +
                        std::to_string(plans.permutations) + " permutations");
         scene.add_note("lead path length " + std::to_string(lead.length()).substr(0, 6) + " m");

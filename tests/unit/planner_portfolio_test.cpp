@@ -49,11 +49,14 @@ TEST_CASE("time extent of a specification sizes the horizon", "[portfolio][stl]"
 
 TEST_CASE("LG-SST-STL finds what SST-STL finds, within a bounded multiple of its iterations",
           "[portfolio][planner]") {
-  // The issue's second example: a reach of A | B (not a template of the paper's fragment) before
-  // the goal C. The guided order's lead path goes to C alone; the portfolio's unguided job is the
-  // very tree plain SST-STL grows, so with one order (weight 1) it has solved by 3 N + one slice
-  // iterations if SST-STL solves in N.
+  // The issue's second example, with B written so that no template covers the disjunction (B's box
+  // also bounds theta, so it is no region): a reach of A | B before the goal C. The guided order's
+  // lead path goes to C alone; the portfolio's unguided job is the very tree plain SST-STL grows, so
+  // with one order (weight 1) it has solved by 3 N + one slice iterations if SST-STL solves in N.
   auto problem = lgsst::io::load_problem(plantest::problem_path("issue-disjunction"));
+  problem.spec =
+      "F[0,20]((x >= 2 & x <= 3 & y >= 7 & y <= 8) | (x >= 7 & x <= 8 & y >= 1 & y <= 2 & theta <= 3)) & "
+      "F[15,45](dist((x,y),(8,8)) <= 0.5)";
   REQUIRE(problem.robot.model == "unicycle");
   lgsst::io::visit_model(problem.robot, [&](const auto& robot) {
     const auto start = lgsst::io::start_state(robot, problem);
@@ -91,6 +94,31 @@ TEST_CASE("LG-SST-STL finds what SST-STL finds, within a bounded multiple of its
       CHECK(doc["unguided_conjuncts"].size() == 1);
     }
     REQUIRE(solved >= 2);
+  });
+}
+
+TEST_CASE("either-or goals are guided: a job per alternative and order, the winner named",
+          "[portfolio][planner]") {
+  // The issue's second example as written: F[0,20](A | B) is an either-or goal (task/templates.hpp),
+  // so nothing is left unguided and a guided job (one of A or B, then C) solves it.
+  auto problem = lgsst::io::load_problem(plantest::problem_path("issue-disjunction"));
+  lgsst::io::visit_model(problem.robot, [&](const auto& robot) {
+    const auto start = lgsst::io::start_state(robot, problem);
+    const auto formula = lgsst::io::parse_spec(robot, problem);
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      lgsst::PlannerOptions o = problem.planner;
+      o.seed = seed;
+      o.stop_at_first = true;
+      o.time_limit = 120;
+      o.max_iterations = 1000000;
+      const auto lg = lgsst::plan(robot, problem.workspace, start, formula, o);
+      INFO("seed " << seed << ", notes " << lg.notes);
+      CHECK(lg.unguided_conjuncts.empty());
+      CHECK(lg.statistics.candidates >= 2);  // both alternatives have a feasible order
+      REQUIRE(lg.satisfied);
+      CHECK(lg.chosen.size() == 2);
+      CHECK(lg.notes.find("either-or goals: alternative") != std::string::npos);
+    }
   });
 }
 

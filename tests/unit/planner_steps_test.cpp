@@ -1,9 +1,12 @@
 // The named steps of Algorithm 1 (planner/task_world.hpp, planner/order_search.hpp), each on its own.
 
+#include <algorithm>
 #include <chrono>
 #include <lgsst/dynamics/dynamics.hpp>
 #include <lgsst/planner.hpp>
+#include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "catch.hpp"
@@ -128,7 +131,7 @@ TEST_CASE("plan_lead_path: a door is shut for the sub-paths before its key, open
     lgsst::Rng rng(seed);
     // The right order: every sub-path keeps out of the doors still shut.
     const std::vector<int> good{key1, key2, exit};
-    const auto lead = lgsst::plan_lead_path(task, p0, good, ropt, rng);
+    const auto lead = lgsst::plan_lead_path(task, task.goals, p0, good, ropt, rng);
     for (std::size_t i = 0; i < good.size(); ++i)
       for (const Vec2& q : lead.subpaths()[i])
         for (std::size_t d = 0; d < task.doors.size(); ++d)
@@ -141,14 +144,65 @@ TEST_CASE("plan_lead_path: a door is shut for the sub-paths before its key, open
          {std::vector<int>{key2, key1, exit}, std::vector<int>{exit, key1, key2},
           std::vector<int>{key1, exit, key2}}) {
       lgsst::Rng r2(seed);
-      CHECK_THROWS_AS(lgsst::plan_lead_path(task, p0, bad, ropt, r2), lgsst::Error);
+      CHECK_THROWS_AS(lgsst::plan_lead_path(task, task.goals, p0, bad, ropt, r2), lgsst::Error);
     }
     // Without the doors (the paper's lead path) the same bad order has a lead path through the gap.
     lgsst::TaskWorld open = task;
     open.doors.clear();
     lgsst::Rng r3(seed);
-    CHECK_NOTHROW(lgsst::plan_lead_path(open, p0, std::vector<int>{key2, key1, exit}, ropt, r3));
+    CHECK_NOTHROW(lgsst::plan_lead_path(open, open.goals, p0, std::vector<int>{key2, key1, exit}, ropt, r3));
   }
+}
+
+TEST_CASE("candidate_orders: every alternative of the either-or goals times its orders, ranked together",
+          "[planner]") {
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(10, 10));
+  // Three groups of two (8 alternatives), the third group's window opening at 20 s; the second
+  // group's second region too far for its window at top speed (1.5 m/s: 11.5 m in 6 s is not possible).
+  const auto spec = parse(
+      "F[0,25]((dist((x,y),(2,8)) <= 0.5) | (dist((x,y),(8,2)) <= 0.5)) & "
+      "F[0,6]((dist((x,y),(5,5)) <= 0.5) | (dist((x,y),(9.5,9.5)) <= 0.5)) & "
+      "F[20,70]((x >= 0.5 & x <= 1.5 & y >= 8.5 & y <= 9.5) | (x >= 8.5 & x <= 9.5 & y >= 0.5 & y <= 1.5))");
+  const Vec2 p0(1, 1);
+  const auto task = lgsst::compile_task(kCar, ws, spec, p0);
+  REQUIRE(task.goals.size() == 3);
+  REQUIRE(task.choices.size() == 3);
+  REQUIRE(task.alternatives() == 8);
+  CHECK(task.unguided.empty());
+  // goals_of: every combination exactly once (mixed radix).
+  std::set<std::vector<double>> seen;
+  for (std::size_t alt = 0; alt < 8; ++alt) {
+    const auto g = task.goals_of(alt);
+    std::vector<double> key;
+    for (const auto& x : g) key.insert(key.end(), {x.region.center.x(), x.region.center.y()});
+    seen.insert(key);
+    for (const auto& c : task.choices) {
+      bool one_of = false;
+      for (const auto& a : c.alternatives) one_of = one_of || a.region.center == g[c.goal].region.center;
+      CHECK(one_of);
+    }
+  }
+  CHECK(seen.size() == 8);
+  const auto c = lgsst::candidate_orders(task, p0, 1.5, far_deadline());
+  // Brute force: each alternative's own candidate orders, merged and ranked by length bound.
+  std::vector<std::tuple<double, int, std::vector<int>>> want;
+  for (std::size_t alt = 0; alt < 8; ++alt) {
+    const auto g = task.goals_of(alt);
+    for (const auto& o : lgsst::task::candidate_plans(g, p0, 1.5).orders)
+      want.emplace_back(o.lower_bound, static_cast<int>(alt), o.order);
+  }
+  std::sort(want.begin(), want.end());
+  REQUIRE(c.orders.size() == want.size());
+  REQUIRE(!want.empty());
+  for (std::size_t k = 0; k < want.size(); ++k) {
+    CHECK(c.orders[k].lower_bound == std::get<0>(want[k]));
+    CHECK(c.orders[k].alternative == std::get<1>(want[k]));
+    CHECK(c.orders[k].order == std::get<2>(want[k]));
+  }
+  // The far region of the second group (alternative bit 1) meets no deadline: none of its orders is kept.
+  for (const auto& o : c.orders)
+    CHECK(task.goals_of(static_cast<std::size_t>(o.alternative))[1].region.center == Vec2(5, 5));
+  CHECK(c.notes.find("8 alternatives") != std::string::npos);
 }
 
 TEST_CASE("candidate_orders: an impossible deadline falls back to the precedence-respecting orders",

@@ -135,3 +135,47 @@ TEST_CASE("sequence: one goal per step, windows shifted by the delays, any depth
   CHECK(u.extra.empty());
   CHECK(u.guidance.unguided.size() == 2);
 }
+
+TEST_CASE("either-or: alternatives from F(R1 | R2 ...) and F R1 | F R2, at most kMaxAlternatives",
+          "[task][templates]") {
+  // Regions under one F (nested disjunctions flattened), and reaches with their own windows.
+  const auto t = compile(
+      "F[0,20]((x >= 2 & x <= 3 & y >= 7 & y <= 8) | (dist((x,y),(8,2)) <= 0.5 | dist((x,y),(5,5)) <= 0.3)) "
+      "& "
+      "(F[0,30](dist((x,y),(8,8)) <= 0.5) | F[5,20](dist((x,y),(8,2)) <= 0.5) | F[1,2](dist((x,y),(1,1)) <= "
+      "0.2 | "
+      "dist((x,y),(2,2)) <= 0.2))");
+  REQUIRE(t.extra.size() == 2);
+  CHECK(t.guidance.unguided.empty());
+  const auto& a = t.extra[0];
+  CHECK(a.kind == lgsst::task::Template::Choice);
+  REQUIRE(a.alternatives.size() == 3);
+  CHECK(a.alternatives[0].region.kind == lgsst::Region::Kind::Box);
+  CHECK(a.alternatives[1].region.center == lgsst::Vec2(8, 2));
+  CHECK(a.alternatives[2].region.radius == 0.3);
+  for (const auto& g : a.alternatives) CHECK((g.a == 0.0 && g.b == 20.0));
+  CHECK(a.goal.region.center == a.alternatives[0].region.center);
+  const auto& b = t.extra[1];
+  REQUIRE(b.alternatives.size() == 4);
+  CHECK(b.alternatives[0].b == 30.0);
+  CHECK(b.alternatives[1].a == 5.0);
+  CHECK(b.alternatives[3].region.center == lgsst::Vec2(2, 2));
+  CHECK(b.alternatives[3].a == 1.0);
+  // Not either-or: a disjunct that is no region, or no reach; a single region stays the paper's goal.
+  const auto u = compile(
+      "F[0,20](dist((x,y),(8,2)) <= 0.5 | theta <= 1) & (F[0,30](dist((x,y),(8,8)) <= 0.5) | G[0,5](x <= 3)) "
+      "& "
+      "F[0,3](x < 4 | x > 6 | y < 3 | y > 7)");
+  CHECK(u.extra.empty());
+  CHECK(u.guidance.unguided.size() == 3);
+  // Seven choices of two: 2^6 = 64 combinations are guided, the seventh (128) stays unguided.
+  std::string many;
+  for (int k = 0; k < 7; ++k) {
+    if (k > 0) many += " & ";
+    many += "F[0,50](dist((x,y),(" + std::to_string(k + 1) + ",1)) <= 0.3 | dist((x,y),(" +
+            std::to_string(k + 1) + ",9)) <= 0.3)";
+  }
+  const auto m = compile(many);
+  CHECK(m.extra.size() == 6);
+  CHECK(m.guidance.unguided.size() == 1);
+}

@@ -167,10 +167,16 @@ TEST_CASE("candidate_plans: touching and overlapping windows give no precedence"
   // Goal 1 first, then goal 0: arrive at 20 then need 0.4 m more to goal 0 -> 20.004 > 20: deadline.
   REQUIRE(order_set(p) == std::set<std::vector<int>>{{0, 1}});
   REQUIRE(p.pruned_by_deadline == 1);
-  // Same place (overlapping regions) at the same instant t = 20 is feasible in both orders.
+  // Overlapping regions at the same instant t = 20 are feasible in both orders.
+  const std::vector<TimedGoal> overlap{disc(1, 0, 6, 20), disc(1.1, 0, 20, 30)};
+  p = lgsst::task::candidate_plans(overlap, Vec2(0, 0), 100.0);
+  REQUIRE(p.orders.size() == 2);
+  REQUIRE(p.pruned_by_deadline == 0);
+  // The very same region: visited in window order (the other order's trajectories meet this one too).
   const std::vector<TimedGoal> same{disc(1, 0, 6, 20), disc(1, 0, 20, 30)};
   p = lgsst::task::candidate_plans(same, Vec2(0, 0), 100.0);
-  REQUIRE(p.orders.size() == 2);
+  REQUIRE(order_set(p) == std::set<std::vector<int>>{{0, 1}});
+  REQUIRE(p.precedences == std::vector<std::pair<int, int>>{{0, 1}});
   REQUIRE(p.pruned_by_deadline == 0);
   // Just apart: precedence.
   const std::vector<TimedGoal> apart{disc(1, 0, 6, 19.999), disc(2, 0, 20, 30)};
@@ -345,6 +351,73 @@ TEST_CASE("candidate_plans: the deadline test never removes a feasible order", "
     const auto p = lgsst::task::candidate_plans(goals, start, 1.0);
     REQUIRE(order_set(p).count(perm) == 1);
   }
+}
+
+TEST_CASE("candidate_plans: same-region goals in window order drop no trajectory", "[task]") {
+  // A random trajectory through a few regions, each region visited two or three times, each visit a
+  // goal whose window contains its visit time. Whatever the labels, some kept order must be met by the
+  // same trajectory: the same region at every position, each goal's window holding that position's time.
+  lgsst::Rng rng(99);
+  int dropped_some = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int regions = static_cast<int>(rng.uniform_int(1, 3));
+    std::vector<Vec2> centre;
+    for (int r = 0; r < regions; ++r) centre.emplace_back(rng.uniform(0, 8), rng.uniform(0, 8));
+    std::vector<int> visit_region;  // the trajectory: region of each visit, in time order
+    for (int r = 0; r < regions; ++r)
+      for (int k = 0, m = static_cast<int>(rng.uniform_int(2, 3)); k < m; ++k) visit_region.push_back(r);
+    for (std::size_t i = visit_region.size() - 1; i > 0; --i)
+      std::swap(visit_region[i],
+                visit_region[static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(i)))]);
+    if (visit_region.size() > 6) visit_region.resize(6);
+    const Vec2 start(rng.uniform(0, 8), rng.uniform(0, 8));
+    std::vector<double> when;
+    Vec2 at = start;
+    double t = 0;
+    for (int r : visit_region) {
+      t += (centre[static_cast<std::size_t>(r)] - at).norm() + rng.uniform(0, 3);
+      at = centre[static_cast<std::size_t>(r)];
+      when.push_back(t);
+    }
+    // Goals: one per visit, shuffled labels; windows around the visit time (nested or ordered).
+    const std::size_t n = visit_region.size();
+    std::vector<std::size_t> label(n);
+    std::iota(label.begin(), label.end(), 0);
+    for (std::size_t i = n - 1; i > 0; --i)
+      std::swap(label[i], label[static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(i)))]);
+    std::vector<TimedGoal> goals(n);
+    for (std::size_t v = 0; v < n; ++v) {
+      TimedGoal& g = goals[label[v]];
+      g = disc(centre[static_cast<std::size_t>(visit_region[v])].x(),
+               centre[static_cast<std::size_t>(visit_region[v])].y(),
+               std::max(0.0, when[v] - static_cast<double>(rng.uniform_int(0, 8))), 0, 0.3);
+      g.b = when[v] + static_cast<double>(rng.uniform_int(0, 8));
+    }
+    const auto p = lgsst::task::candidate_plans(goals, start, 1.0);
+    bool met = false;
+    for (const auto& o : p.orders) {
+      bool ok = true;
+      for (std::size_t v = 0; v < n && ok; ++v) {
+        const TimedGoal& g = goals[static_cast<std::size_t>(o.order[v])];
+        ok = g.region.center == centre[static_cast<std::size_t>(visit_region[v])] && g.a <= when[v] &&
+             when[v] <= g.b;
+      }
+      met = met || ok;
+    }
+    INFO("trial " << trial);
+    REQUIRE(met);
+    // Every kept order visits each region's goals in window order where the windows are ordered.
+    for (const auto& o : p.orders)
+      for (std::size_t x = 0; x < n; ++x)
+        for (std::size_t y = x + 1; y < n; ++y) {
+          const TimedGoal& gi = goals[static_cast<std::size_t>(o.order[x])];
+          const TimedGoal& gj = goals[static_cast<std::size_t>(o.order[y])];
+          if (gi.region.center != gj.region.center) continue;
+          REQUIRE_FALSE((gj.a <= gi.a && gj.b <= gi.b && (gj.a < gi.a || gj.b < gi.b)));
+        }
+    if (p.orders.size() < brute_force(goals, start, 1.0, true).survivors.size()) ++dropped_some;
+  }
+  REQUIRE(dropped_some > 50);  // the rule does remove orders
 }
 
 TEST_CASE("candidate_plans: branch and bound keeps exactly the orders of the full enumeration", "[task]") {

@@ -34,13 +34,14 @@ inline std::vector<std::vector<bool>> shut_doors(const TaskWorld& task, std::spa
   return out;
 }
 
-/// Alg. 3 for `order`: the lead path from p0 through task.goals in that order, each sub-path planned in
-/// task.lead_world plus the doors still shut before it. Throws lgsst::Error when a sub-path cannot be
-/// planned (an order that would pass a door before its key usually cannot).
-inline geometric::LeadPath plan_lead_path(const TaskWorld& task, const Vec2& p0, std::span<const int> order,
+/// Alg. 3 for `order`: the lead path from p0 through `goals` (task.goals, or one alternative's:
+/// TaskWorld::goals_of) in that order, each sub-path planned in task.lead_world plus the doors still
+/// shut before it. Throws lgsst::Error when a sub-path cannot be planned (an order that would pass a
+/// door before its key usually cannot).
+inline geometric::LeadPath plan_lead_path(const TaskWorld& task, std::span<const TimedGoal> goals,
+                                          const Vec2& p0, std::span<const int> order,
                                           const geometric::RrtStarOptions& options, Rng& rng) {
-  if (task.doors.empty())
-    return geometric::LeadPath::plan(task.lead_world, p0, task.goals, order, options, rng);
+  if (task.doors.empty()) return geometric::LeadPath::plan(task.lead_world, p0, goals, order, options, rng);
   // One world per run of sub-paths with the same doors shut.
   const auto shut = shut_doors(task, order);
   std::vector<world::Workspace> worlds;
@@ -54,19 +55,20 @@ inline geometric::LeadPath plan_lead_path(const TaskWorld& task, const Vec2& p0,
     world_of.push_back(worlds.size() - 1);
   }
   return geometric::LeadPath::plan_per_subpath(
-      [&](std::size_t i) -> const world::Workspace& { return worlds[world_of[i]]; }, p0, task.goals, order,
+      [&](std::size_t i) -> const world::Workspace& { return worlds[world_of[i]]; }, p0, goals, order,
       options, rng);
 }
 
-/// The schedule of `lead` (planned for `order`) at nominal speed `speed`: the goals' windows and dwell
-/// times in that order, and the time-varying keep-outs to wait for.
-inline geometric::TimedLead schedule_lead_path(const TaskWorld& task, const geometric::LeadPath& lead,
-                                               std::span<const int> order, double speed) {
+/// The schedule of `lead` (planned for `order` through `goals`) at nominal speed `speed`: the goals' windows
+/// and dwell times in that order, and the time-varying keep-outs to wait for.
+inline geometric::TimedLead schedule_lead_path(const TaskWorld& task, std::span<const TimedGoal> goals,
+                                               const geometric::LeadPath& lead, std::span<const int> order,
+                                               double speed) {
   std::vector<TimedGoal> in_order;
   std::vector<double> dwell;
   for (int g : order) {
     const auto gi = static_cast<std::size_t>(g);
-    in_order.push_back(task.goals[gi]);
+    in_order.push_back(goals[gi]);
     dwell.push_back(gi < task.dwell.size() ? task.dwell[gi] : 0.0);
   }
   return geometric::TimedLead(lead, in_order, speed, dwell, task.timed_keep_out);

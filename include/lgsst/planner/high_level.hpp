@@ -145,7 +145,7 @@ OrderPlan order_plan(const D& dynamics, const TaskWorld& task, const Vec2& p0, c
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                                  std::chrono::duration<double>(0.1 * options.time_limit));
   OrderPlan p;
-  p.choice = candidate_orders(task.goals, p0, dynamics.max_speed(), deadline);
+  p.choice = candidate_orders(task, p0, dynamics.max_speed(), deadline);
   notes += p.choice.notes;
   p.horizon = options.horizon > 0 ? options.horizon
                                   : planning_horizon(task.goals, p.choice.orders, dynamics.max_speed(),
@@ -176,8 +176,11 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   // The task: goals of the fragment, keep-out regions, the lead path's world.
   const TaskWorld task = compile_task(dynamics, workspace, spec, p0);
   result.unguided_conjuncts = task.unguided;
-  if (hooks.diagnostics || hooks.collect_tree)
-    result.diagnostics = PlanDiagnostics{task.goals, task.goal_labels, task.keep_out, {}, {}, {}};
+  if (hooks.diagnostics || hooks.collect_tree) {
+    auto drawn = picture_goals(task, 0);  // every region of the either-or goals too
+    result.diagnostics =
+        PlanDiagnostics{std::move(drawn.first), std::move(drawn.second), task.keep_out, {}, {}, {}};
+  }
   // Alg. 2: candidate orders, and the horizon of every tree.
   const detail::OrderPlan op = detail::order_plan(dynamics, task, p0, spec, options, t0, result.notes);
   const auto orders = op.orders();
@@ -198,6 +201,21 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
           ? detail::best_offline(dynamics, options, x0, spec, search)  // decided only at the end
           : search.chosen();
   detail::report(search, chosen, orders, hooks, result);
+  if (chosen >= 0 && task.alternatives() > 1) {
+    // Which region of each either-or goal the winning tree's lead path went to.
+    const int order = search.jobs()[static_cast<std::size_t>(chosen)].order;
+    const auto alt =
+        order >= 0 ? static_cast<std::size_t>(orders[static_cast<std::size_t>(order)].alternative) : 0;
+    if (order >= 0) {
+      result.notes += "either-or goals: alternative " + std::to_string(alt) + " of " +
+                      std::to_string(task.alternatives()) + ". ";
+      if (result.diagnostics) {
+        auto drawn = picture_goals(task, alt);
+        result.diagnostics->goals = std::move(drawn.first);
+        result.diagnostics->goal_labels = std::move(drawn.second);
+      }
+    }
+  }
   detail::recheck(dynamics, spec, options, x0, result);
   result.statistics.planning_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -124,6 +124,8 @@ class OrderSearch {
     int order = -1;
     std::unique_ptr<geometric::LeadPath> lead;
     std::unique_ptr<geometric::TimedLead> schedule;
+    std::vector<TimedGoal>
+        goals;  ///< the goals of its alternative (TaskWorld::goals_of), set with the planner
     std::unique_ptr<Planner> planner;
     bool failed = false;  ///< the lead path could not be planned
     std::string failure;
@@ -258,7 +260,9 @@ class OrderSearch {
   /// the lead cannot be planned.
   bool plan_lead(Job& job) {
     const PlannerOptions& o = in_.options;
-    const auto& order = in_.orders[static_cast<std::size_t>(job.order)].order;
+    const auto& candidate = in_.orders[static_cast<std::size_t>(job.order)];
+    const auto& order = candidate.order;
+    job.goals = in_.task.goals_of(static_cast<std::size_t>(candidate.alternative));
     Rng lead_rng(mix_seed(o.seed, 1000 + static_cast<std::uint64_t>(job.order)));
     geometric::RrtStarOptions ropt;
     ropt.iterations = o.lead_iterations;
@@ -266,7 +270,7 @@ class OrderSearch {
     ropt.cancel = o.cancel;
     try {
       job.lead = std::make_unique<geometric::LeadPath>(
-          plan_lead_path(in_.task, in_.dynamics.position(in_.start), order, ropt, lead_rng));
+          plan_lead_path(in_.task, job.goals, in_.dynamics.position(in_.start), order, ropt, lead_rng));
     } catch (const Error& e) {
       job.failed = true;
       job.failure =
@@ -274,8 +278,8 @@ class OrderSearch {
       return false;
     }
     if (o.timed_lead) {
-      job.schedule = std::make_unique<geometric::TimedLead>(
-          schedule_lead_path(in_.task, *job.lead, order, o.nominal_speed * in_.dynamics.max_speed()));
+      job.schedule = std::make_unique<geometric::TimedLead>(schedule_lead_path(
+          in_.task, job.goals, *job.lead, order, o.nominal_speed * in_.dynamics.max_speed()));
     }
     return true;
   }
@@ -296,8 +300,9 @@ class OrderSearch {
     if (job.planner) return true;
     if (job.failed) return false;
     if (job.order >= 0 && !plan_lead(job)) return false;
+    if (job.order < 0) job.goals = in_.task.unguided_goals();
     job.planner = std::make_unique<Planner>(
-        in_.dynamics, in_.workspace, in_.start, in_.monitor, in_.goals, job.lead.get(), job_options(job),
+        in_.dynamics, in_.workspace, in_.start, in_.monitor, job.goals, job.lead.get(), job_options(job),
         mix_seed(in_.options.seed, static_cast<std::uint64_t>(job.order + 1)), job.schedule.get(), &in_.spec);
     return true;
   }

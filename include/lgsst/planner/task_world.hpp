@@ -10,6 +10,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "lgsst/core/error.hpp"
@@ -121,6 +122,42 @@ struct TaskWorld {
     std::size_t key = 0;
   };
   std::vector<Door> doors;
+  /// Either-or goals (`F[a,b](R1 | R2 | ...)`, `F[a,b] R1 | F[c,d] R2`): goal `goal` may be met as any
+  /// of `alternatives` (goals[goal] is the first). An *alternative* of the task picks one per choice
+  /// (mixed radix, the first choice fastest); alternative 0 is `goals` itself.
+  struct Choice {
+    std::size_t goal = 0;
+    std::vector<TimedGoal> alternatives;  ///< each a region and its window
+  };
+  std::vector<Choice> choices;
+
+  /// How many alternatives there are (1 without choices).
+  std::size_t alternatives() const noexcept {
+    std::size_t n = 1;
+    for (const auto& c : choices) n *= c.alternatives.size();
+    return n;
+  }
+  /// The goals of the unguided SST-STL tree (plain SST-STL, and the portfolio's unguided job): `goals`
+  /// without the either-or goals, whose regions it could only bias towards one alternative (it met no
+  /// goal for such a conjunct before either-or goals were templates, and so still does).
+  std::vector<TimedGoal> unguided_goals() const {
+    std::vector<TimedGoal> out;
+    for (std::size_t i = 0; i < goals.size(); ++i) {
+      bool choice = false;
+      for (const auto& c : choices) choice = choice || c.goal == i;
+      if (!choice) out.push_back(goals[i]);
+    }
+    return out;
+  }
+  /// The goals of alternative `alt` (< alternatives()): `goals` with each choice's pick.
+  std::vector<TimedGoal> goals_of(std::size_t alt) const {
+    std::vector<TimedGoal> out = goals;
+    for (const auto& c : choices) {
+      out[c.goal] = c.alternatives[alt % c.alternatives.size()];
+      alt /= c.alternatives.size();
+    }
+    return out;
+  }
 };
 
 /// What each goal is, for pictures and programs (TaskWorld::goal_labels): "G<i> [a,b]", plus " stay
@@ -140,8 +177,30 @@ inline std::vector<std::string> goal_labels(std::span<const TimedGoal> goals,
       if (t.kind == task::Template::Precedence) label += " key";
       if (t.kind == task::Template::Recurrence) label += " visit";
       if (t.kind == task::Template::Sequence) label += " then";
+      if (t.kind == task::Template::Choice) label += " either";
     }
     out.push_back(std::move(label));
+  }
+  return out;
+}
+
+/// The goals to draw for alternative `alt` and their labels: the alternative's goals
+/// (TaskWorld::goals_of, labelled as TaskWorld::goal_labels), then every other region of each either-or
+/// goal, labelled like its goal with " or" for " either".
+inline std::pair<std::vector<TimedGoal>, std::vector<std::string>> picture_goals(const TaskWorld& task,
+                                                                                 std::size_t alt) {
+  std::pair<std::vector<TimedGoal>, std::vector<std::string>> out{task.goals_of(alt), task.goal_labels};
+  std::size_t rest = alt;
+  for (const auto& c : task.choices) {
+    const std::size_t picked = rest % c.alternatives.size();
+    rest /= c.alternatives.size();
+    for (std::size_t k = 0; k < c.alternatives.size(); ++k) {
+      if (k == picked) continue;
+      const TimedGoal& g = c.alternatives[k];
+      out.first.push_back(g);
+      out.second.push_back("G" + std::to_string(c.goal) + " [" + format_significant(g.a, 4) + "," +
+                           format_significant(g.b, 4) + (g.bounded() ? "]" : ")") + " or");
+    }
   }
   return out;
 }
@@ -152,7 +211,7 @@ inline std::vector<std::string> goal_labels(std::span<const TimedGoal> goals,
 template <Dynamics D>
 TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, const stl::Formula& spec,
                        const Vec2& p0) {
-  TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}};
+  TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}, {}};
   const int xi = detail::signal_index(dynamics, "x");
   const int yi = detail::signal_index(dynamics, "y");
   if (xi >= 0 && yi >= 0) {
@@ -172,6 +231,8 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
     auto blocks_task = [&](const Region& r) {  // the start or a goal inside: leave it to the cost
       bool blocks = r.contains(p0);
       for (const auto& g : fragment.goals) blocks = blocks || r.contains(g.region.center);
+      for (const auto& t : tasks.extra)
+        for (const auto& a : t.alternatives) blocks = blocks || r.contains(a.region.center);
       return blocks;
     };
     // The region as the lead path avoids it: grown, else bare, else (it holds the start or a goal)
@@ -198,6 +259,8 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
       if (t.kind == task::Template::ReachAndStay) task.dwell[first_extra + j] = t.dwell;
       if (t.door)
         if (const auto r = avoided(*t.door)) task.doors.push_back(TaskWorld::Door{*r, first_extra + j});
+      if (t.kind == task::Template::Choice)
+        task.choices.push_back(TaskWorld::Choice{first_extra + j, t.alternatives});
     }
     for (const Region& bare : task.keep_out) {
       const auto avoid = avoided(bare);
@@ -217,6 +280,13 @@ struct OrderChoice {
   std::vector<task::CandidateOrder> orders;  ///< the orders to plan (relaxed when none meets the deadlines)
   std::string notes;
 };
+
+/// The candidate (alternative, order) pairs of `task` (planner/task_world.hpp): candidate_orders() of
+/// every alternative's goals, ranked together (shorter length bound first, then the lower
+/// alternative, then the order) and cut to the best CandidateOptions::max_orders. The search ends at
+/// `deadline` for all alternatives together; the notes say which ones were not enumerated.
+inline OrderChoice candidate_orders(const TaskWorld& task, const Vec2& p0, double max_speed,
+                                    std::chrono::steady_clock::time_point deadline);
 
 /// The candidate orders of `goals`. The search ends at `deadline` (very many unconstrained goals have
 /// more orders than any budget can enumerate; the best ones found are kept). When no order can meet
@@ -239,6 +309,50 @@ inline OrderChoice candidate_orders(std::span<const TimedGoal> goals, const Vec2
     c.orders = task::candidate_plans(goals, p0, max_speed, relaxed).orders;
   }
   return c;
+}
+
+inline OrderChoice candidate_orders(const TaskWorld& task, const Vec2& p0, double max_speed,
+                                    std::chrono::steady_clock::time_point deadline) {
+  const std::size_t n = task.alternatives();
+  if (n <= 1) return candidate_orders(std::span<const TimedGoal>(task.goals), p0, max_speed, deadline);
+  OrderChoice all;
+  const std::size_t max_orders = task::CandidateOptions{}.max_orders;
+  bool any_feasible = false;
+  std::size_t skipped = 0;
+  for (std::size_t alt = 0; alt < n; ++alt) {
+    if (alt > 0 && std::chrono::steady_clock::now() >= deadline) {
+      ++skipped;
+      continue;
+    }
+    const std::vector<TimedGoal> goals = task.goals_of(alt);
+    OrderChoice c = candidate_orders(std::span<const TimedGoal>(goals), p0, max_speed, deadline);
+    const bool feasible = !c.plans.orders.empty();
+    // Alternatives whose orders all miss a deadline count only when no alternative has a feasible one.
+    if (feasible && !any_feasible) all.orders.clear();
+    if (!feasible && any_feasible) continue;
+    any_feasible = any_feasible || feasible;
+    if (alt == 0) all.plans = c.plans;
+    all.plans.complete = all.plans.complete && c.plans.complete;
+    for (auto& o : c.orders) {
+      o.alternative = static_cast<int>(alt);
+      all.orders.push_back(std::move(o));
+    }
+  }
+  std::stable_sort(all.orders.begin(), all.orders.end(),
+                   [](const task::CandidateOrder& x, const task::CandidateOrder& y) {
+                     if (x.lower_bound != y.lower_bound) return x.lower_bound < y.lower_bound;
+                     if (x.alternative != y.alternative) return x.alternative < y.alternative;
+                     return x.order < y.order;
+                   });
+  if (all.orders.size() > max_orders) all.orders.resize(max_orders);
+  all.plans.orders = any_feasible ? all.orders : std::vector<task::CandidateOrder>{};
+  all.notes = std::to_string(n) + " alternatives of the either-or goals, " +
+              std::to_string(all.orders.size()) + " (alternative, order) pairs kept";
+  if (!any_feasible) all.notes += " (none meets the deadlines: the precedence-respecting orders are planned)";
+  if (skipped > 0)
+    all.notes += "; " + std::to_string(skipped) + " alternatives not enumerated within the time budget";
+  all.notes += ". ";
+  return all;
 }
 
 }  // namespace lgsst

@@ -11,6 +11,8 @@
 ///    gap = Euclidean distance between the two regions (0 when they overlap; from the start point for the
 ///    first goal). By induction this is a lower bound of any trajectory's visiting time, so "t_g > b_g"
 ///    proves the order infeasible;
+///  - two goals on the same region with ordered windows are visited in window order (an order that swaps
+///    them is met by no trajectory that the kept order does not also meet: see candidate_plans());
 ///  - survivors are ranked by the sum of those gaps, a lower bound of the path length (ties: lexicographic);
 ///  - once max_orders orders are kept, a branch whose length bound (the prefix's gaps plus, for every goal
 ///    still to visit, the smallest gap into it) exceeds the worst kept order's is cut (branch and bound):
@@ -46,6 +48,7 @@ struct CandidateOrder {
   std::vector<int> order;        ///< goal indices in visiting order
   double lower_bound = 0.0;      ///< straight-line length lower bound (m): start -> region -> region ...
   double earliest_finish = 0.0;  ///< lower bound of the time the last goal can be reached (s)
+  int alternative = 0;  ///< which alternative of the either-or goals (TaskWorld::goals_of); 0 without
 };
 
 /// Result of candidate_plans(): the surviving orders, best-ranked first, and why the others were removed.
@@ -75,6 +78,13 @@ struct CandidateOptions {
 namespace detail {
 
 /// Euclidean distance between two regions (0 when they overlap); exact for disc/box pairs.
+/// Whether two regions are the same set (same kind and parameters).
+inline bool same_region(const Region& p, const Region& q) noexcept {
+  if (p.kind != q.kind) return false;
+  if (p.kind == Region::Kind::Circle) return p.center == q.center && p.radius == q.radius;
+  return p.min == q.min && p.max == q.max;
+}
+
 inline double region_gap(const Region& p, const Region& q) noexcept {
   using K = Region::Kind;
   if (p.kind == K::Circle && q.kind == K::Circle)
@@ -145,7 +155,7 @@ struct CandidateSearch {
 
   void keep(double length, double finish) {
     if (heap.size() < options.max_orders) {
-      heap.push_back(CandidateOrder{prefix, length, finish});
+      heap.push_back(CandidateOrder{prefix, length, finish, 0});
       std::push_heap(heap.begin(), heap.end(), worse);
       return;
     }
@@ -265,6 +275,23 @@ inline CandidatePlans candidate_plans(std::span<const TimedGoal> goals, const Ve
         text += detail::goal_text(goals, static_cast<int>(i)) + " must precede " +
                 detail::goal_text(goals, static_cast<int>(j)) + ": its window closes first\n";
       }
+
+  // Beyond the paper: two goals on the same region whose windows are ordered (a_i <= a_j, b_i <= b_j;
+  // equal windows by index) are visited in window order. This drops orders, never a trajectory: if j
+  // is visited first, at t_j < t_i, then t_j >= a_j >= a_i and t_j < t_i <= b_i, so t_j is in i's window,
+  // and likewise t_i in j's: the same trajectory meets the order with i first. (A bounded recurrence
+  // unrolls into such visits: issue-recurrence keeps 8 of its 18 orders.)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      if (i == j || !detail::same_region(goals[i].region, goals[j].region)) continue;
+      const bool first = goals[i].a < goals[j].a || (goals[i].a == goals[j].a && goals[i].b < goals[j].b) ||
+                         (goals[i].a == goals[j].a && goals[i].b == goals[j].b && i < j);
+      if (!first || !(goals[i].b <= goals[j].b) || goals[i].b < goals[j].a) continue;  // the latter: above
+      out.precedences.emplace_back(static_cast<int>(i), static_cast<int>(j));
+      s.pred_mask[j] |= std::uint64_t{1} << i;
+      text += detail::goal_text(goals, static_cast<int>(i)) + " goes before " +
+              detail::goal_text(goals, static_cast<int>(j)) + ": the same region, the earlier window\n";
+    }
 
   s.start_gap.resize(n);
   s.gap.assign(n * n, 0.0);

@@ -14,6 +14,12 @@
 ///   the one before can be; the delay between consecutive visits is left to the offline check:
 ///   partly guided).
 ///
+/// - either-or `F[a,b](R1 | R2 | ...)` (every disjunct a region) and `F[a,b] R1 | F[c,d] R2 | ...`
+///   (every disjunct a reach, or an either-or itself): one goal with alternatives, each a region and
+///   its window; the high-level planner plans each combination of alternatives times each visiting
+///   order, ranked together (planner/task_world.hpp). At most kMaxAlternatives combinations: a choice
+///   that would exceed it stays unguided.
+///
 /// Goals only guide: the formula planned and checked stays the original one.
 
 #include <algorithm>
@@ -30,7 +36,7 @@
 namespace lgsst::task {
 
 /// Which template a goal comes from.
-enum class Template { Reach, ReachAndStay, Precedence, Recurrence, Sequence };
+enum class Template { Reach, ReachAndStay, Precedence, Recurrence, Sequence, Choice };
 
 inline const char* to_string(Template t) {
   switch (t) {
@@ -42,6 +48,8 @@ inline const char* to_string(Template t) {
       return "precedence";
     case Template::Sequence:
       return "sequence";
+    case Template::Choice:
+      return "either-or";
     default:
       return "recurrence";
   }
@@ -53,7 +61,12 @@ struct TemplateGoal {
   Template kind = Template::Reach;
   double dwell = 0.0;          ///< reach-and-stay: seconds to stay in the region
   std::optional<Region> door;  ///< precedence `!D U K`: the region D kept out of until K
+  std::vector<TimedGoal>
+      alternatives;  ///< either-or: every (region, window) that meets it (goal is the first)
 };
+
+/// Most combinations of either-or alternatives the planner enumerates (each times the visiting orders).
+inline constexpr std::size_t kMaxAlternatives = 64;
 
 /// The planner's trees track at most 32 goals (kinodynamic::LayeredSst): templates that would exceed it stay
 /// unguided.
@@ -78,6 +91,53 @@ inline std::vector<std::pair<double, double>> recurrence_windows(double a, doubl
     const double lo = a + c - w + static_cast<double>(k) * (c - w);
     out.emplace_back(lo, lo + w);
   }
+  return out;
+}
+
+/// The alternatives of an either-or conjunct `id`: `F[a,b](R1 | R2 | ...)` gives (R_k, [a,b]) for every
+/// region R_k of the (flattened) disjunction; a disjunction of such and of reaches `F[c,d] R` gives all
+/// of theirs. Empty when any disjunct is something else.
+inline std::vector<TimedGoal> either_or(const stl::Formula& f, int id, std::size_t xi, std::size_t yi) {
+  using stl::Kind;
+  std::vector<TimedGoal> out;
+  bool all = true;
+  // The regions of the disjunction under F node `ev` (one region, or a disjunction of regions).
+  auto regions_under = [&](int ev) {
+    const stl::Interval& w = f.node(ev).interval;
+    stl::for_each_postorder(
+        f, f.child(ev, 0),
+        [&](int v) {
+          if (!all || f.node(v).kind == Kind::Or) return;
+          if (const auto r = stl::detail::region_of(f, v, xi, yi)) {
+            TimedGoal g;
+            g.region = *r;
+            g.a = w.a;
+            g.b = w.b;
+            out.push_back(g);
+          } else {
+            all = false;
+          }
+        },
+        [&](int v) { return all && f.node(v).kind == Kind::Or; });
+  };
+  const stl::Node& n = f.node(id);
+  if (n.kind == Kind::Eventually && f.node(f.child(id, 0)).kind == Kind::Or) {
+    regions_under(id);
+  } else if (n.kind == Kind::Or) {
+    stl::for_each_postorder(
+        f, id,
+        [&](int v) {
+          if (!all || f.node(v).kind == Kind::Or) return;
+          if (f.node(v).kind == Kind::Eventually)
+            regions_under(v);
+          else
+            all = false;
+        },
+        [&](int v) { return all && f.node(v).kind == Kind::Or; });
+  } else {
+    return {};
+  }
+  if (!all) return {};
   return out;
 }
 
@@ -123,6 +183,12 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
       body = f.child(next, 0);
     }
   }
+  if (auto choice = either_or(f, id, xi, yi); choice.size() >= 2) {
+    add(choice.front().region, choice.front().a, choice.front().b, Template::Choice, 0.0);
+    for (auto& g : choice) g.formula_node = id;
+    out.back().alternatives = std::move(choice);
+    return out;
+  }
   if (n.kind == Kind::Eventually) {
     const int inner = f.child(id, 0);
     const stl::Node& m = f.node(inner);
@@ -163,9 +229,14 @@ inline Tasks compile(const stl::Formula& f, std::size_t xi, std::size_t yi) {
   if (f.empty() || f.root() < 0) return t;
   std::vector<std::string> still;
   std::vector<std::string> guided_text;
+  std::size_t combinations = 1;  // of the either-or alternatives so far
   for (int id : t.guidance.fragment.other_conjuncts) {
     auto goals = template_goals(f, id, xi, yi);
     if (goals.empty() || t.guidance.fragment.goals.size() + goals.size() > kMaxTemplateGoals) continue;
+    if (goals.front().kind == Template::Choice) {
+      if (combinations * goals.front().alternatives.size() > kMaxAlternatives) continue;
+      combinations *= goals.front().alternatives.size();
+    }
     guided_text.push_back(f.to_string(id));
     for (auto& g : goals) {
       t.guidance.fragment.goals.push_back(g.goal);
