@@ -174,10 +174,13 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
   lgsst::task::Tasks tasks;
   if (xi >= 0 && yi >= 0)
     tasks = lgsst::task::compile(formula, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
-  const std::vector<lgsst::TimedGoal>& goals = tasks.guidance.fragment.goals;
-  const std::size_t first_template = goals.size() - tasks.extra.size();
-  const std::vector<std::string> labels = lgsst::goal_labels(goals, tasks.extra);  // as lgsst-plan draws them
   const Vec2 start(problem.start[0], problem.start[1]);
+  // The task exactly as the planner compiles it (planner/task_world.hpp): the goals (either-or goals
+  // without their alternatives outside the workspace), the lead world, doors, waits.
+  const lgsst::TaskWorld task = lgsst::compile_task(model, problem.workspace, formula, start);
+  const std::vector<lgsst::TimedGoal>& goals = task.goals;
+  const std::size_t first_template = goals.size() - tasks.extra.size();
+  const std::vector<std::string>& labels = task.goal_labels;  // as lgsst-plan draws them
   const double heading =
       problem.start.size() > 2 && model.is_angle(2) ? problem.start[2] : 0.0;  // 0: no heading
   const auto& popt = problem.planner;
@@ -192,7 +195,8 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
       const auto& t = tasks.extra[i - first_template];
       what = lgsst::task::to_string(t.kind);
       if (t.dwell > 0) what += ", dwell " + lgsst::cli::fmt(t.dwell) + " s";
-      if (!t.alternatives.empty()) what += ", " + std::to_string(t.alternatives.size()) + " regions (below)";
+      for (const auto& c : task.choices)
+        if (c.goal == i) what += ", " + std::to_string(c.alternatives.size()) + " regions (below)";
     }
     if (r.kind == lgsst::Region::Kind::Circle)
       std::printf("  G%zu: disc centre (%g, %g) radius %g, window %s (%s)\n", i, r.center.x(), r.center.y(),
@@ -200,8 +204,9 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
     else
       std::printf("  G%zu: box [%g, %g] x [%g, %g], window %s (%s)\n", i, r.min.x(), r.max.x(), r.min.y(),
                   r.max.y(), window(goals[i]).c_str(), what.c_str());
-    if (i < first_template) continue;
-    const auto& alternatives = tasks.extra[i - first_template].alternatives;
+    std::vector<lgsst::TimedGoal> alternatives;  // as the planner keeps them (inside the workspace)
+    for (const auto& c : task.choices)
+      if (c.goal == i) alternatives = c.alternatives;
     for (std::size_t a = 1; a < alternatives.size(); ++a) {
       const auto& q = alternatives[a].region;
       if (q.kind == lgsst::Region::Kind::Circle)
@@ -219,8 +224,6 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
                 r.kind == lgsst::Region::Kind::Circle ? "disc" : "box", r.center.x(), r.center.y(),
                 r.max.x() - r.min.x(), r.max.y() - r.min.y());
   }
-  // The task exactly as the planner compiles it (planner/task_world.hpp): the lead world, doors, waits.
-  const lgsst::TaskWorld task = lgsst::compile_task(model, problem.workspace, formula, start);
   for (const auto& d : task.doors) {
     const auto& r = d.region;
     std::printf(
@@ -234,6 +237,11 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
 
   lgsst::io::SvgScene scene(problem.workspace);
   scene.add_workspace(problem.workspace);
+  {
+    const auto timed = lgsst::picture_timed_keep_outs(task);
+    scene.add_keep_out(task.keep_out);
+    scene.add_timed_keep_out(timed.first, timed.second);
+  }
   scene.add_start(start, heading);
   int status = 0;
   if (goals.empty()) {

@@ -144,6 +144,7 @@ int report(const D& dynamics, const typename D::State& start, const lgsst::PlanR
     scene.set_tree_label("tree (" + std::to_string(result.statistics.tree_states) + " states)");
     scene.add_tree(result.diagnostics->tree_edges, args.svg_tree_edges);
     scene.add_keep_out(result.diagnostics->keep_out);
+    scene.add_timed_keep_out(result.diagnostics->timed_keep_out, result.diagnostics->timed_labels);
     scene.add_goals(result.diagnostics->goals, result.diagnostics->goal_labels);
     std::vector<lgsst::Vec2> points;
     for (const auto& s : result.trajectory.states) points.push_back(dynamics.position(s));

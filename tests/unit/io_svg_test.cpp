@@ -85,6 +85,23 @@ TEST_CASE("io: SVG scene transform, escaping, content", "[io]") {
   REQUIRE(svg.find(rect.str()) != std::string::npos);
 }
 
+TEST_CASE("io: SVG keep-outs for a while are dashed and say when they hold", "[io]") {
+  lgsst::io::SvgScene scene(Vec2(0, 0), Vec2(10, 10));
+  scene.add_keep_out(std::vector<lgsst::Region>{lgsst::Region::box(Vec2(1, 1), Vec2(2, 2))});
+  const std::vector<lgsst::Region> timed{lgsst::Region::box(Vec2(4, 3), Vec2(6, 7)),
+                                         lgsst::Region::circle(Vec2(8, 8), 0.5)};
+  const std::vector<std::string> labels{"during [0,15]", "door until G2"};
+  scene.add_timed_keep_out(timed, labels);
+  scene.add_timed_keep_out({}, {});  // nothing to draw
+  const std::string svg = scene.str();
+  REQUIRE(svg.find(">during [0,15]<") != std::string::npos);
+  REQUIRE(svg.find(">door until G2<") != std::string::npos);
+  REQUIRE(count(svg, "stroke-dasharray=\"5 3\"") == 3);  // two regions and the legend swatch
+  REQUIRE(count(svg, "<pattern id=\"keepout\"") == 1);   // one hatch for both kinds
+  REQUIRE(svg.find("keep-out for a while") != std::string::npos);
+  REQUIRE(svg.find("keep-out region, G(!region)") != std::string::npos);
+}
+
 TEST_CASE("io: SVG write is atomic", "[io]") {
   lgsst::io::SvgScene scene(Vec2(0, 0), Vec2(1, 1));
   const std::string good = std::string(LGSST_BINARY_DIR) + "/io_svg_test.svg";

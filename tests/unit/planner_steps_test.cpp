@@ -78,6 +78,17 @@ TEST_CASE("compile_task: goals, keep-out regions, and a lead world without the o
   REQUIRE(ws.valid(Vec2(7.5, 4)));                     // the tree's workspace is unchanged
   REQUIRE_THROWS_WITH(lgsst::compile_task(kCar, ws, parse("F(dist((x,y),(20,4)) <= 0.3)"), Vec2(0.5, 4)),
                       Catch::Contains("lies outside the workspace"));
+  // An either-or goal needs one alternative inside: the others are dropped; none inside is bad input.
+  const auto one = lgsst::compile_task(
+      kCar, ws, parse("F[0,20](dist((x,y),(50,50)) <= 0.5 | dist((x,y),(5,4)) <= 0.5)"), Vec2(0.5, 4));
+  REQUIRE(one.goals.size() == 1);
+  CHECK(one.goals[0].region.center == Vec2(5, 4));
+  CHECK(one.choices.empty());
+  CHECK(one.alternatives() == 1);
+  REQUIRE_THROWS_WITH(
+      lgsst::compile_task(kCar, ws, parse("F[0,20](dist((x,y),(50,50)) <= 0.5 | dist((x,y),(-9,4)) <= 0.5)"),
+                          Vec2(0.5, 4)),
+      Catch::Contains("lies outside the workspace"));
 }
 
 TEST_CASE("compile_task: doors of precedences, time-varying keep-outs, dwell times", "[planner]") {

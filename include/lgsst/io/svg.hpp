@@ -215,17 +215,35 @@ class SvgScene {
   void add_keep_out(std::span<const Region> regions) {
     using svg_detail::f;
     if (regions.empty()) return;
-    std::string& g = layer(Z::KeepOut);
-    if (g.empty())
-      g += "<defs><pattern id=\"keepout\" width=\"6\" height=\"6\" patternUnits=\"userSpaceOnUse\" "
-           "patternTransform=\"rotate(45)\"><rect width=\"6\" height=\"6\" fill=\"#ffcdd2\" "
-           "fill-opacity=\"0.6\"/><path d=\"M0 0 v6\" stroke=\"#e53935\" stroke-width=\"1.5\"/>"
-           "</pattern></defs>\n";
+    std::string& g = keep_out_layer();
     for (const Region& r : regions)
       g += region_shape(r, "fill=\"url(#keepout)\" stroke=\"#c62828\" stroke-width=\"1.5\"");
     legend(Z::KeepOut,
            "<rect x=\"0\" y=\"-6\" width=\"22\" height=\"12\" fill=\"url(#keepout)\" stroke=\"#c62828\"/>",
            "keep-out region, G(!region)");
+  }
+
+  /// Keep-outs that hold for a while only (time-varying keep-outs, precedence doors): hatched red with a
+  /// dashed outline, each labelled with when it holds ("during [0,15]", "door until G2").
+  void add_timed_keep_out(std::span<const Region> regions, std::span<const std::string> labels) {
+    using svg_detail::f;
+    if (regions.empty()) return;
+    std::string& g = keep_out_layer();
+    for (std::size_t i = 0; i < regions.size(); ++i) {
+      const Region& r = regions[i];
+      g += region_shape(r,
+                        "fill=\"url(#keepout)\" fill-opacity=\"0.6\" stroke=\"#c62828\" stroke-width=\"1.5\" "
+                        "stroke-dasharray=\"5 3\"");
+      if (i < labels.size()) {
+        const double rad =
+            (r.kind == Region::Kind::Circle ? r.radius : 0.5 * (r.max - r.min).norm()) * scale_;
+        place_label(labels[i], px(r.center.x()), py(r.center.y()), rad + 4, 12, "#b71c1c", false);
+      }
+    }
+    legend(Z::KeepOut,
+           "<rect x=\"0\" y=\"-6\" width=\"22\" height=\"12\" fill=\"url(#keepout)\" stroke=\"#c62828\" "
+           "stroke-dasharray=\"5 3\"/>",
+           "keep-out for a while (label: when)");
   }
 
   /// The lead path: sampler band (s_r) per layer and the propagation band (r_prop) as translucent strokes,
@@ -547,6 +565,17 @@ class SvgScene {
   struct Box {
     double x0, y0, x1, y1;
   };
+
+  /// The keep-out layer, with the hatch pattern defined once.
+  std::string& keep_out_layer() {
+    std::string& g = layer(Z::KeepOut);
+    if (g.empty())
+      g += "<defs><pattern id=\"keepout\" width=\"6\" height=\"6\" patternUnits=\"userSpaceOnUse\" "
+           "patternTransform=\"rotate(45)\"><rect width=\"6\" height=\"6\" fill=\"#ffcdd2\" "
+           "fill-opacity=\"0.6\"/><path d=\"M0 0 v6\" stroke=\"#e53935\" stroke-width=\"1.5\"/>"
+           "</pattern></defs>\n";
+    return g;
+  }
 
   std::string& layer(Z z) { return layers_[static_cast<std::size_t>(z)]; }
 

@@ -179,7 +179,10 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   if (hooks.diagnostics || hooks.collect_tree) {
     auto drawn = picture_goals(task, 0);  // every region of the either-or goals too
     result.diagnostics =
-        PlanDiagnostics{std::move(drawn.first), std::move(drawn.second), task.keep_out, {}, {}, {}};
+        PlanDiagnostics{std::move(drawn.first), std::move(drawn.second), task.keep_out, {}, {}, {}, {}, {}};
+    auto timed = picture_timed_keep_outs(task);
+    result.diagnostics->timed_keep_out = std::move(timed.first);
+    result.diagnostics->timed_labels = std::move(timed.second);
   }
   // Alg. 2: candidate orders, and the horizon of every tree.
   const detail::OrderPlan op = detail::order_plan(dynamics, task, p0, spec, options, t0, result.notes);

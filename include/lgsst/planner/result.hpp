@@ -51,9 +51,13 @@ struct PlanStatistics {
 
 /// Data for pictures and benchmark logs, filled only when PlanHooks::diagnostics is set.
 struct PlanDiagnostics {
-  std::vector<TimedGoal> goals;                   ///< the fragment's goals
-  std::vector<std::string> goal_labels;           ///< what each goal is (TaskWorld::goal_labels)
-  std::vector<Region> keep_out;                   ///< regions of the spec's G(!region) conjuncts
+  std::vector<TimedGoal> goals;          ///< the fragment's goals
+  std::vector<std::string> goal_labels;  ///< what each goal is (TaskWorld::goal_labels)
+  std::vector<Region> keep_out;          ///< regions of the spec's G(!region) conjuncts
+  /// Keep-outs for a while only, as the lead path sees them: time-varying keep-outs ("during [a,b]")
+  /// and precedence doors ("door until G<k>"), with what each is (timed_labels, same order).
+  std::vector<Region> timed_keep_out;
+  std::vector<std::string> timed_labels;
   std::optional<geometric::LeadPath> lead;        ///< the chosen order's lead path
   std::vector<std::pair<Vec2, Vec2>> tree_edges;  ///< the winning tree's edges, when PlanHooks::collect_tree
   std::vector<ProgressSample> progress;  ///< every PlanHooks::progress_period seconds, and at the end

@@ -51,16 +51,20 @@ int signal_index(const D& d, std::string_view name) {
 
 /// A goal region that does not meet the workspace can never be visited: bad input, not a planning
 /// failure. Throws InvalidArgument (field "spec") naming the goal.
+/// Whether region `r` has a point inside the workspace bounds.
+inline bool meets_workspace(const Region& r, const world::Workspace& workspace) {
+  const Vec2 lo = workspace.lo(), hi = workspace.hi();
+  const Vec2 nearest = r.center.cwiseMax(lo).cwiseMin(hi);
+  return r.kind == Region::Kind::Circle
+             ? (nearest - r.center).norm() <= r.radius
+             : (r.min.array() <= hi.array()).all() && (r.max.array() >= lo.array()).all();
+}
+
 inline void check_goals_meet_workspace(std::span<const TimedGoal> goals, const stl::Formula& spec,
                                        const world::Workspace& workspace) {
   const Vec2 lo = workspace.lo(), hi = workspace.hi();
   for (std::size_t i = 0; i < goals.size(); ++i) {
-    const Region& r = goals[i].region;
-    const Vec2 nearest = r.center.cwiseMax(lo).cwiseMin(hi);
-    const bool meets = r.kind == Region::Kind::Circle
-                           ? (nearest - r.center).norm() <= r.radius
-                           : (r.min.array() <= hi.array()).all() && (r.max.array() >= lo.array()).all();
-    if (!meets)
+    if (!meets_workspace(goals[i].region, workspace))
       throw InvalidArgument("goal " + std::to_string(i) + " (" + spec.to_string(goals[i].formula_node) +
                                 ") lies outside the workspace [" + format_number(lo.x()) + ", " +
                                 format_number(hi.x()) + "] x [" + format_number(lo.y()) + ", " +
@@ -205,6 +209,22 @@ inline std::pair<std::vector<TimedGoal>, std::vector<std::string>> picture_goals
   return out;
 }
 
+/// The keep-outs that hold for a while only (time-varying keep-outs, precedence doors) and what each is,
+/// for pictures: "during [a,b]" and "door until G<k>".
+inline std::pair<std::vector<Region>, std::vector<std::string>> picture_timed_keep_outs(
+    const TaskWorld& task) {
+  std::pair<std::vector<Region>, std::vector<std::string>> out;
+  for (const auto& k : task.timed_keep_out) {
+    out.first.push_back(k.region);
+    out.second.push_back("during [" + format_significant(k.a, 4) + "," + format_significant(k.b, 4) + "]");
+  }
+  for (const auto& d : task.doors) {
+    out.first.push_back(d.region);
+    out.second.push_back("door until G" + std::to_string(d.key));
+  }
+  return out;
+}
+
 /// Compiles the task of `spec` for a model whose position is (x, y); without such signals the task
 /// has no goals (the planner then runs without a lead path). Throws InvalidArgument (field "spec")
 /// when a goal lies outside the workspace.
@@ -267,6 +287,19 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
       if (!avoid) continue;
       add_obstacle(task.lead_world, *avoid);
     }
+    // An either-or goal needs one alternative in the workspace: the others can never be met and are
+    // dropped (a choice left with one is a plain goal).
+    for (auto& c : task.choices) {
+      std::vector<TimedGoal> kept;
+      for (const auto& a : c.alternatives)
+        if (detail::meets_workspace(a.region, workspace)) kept.push_back(a);
+      if (!kept.empty()) {
+        c.alternatives = std::move(kept);
+        task.goals[c.goal] = c.alternatives.front();
+      }
+    }
+    std::erase_if(task.choices, [](const TaskWorld::Choice& c) { return c.alternatives.size() < 2; });
+    task.goal_labels = goal_labels(task.goals, tasks.extra);  // the windows of the kept first alternatives
   } else {
     task.unguided = stl::top_level_conjuncts(spec);
   }
