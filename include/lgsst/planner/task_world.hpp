@@ -49,8 +49,6 @@ int signal_index(const D& d, std::string_view name) {
   return -1;
 }
 
-/// A goal region that does not meet the workspace can never be visited: bad input, not a planning
-/// failure. Throws InvalidArgument (field "spec") naming the goal.
 /// Whether region `r` has a point inside the workspace bounds.
 inline bool meets_workspace(const Region& r, const world::Workspace& workspace) {
   const Vec2 lo = workspace.lo(), hi = workspace.hi();
@@ -60,6 +58,8 @@ inline bool meets_workspace(const Region& r, const world::Workspace& workspace) 
              : (r.min.array() <= hi.array()).all() && (r.max.array() >= lo.array()).all();
 }
 
+/// A goal region that does not meet the workspace can never be visited: bad input, not a planning
+/// failure. Throws InvalidArgument (field "spec") naming the goal.
 inline void check_goals_meet_workspace(std::span<const TimedGoal> goals, const stl::Formula& spec,
                                        const world::Workspace& workspace) {
   const Vec2 lo = workspace.lo(), hi = workspace.hi();
@@ -164,6 +164,12 @@ struct TaskWorld {
   }
 };
 
+/// "G<i> [a,b]" (b = inf: "[a,inf)"), the start of every goal label.
+inline std::string window_label(std::size_t i, const TimedGoal& g) {
+  return "G" + std::to_string(i) + " [" + format_significant(g.a, 4) + "," + format_significant(g.b, 4) +
+         (g.bounded() ? "]" : ")");
+}
+
 /// What each goal is, for pictures and programs (TaskWorld::goal_labels): "G<i> [a,b]", plus " stay
 /// <tau> s", " key", " visit" or " then" (a step of a sequence) for template goals. `extra` are the template
 /// goals, which come last in `goals` (task::compile).
@@ -173,8 +179,7 @@ inline std::vector<std::string> goal_labels(std::span<const TimedGoal> goals,
   const std::size_t first_extra = goals.size() - std::min(goals.size(), extra.size());
   for (std::size_t i = 0; i < goals.size(); ++i) {
     const TimedGoal& g = goals[i];
-    std::string label = "G" + std::to_string(i) + " [" + format_significant(g.a, 4) + "," +
-                        format_significant(g.b, 4) + (g.bounded() ? "]" : ")");
+    std::string label = window_label(i, g);
     if (i >= first_extra) {
       const task::TemplateGoal& t = extra[i - first_extra];
       if (t.kind == task::Template::ReachAndStay) label += " stay " + format_significant(t.dwell, 4) + " s";
@@ -202,8 +207,7 @@ inline std::pair<std::vector<TimedGoal>, std::vector<std::string>> picture_goals
       if (k == picked) continue;
       const TimedGoal& g = c.alternatives[k];
       out.first.push_back(g);
-      out.second.push_back("G" + std::to_string(c.goal) + " [" + format_significant(g.a, 4) + "," +
-                           format_significant(g.b, 4) + (g.bounded() ? "]" : ")") + " or");
+      out.second.push_back(window_label(c.goal, g) + " or");
     }
   }
   return out;
