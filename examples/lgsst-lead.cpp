@@ -86,6 +86,25 @@ std::string order_text(const std::vector<int>& order) {
   return s;
 }
 
+/// "disc centre (x, y) radius r", "box [x0, x1] x [y0, y1]" or "polygon (x, y) (x, y) ...".
+std::string region_text(const lgsst::Region& r) {
+  char buf[160];
+  if (r.kind == lgsst::Region::Kind::Circle) {
+    std::snprintf(buf, sizeof buf, "disc centre (%g, %g) radius %g", r.center.x(), r.center.y(), r.radius);
+    return buf;
+  }
+  if (r.kind == lgsst::Region::Kind::Box) {
+    std::snprintf(buf, sizeof buf, "box [%g, %g] x [%g, %g]", r.min.x(), r.max.x(), r.min.y(), r.max.y());
+    return buf;
+  }
+  std::string out = "polygon";
+  for (const auto& v : r.polygon_vertices()) {
+    std::snprintf(buf, sizeof buf, " (%g, %g)", v.x(), v.y());
+    out += buf;
+  }
+  return out;
+}
+
 std::string window(const lgsst::TimedGoal& g) {
   char buf[64];
   if (g.bounded())
@@ -179,7 +198,8 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
   // without their alternatives outside the workspace), the lead world, doors, waits.
   const lgsst::TaskWorld task = lgsst::compile_task(model, problem.workspace, formula, start);
   const std::vector<lgsst::TimedGoal>& goals = task.goals;
-  const std::size_t first_template = goals.size() - tasks.extra.size();
+  const std::size_t first_stay = goals.size() - task.stay_goals();
+  const std::size_t first_template = first_stay - std::min(first_stay, tasks.extra.size());
   const std::vector<std::string>& labels = task.goal_labels;  // as lgsst-plan draws them
   const double heading =
       problem.start.size() > 2 && model.is_angle(2) ? problem.start[2] : 0.0;  // 0: no heading
@@ -188,65 +208,86 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
 
   std::printf("%s: %zu goal%s (compiled tasks), max speed %g m/s\n", problem.name.c_str(), goals.size(),
               goals.size() == 1 ? "" : "s", model.max_speed());
-  for (std::size_t i = 0; i < goals.size(); ++i) {
+  for (std::size_t k = 0; k < task.branches.size(); ++k) {
+    // A task-level disjunction: each branch (one conjunction) with its own goals and keep-outs.
+    const lgsst::TaskWorld& b = task.branches[k];
+    std::printf("  branch %zu (%zu alternative%s):\n", k, b.alternatives(), b.alternatives() == 1 ? "" : "s");
+    for (std::size_t i = 0; i < b.goals.size(); ++i) {
+      const auto& r = b.goals[i].region;
+      std::printf("    %s: %s\n", b.goal_labels[i].c_str(), region_text(r).c_str());
+    }
+    for (const auto& c : b.choices)
+      std::printf("    G%zu: either of %zu regions\n", c.goal, c.alternatives.size());
+    std::printf("    %zu keep-out%s, %zu door%s, %zu keep-out piece%s for a while, %zu stay-within%s\n",
+                b.keep_out.size(), b.keep_out.size() == 1 ? "" : "s", b.doors.size(),
+                b.doors.size() == 1 ? "" : "s", b.timed_keep_out.size(),
+                b.timed_keep_out.size() == 1 ? "" : "s", b.stay_within.size(),
+                b.stay_within.size() == 1 ? "" : "s");
+  }
+  for (std::size_t i = 0; task.branches.empty() && i < goals.size(); ++i) {
     const auto& r = goals[i].region;
     std::string what = "reach";
-    if (i >= first_template) {
+    if (i >= first_stay) {
+      what = "stay-within: be in it when the stay begins";
+    } else if (i >= first_template) {
       const auto& t = tasks.extra[i - first_template];
       what = lgsst::task::to_string(t.kind);
       if (t.dwell > 0) what += ", dwell " + lgsst::cli::fmt(t.dwell) + " s";
       for (const auto& c : task.choices)
         if (c.goal == i) what += ", " + std::to_string(c.alternatives.size()) + " regions (below)";
     }
-    if (r.kind == lgsst::Region::Kind::Circle)
-      std::printf("  G%zu: disc centre (%g, %g) radius %g, window %s (%s)\n", i, r.center.x(), r.center.y(),
-                  r.radius, window(goals[i]).c_str(), what.c_str());
-    else
-      std::printf("  G%zu: box [%g, %g] x [%g, %g], window %s (%s)\n", i, r.min.x(), r.max.x(), r.min.y(),
-                  r.max.y(), window(goals[i]).c_str(), what.c_str());
+    std::printf("  G%zu: %s, window %s (%s)\n", i, region_text(r).c_str(), window(goals[i]).c_str(),
+                what.c_str());
     std::vector<lgsst::TimedGoal> alternatives;  // as the planner keeps them (inside the workspace)
     for (const auto& c : task.choices)
       if (c.goal == i) alternatives = c.alternatives;
     for (std::size_t a = 1; a < alternatives.size(); ++a) {
-      const auto& q = alternatives[a].region;
-      if (q.kind == lgsst::Region::Kind::Circle)
-        std::printf("    or disc centre (%g, %g) radius %g, window %s\n", q.center.x(), q.center.y(),
-                    q.radius, window(alternatives[a]).c_str());
-      else
-        std::printf("    or box [%g, %g] x [%g, %g], window %s\n", q.min.x(), q.max.x(), q.min.y(), q.max.y(),
-                    window(alternatives[a]).c_str());
+      std::printf("    or %s, window %s\n", region_text(alternatives[a].region).c_str(),
+                  window(alternatives[a]).c_str());
     }
   }
-  for (const auto& k : tasks.guidance.keep_outs) {
+  for (const auto& k :
+       task.branches.empty() ? tasks.guidance.keep_outs : std::vector<lgsst::stl::KeepOut>{}) {
     const auto& r = k.region;
-    std::printf("  keep-out during [%g, %s]: %s centre (%g, %g) size %g x %g\n", k.interval.a,
+    std::printf("  keep-out during [%g, %s]: %s\n", k.interval.a,
                 std::isinf(k.interval.b) ? "inf" : lgsst::cli::fmt(k.interval.b).c_str(),
-                r.kind == lgsst::Region::Kind::Circle ? "disc" : "box", r.center.x(), r.center.y(),
-                r.max.x() - r.min.x(), r.max.y() - r.min.y());
+                region_text(r).c_str());
   }
   for (const auto& d : task.doors) {
     const auto& r = d.region;
-    std::printf(
-        "  door of G%zu (shut for the sub-paths before it, margin %g m): %s centre (%g, %g) size %g x %g\n",
-        d.key, lgsst::kKeepOutMargin, r.kind == lgsst::Region::Kind::Circle ? "disc" : "box", r.center.x(),
-        r.center.y(), r.max.x() - r.min.x(), r.max.y() - r.min.y());
+    std::printf("  door of G%zu (shut for the sub-paths before it, grown by %g m): %s\n", d.key,
+                lgsst::kKeepOutMargin, region_text(r).c_str());
   }
-  for (const auto& k : task.timed_keep_out)
-    std::printf("  time-varying keep-out during [%g, %g]: the schedule waits before it\n", k.a, k.b);
+  for (std::size_t i = 0; i + task.outside_pieces < task.timed_keep_out.size(); ++i)
+    std::printf("  time-varying keep-out during [%g, %g]: the schedule waits before it\n",
+                task.timed_keep_out[i].a, task.timed_keep_out[i].b);
+  for (const auto& w : task.stay_within) {
+    const auto& r = w.region;
+    std::printf("  stay within box [%g, %g] x [%g, %g] during [%g, %s]: %s\n", r.min.x(), r.max.x(),
+                r.min.y(), r.max.y(), w.a, std::isinf(w.b) ? "inf" : lgsst::cli::fmt(w.b).c_str(),
+                w.a == 0 && std::isinf(w.b) ? "its outside is an obstacle of the lead path"
+                                            : "the schedule waits before leaving it (or its outside is an "
+                                              "obstacle when the interval covers every goal)");
+  }
   for (const auto& u : task.unguided) std::printf("  unguided: %s\n", u.c_str());
 
   lgsst::io::SvgScene scene(problem.workspace);
   scene.add_workspace(problem.workspace);
-  {
-    const auto timed = lgsst::picture_timed_keep_outs(task);
-    scene.add_keep_out(task.keep_out);
+  // The keep-outs of the task (of the branch of alternative `alt` of a task-level disjunction).
+  auto draw_world = [&](std::size_t alt) {
+    const lgsst::TaskWorld& w = *task.branch_of(alt).first;
+    const auto timed = lgsst::picture_timed_keep_outs(w);
+    scene.add_keep_out(w.keep_out);
     scene.add_timed_keep_out(timed.first, timed.second);
-  }
+    const auto stay = lgsst::picture_stay_within(w);
+    scene.add_stay_within(stay.first, stay.second);
+  };
   scene.add_start(start, heading);
   int status = 0;
   if (goals.empty()) {
     std::printf("the specification has no F[a,b](region) conjuncts: no lead path\n");
     scene.set_title(problem.name + ": no goals of the fragment");
+    draw_world(0);
   } else {
     const auto e0 = std::chrono::steady_clock::now();
     // As the planner enumerates them (every alternative of the either-or goals, ranked together), with
@@ -270,6 +311,7 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
 
     if (plans.orders.empty()) {
       scene.set_title(problem.name + ": no visiting order meets the deadlines");
+      draw_world(0);
       scene.add_goals(goals, labels);
       status = 1;
     } else if (args.order >= plans.orders.size()) {
@@ -285,7 +327,8 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
       lgsst::Rng rng(lead_seed(seed, args.order));
       try {
         const auto t0 = std::chrono::steady_clock::now();
-        const auto lead = lgsst::plan_lead_path(task, chosen_goals, start, chosen.order, ropt, rng);
+        const lgsst::TaskWorld& branch = *task.branch_of(static_cast<std::size_t>(chosen.alternative)).first;
+        const auto lead = lgsst::plan_lead_path(branch, chosen_goals, start, chosen.order, ropt, rng);
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         std::printf(
@@ -301,12 +344,12 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
               "  layer %2zu: sub-path to G%d, %zu vertices; at top speed G%d is reached at t = %.2f s "
               "(window %s)\n",
               2 * i, g, lead.subpaths()[i].size(), g, times[i],
-              window(goals[static_cast<std::size_t>(g)]).c_str());
+              window(chosen_goals[static_cast<std::size_t>(g)]).c_str());
           if (i + 1 < lead.subpaths().size()) std::printf("  layer %2zu: region of G%d\n", 2 * i + 1, g);
         }
         if (popt.timed_lead) {
           // The schedule the sampler draws times from (geometric/timed_lead.hpp), as the planner builds it.
-          const auto schedule = lgsst::schedule_lead_path(task, chosen_goals, lead, chosen.order,
+          const auto schedule = lgsst::schedule_lead_path(branch, chosen_goals, lead, chosen.order,
                                                           popt.nominal_speed * model.max_speed());
           std::printf("schedule at %g m/s (nominal_speed %g of the top speed):\n",
                       popt.nominal_speed * model.max_speed(), popt.nominal_speed);
@@ -314,9 +357,11 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
             const auto& ks = schedule.knot_lengths(i);
             const auto& kt = schedule.knot_times(i);
             std::printf("  sub-path %zu: leave at t = %.2f s", i, schedule.departures()[i]);
+            const double v = popt.nominal_speed * model.max_speed();
             for (std::size_t k = 1; k + 1 < ks.size(); k += 2)
-              std::printf(", wait %.2f-%.2f m along it from t = %.2f to %.2f s", ks[k], ks[k + 1], kt[k],
-                          kt[k + 1]);
+              std::printf(", %s %.2f-%.2f m along it from t = %.2f to %.2f s",
+                          kt[k + 1] - kt[k] > 1.001 * (ks[k + 1] - ks[k]) / v ? "wait" : "cross", ks[k],
+                          ks[k + 1], kt[k], kt[k + 1]);
             std::printf(", arrive at G%d at t = %.2f s", chosen.order[i], schedule.arrivals()[i]);
             if (schedule.dwells()[i] > 0) std::printf(", stay %.2f s", schedule.dwells()[i]);
             std::printf("\n");
@@ -328,6 +373,7 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
         scene.set_title(problem.name + ": lead path for order " + arrows + " (" +
                         std::to_string(lead.num_layers()) + " layers)");
         scene.add_lead_path(lead, popt.sampler_radius, popt.propagation_radius);
+        draw_world(static_cast<std::size_t>(chosen.alternative));
         const auto drawn = lgsst::picture_goals(task, static_cast<std::size_t>(chosen.alternative));
         scene.add_goals(drawn.first, drawn.second);
         scene.add_note("candidate orders: " + std::to_string(plans.orders.size()) + " of " +
@@ -339,6 +385,7 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
       } catch (const lgsst::Error& e) {
         std::printf("\nno lead path: %s\n", e.what());
         scene.set_title(problem.name + ": no lead path found");
+        draw_world(static_cast<std::size_t>(chosen.alternative));
         scene.add_goals(goals, labels);
         status = 1;
       }

@@ -145,6 +145,7 @@ int report(const D& dynamics, const typename D::State& start, const lgsst::PlanR
     scene.add_tree(result.diagnostics->tree_edges, args.svg_tree_edges);
     scene.add_keep_out(result.diagnostics->keep_out);
     scene.add_timed_keep_out(result.diagnostics->timed_keep_out, result.diagnostics->timed_labels);
+    scene.add_stay_within(result.diagnostics->stay_within, result.diagnostics->stay_labels);
     scene.add_goals(result.diagnostics->goals, result.diagnostics->goal_labels);
     std::vector<lgsst::Vec2> points;
     for (const auto& s : result.trajectory.states) points.push_back(dynamics.position(s));

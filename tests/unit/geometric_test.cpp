@@ -584,3 +584,45 @@ TEST_CASE("schedule: a time-varying keep-out is entered only after it ends, a go
     CHECK(sched.desired_speed(1, Vec2(10, 5), sched.arrivals()[0] + 3.1) > 0.0);
   }
 }
+
+TEST_CASE("TimedLead: the slack of an early schedule never pushes a crossing into a keep-out's interval",
+          "[geometric]") {
+  // One straight sub-path (0,5) -> (10,5), its goal's window opening late (the schedule is early), a
+  // keep-out box across it at a random place for a random interval. Without spend_slack the slower pace
+  // of the whole sub-path would cross the box during its interval (the stay-within case of issue 10).
+  const LeadPath lead({{Vec2(0, 5), Vec2(10, 5)}}, {Region::circle(Vec2(10, 5), 0.5)});
+  Rng rng(7);
+  int crossed_first = 0, waited = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double x0 = rng.uniform(1.5, 8.0), width = rng.uniform(0.2, 1.5);
+    const Region box = Region::box(Vec2(x0, 3), Vec2(std::min(x0 + width, 9.0), 7));
+    const double a = rng.uniform(0.0, 25.0), b = a + rng.uniform(0.5, 15.0);
+    std::vector<TimedGoal> goals(1);
+    goals[0].region = lead.goal_regions()[0];
+    goals[0].a = rng.uniform(10.0, 45.0);
+    goals[0].b = goals[0].a + rng.uniform(2.0, 20.0);
+    const std::vector<lgsst::TimedRegion> keep{{box, a, b}};
+    const lgsst::geometric::TimedLead sched(lead, goals, 1.0, {}, keep);
+    INFO("trial " << trial << ": box from x = " << x0 << ", during [" << a << ", " << b << "], goal window ["
+                  << goals[0].a << ", " << goals[0].b << "]");
+    const auto& ks = sched.knot_lengths(0);
+    const auto& kt = sched.knot_times(0);
+    for (std::size_t k = 1; k < ks.size(); ++k) {
+      REQUIRE(ks[k] >= ks[k - 1]);
+      REQUIRE(kt[k] >= kt[k - 1]);
+    }
+    // Never early for the goal, never inside the box while it holds (2 cm walk; the walk's points on the
+    // box's edges may be at the interval's ends).
+    CHECK(sched.arrivals()[0] >= goals[0].a);
+    for (int i = 0; i <= 500; ++i) {
+      const Vec2 p(0.02 * i, 5);
+      if (!box.contains(p)) continue;
+      const double t = sched.time_at(0, p);
+      CHECK((t <= a + 1e-9 || t >= b - 1e-9));
+    }
+    if (ks.size() > 2) (kt[2] - kt[1] > 1.001 * (ks[2] - ks[1]) ? waited : crossed_first) += 1;
+  }
+  // Both ways of spending the slack occur among the trials.
+  CHECK(crossed_first > 10);
+  CHECK(waited > 10);
+}

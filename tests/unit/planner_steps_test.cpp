@@ -85,6 +85,7 @@ TEST_CASE("compile_task: goals, keep-out regions, and a lead world without the o
   CHECK(one.goals[0].region.center == Vec2(5, 4));
   CHECK(one.choices.empty());
   CHECK(one.alternatives() == 1);
+  CHECK(one.goal_labels[0] == "G0 [0,20]");  // a plain goal now, no " either"
   REQUIRE_THROWS_WITH(
       lgsst::compile_task(kCar, ws, parse("F[0,20](dist((x,y),(50,50)) <= 0.5 | dist((x,y),(-9,4)) <= 0.5)"),
                           Vec2(0.5, 4)),
@@ -214,6 +215,157 @@ TEST_CASE("candidate_orders: every alternative of the either-or goals times its 
   for (const auto& o : c.orders)
     CHECK(task.goals_of(static_cast<std::size_t>(o.alternative))[1].region.center == Vec2(5, 5));
   CHECK(c.notes.find("8 alternatives") != std::string::npos);
+}
+
+TEST_CASE("compile_task: a task-level disjunction becomes one branch per conjunction", "[planner]") {
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(10, 10));
+  const Vec2 p0(1, 1);
+  // phi1 | phi2 of conjunctions, the second with a keep-out of its own.
+  const auto spec = parse(
+      "(F[0,20](dist((x,y),(8,8)) <= 0.5) & F[20,40](dist((x,y),(1,8)) <= 0.5)) | "
+      "(F[0,15](x >= 8 & x <= 9 & y >= 1 & y <= 2) & G(!(x >= 4 & x <= 6 & y >= 0 & y <= 4)))");
+  const auto task = lgsst::compile_task(kCar, ws, spec, p0);
+  REQUIRE(task.branches.size() == 2);
+  REQUIRE(task.alternatives() == 2);
+  CHECK(task.unguided.empty());
+  CHECK(task.unguided_goals().empty());  // no goal belongs to both
+  CHECK(task.goals.size() == 3);         // every branch's, for the horizon
+  CHECK(task.goals_of(0).size() == 2);
+  CHECK(task.goals_of(0)[1].region.center == Vec2(1, 8));
+  CHECK(task.goals_of(1).size() == 1);
+  CHECK(task.goals_of(1)[0].region.center == Vec2(8.5, 1.5));
+  CHECK(task.branch_of(1).first == &task.branches[1]);
+  CHECK(task.branches[0].keep_out.empty());
+  CHECK(task.branches[1].keep_out.size() == 1);
+  CHECK(!task.branches[1].lead_world.valid(Vec2(5, 2)));  // the keep-out is the second branch's only
+  CHECK(task.branches[0].lead_world.valid(Vec2(5, 2)));
+  for (const auto& g : task.goals) CHECK(g.formula_node == -1);  // the branch's formula, not spec's
+  // Ranked together; each order is one of its branch's.
+  const auto c = lgsst::candidate_orders(task, p0, 1.5, far_deadline());
+  REQUIRE(c.orders.size() == 2);
+  CHECK(c.orders[0].alternative == 1);  // 7 m to the box before 15.4 m through both discs
+  CHECK(c.orders[1].alternative == 0);
+  CHECK(c.orders[1].order == std::vector<int>{0, 1});
+  const auto drawn = lgsst::picture_goals(task, 1);
+  REQUIRE(drawn.first.size() == 3);
+  CHECK(drawn.second[1] == "branch 0: G0 [0,20] or");
+
+  // Inside a conjunction: (phi1 | phi2) & psi is (phi1 & psi) | (phi2 & psi); either-or goals stay
+  // choices (not branches), and an unguided piece names the original conjunct it comes from.
+  const auto inner = parse(
+      "((F[0,30](dist((x,y),(8,8)) <= 0.5) & G(x * y <= 90)) | F[5,25](dist((x,y),(8,2)) <= 0.5)) & "
+      "F[0,60]((dist((x,y),(5,9)) <= 0.5) | (dist((x,y),(9,5)) <= 0.5))");
+  const auto t2 = lgsst::compile_task(kCar, ws, inner, p0);
+  REQUIRE(t2.branches.size() == 2);
+  CHECK(t2.alternatives() == 4);  // two branches times the either-or goal's two regions
+  for (const auto& b : t2.branches) {
+    CHECK(b.choices.size() == 1);
+    CHECK(b.goals.size() == 2);
+  }
+  REQUIRE(t2.unguided.size() == 1);
+  CHECK(t2.unguided[0] == inner.to_string(inner.child(inner.root(), 0)));
+
+  // A branch that can never be met (its goal outside the workspace) is dropped; the one left is the task.
+  const auto one = lgsst::compile_task(
+      kCar, ws,
+      parse("(F[0,20](dist((x,y),(50,50)) <= 0.5) & F[0,30](dist((x,y),(2,2)) <= 0.5)) | "
+            "(F[0,30](dist((x,y),(8,8)) <= 0.5) & G(!(x >= 4 & x <= 6 & y >= 4 & y <= 6)))"),
+      p0);
+  CHECK(one.branches.empty());
+  REQUIRE(one.goals.size() == 1);
+  CHECK(one.goals[0].region.center == Vec2(8, 8));
+  CHECK(one.keep_out.size() == 1);
+  REQUIRE_THROWS_WITH(lgsst::compile_task(kCar, ws,
+                                          parse("(F[0,20](dist((x,y),(50,50)) <= 0.5) & G(x <= 9)) | "
+                                                "(F[0,30](dist((x,y),(-8,8)) <= 0.5) & G(y <= 9))"),
+                                          p0),
+                      Catch::Contains("lies outside the workspace"));
+  // A branch without goals leaves its disjunction unguided (the portfolio's SST-STL job is its planner).
+  const auto bare = parse("(F[0,20](dist((x,y),(8,8)) <= 0.5) & G(y <= 9)) | G[0,20](x <= 3)");
+  const auto t3 = lgsst::compile_task(kCar, ws, bare, p0);
+  REQUIRE(t3.branches.size() == 2);
+  REQUIRE(t3.unguided.size() == 1);
+  CHECK(t3.unguided[0] == bare.to_string(bare.root()));
+}
+
+TEST_CASE("compile_task: polygon goals and keep-outs", "[planner]") {
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(10, 10));
+  const auto task = lgsst::compile_task(kCar, ws,
+                                        parse("G(!(y - x >= -1 & y - x <= 1 & x + y >= 6 & x + y <= 12)) & "
+                                              "F[0,25](x >= 7 & y >= 7 & x + y <= 15.5)"),
+                                        Vec2(1, 1));
+  REQUIRE(task.goals.size() == 1);
+  CHECK(task.goals[0].region.kind == lgsst::Region::Kind::Polygon);
+  REQUIRE(task.keep_out.size() == 1);
+  CHECK(!task.lead_world.valid(Vec2(4.5, 4.5)));  // inside the slanted wall
+  CHECK(!task.lead_world.valid(Vec2(3.4, 4.6)));  // within the margin (0.14 m from its edge)
+  CHECK(task.lead_world.valid(Vec2(3, 5)));       // 0.71 m from it
+  CHECK(task.lead_world.valid(Vec2(2, 2)));
+  // Meets the workspace: its bounding box does, but the triangle itself lies beyond the corner.
+  REQUIRE_THROWS_WITH(lgsst::compile_task(kCar, lgsst::world::Workspace(Vec2(0, 0), Vec2(10, 10)),
+                                          parse("F[0,25](x <= 11 & y <= 11 & x + y >= 20.5)"), Vec2(1, 1)),
+                      Catch::Contains("lies outside the workspace"));
+  CHECK_NOTHROW(
+      lgsst::compile_task(kCar, ws, parse("F[0,25](x <= 11 & y <= 11 & x + y >= 19.5)"), Vec2(1, 1)));
+}
+
+TEST_CASE("compile_task: stay-withins keep the lead path inside their region", "[planner]") {
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(10, 10));
+  // For the whole lead path: R's outside is an obstacle of the lead world.
+  const auto always = lgsst::compile_task(
+      kCar, ws, parse("G(x >= 0.5 & x <= 9.5 & y <= 6) & F[0,30](dist((x,y),(8,3)) <= 0.5)"), Vec2(1, 1));
+  CHECK(always.unguided.empty());
+  REQUIRE(always.stay_within.size() == 1);
+  CHECK(always.stay_within[0].region.max == Vec2(9.5, 6));
+  CHECK(always.timed_keep_out.empty());
+  CHECK(always.lead_world.valid(Vec2(5, 5.5)));
+  CHECK(!always.lead_world.valid(Vec2(5, 6.1)));  // outside, and within the margin
+  CHECK(!always.lead_world.valid(Vec2(5, 5.8)));
+  CHECK(!always.lead_world.valid(Vec2(0.2, 3)));
+  CHECK(always.goals.size() == 1);
+  // For a while from t = 0: the outside pieces are keep-outs for a while (the schedule waits before
+  // leaving R); a half-plane has one piece.
+  const auto early = lgsst::compile_task(
+      kCar, ws,
+      parse("G[0,12](y <= 3) & F[0,12](dist((x,y),(8,1.5)) <= 0.5) & F[12,40](dist((x,y),(5,8)) <= 0.5)"),
+      Vec2(1, 1));
+  CHECK(early.unguided.empty());
+  REQUIRE(early.timed_keep_out.size() == 1);
+  CHECK(early.outside_pieces == 1);
+  CHECK(early.timed_keep_out[0].region.min.y() == Approx(3 - lgsst::kKeepOutMargin));
+  CHECK(early.timed_keep_out[0].b == 12);
+  CHECK(lgsst::picture_timed_keep_outs(early).first.empty());  // drawn as the stay-within instead
+  CHECK(lgsst::picture_stay_within(early).second == std::vector<std::string>{"stay in [0,12]"});
+  // Later: a goal "in R shortly before a" too, whose lead target is R's point nearest the start.
+  const auto later = lgsst::compile_task(kCar, ws,
+                                         parse("F[0,15](dist((x,y),(5,8)) <= 0.5) & G[20,30](x >= 7 & y <= "
+                                               "3) & F[30,60](dist((x,y),(2,8)) <= 0.5)"),
+                                         Vec2(1, 1.5));
+  CHECK(later.unguided.empty());
+  REQUIRE(later.goals.size() == 3);
+  CHECK(later.stay_goals() == 1);
+  const auto& g = later.goals[2];
+  CHECK(g.a == 20 - lgsst::kStayArrival);
+  CHECK(g.b == 20);
+  CHECK(g.region.min == Vec2(7, 0));
+  CHECK(g.region.max == Vec2(10, 3));
+  CHECK(g.region.center == Vec2(7.5, 1.5));
+  CHECK(later.goal_labels[2] == "G2 [18,20] in (stay-within)");
+  CHECK(later.outside_pieces == 2);  // left of x = 7, above y = 3
+  // CandidatePlans: the goal before it first, the one after it last.
+  const auto c = lgsst::candidate_orders(later, Vec2(1, 1.5), 1.5, far_deadline());
+  REQUIRE(!c.orders.empty());
+  CHECK(c.orders[0].order == std::vector<int>{0, 2, 1});
+  // Not boxes: unguided.
+  const auto disc = lgsst::compile_task(
+      kCar, ws, parse("G[0,10](dist((x,y),(1,1)) <= 3) & F[0,30](dist((x,y),(8,3)) <= 0.5)"), Vec2(1, 1));
+  CHECK(disc.stay_within.empty());
+  CHECK(disc.unguided.size() == 1);
+  // Unbounded and later: every later goal would have to lie in R; unguided.
+  const auto forever = lgsst::compile_task(
+      kCar, ws, parse("G[5,inf](y <= 5) & F[0,30](dist((x,y),(8,3)) <= 0.5)"), Vec2(1, 1));
+  CHECK(forever.stay_within.empty());
+  CHECK(forever.unguided.size() == 1);
 }
 
 TEST_CASE("candidate_orders: an impossible deadline falls back to the precedence-respecting orders",

@@ -64,7 +64,7 @@ std::vector<Eigen::VectorXd> independent_samples(const lgsst::io::Problem& probl
 TEST_CASE("the problem suite: every problem solved, re-integrated and re-evaluated independently",
           "[suite][planner]") {
   const auto names = suite_problems();
-  REQUIRE(names.size() >= 27);
+  REQUIRE(names.size() >= 33);
   for (const auto& name : names) {
     auto problem = lgsst::io::load_problem(plantest::problem_path(name));
     problem.planner.seed = 1;

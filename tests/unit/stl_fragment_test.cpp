@@ -1,13 +1,17 @@
 // Extraction of the paper's fragment (timed goals) from parsed specifications.
+#include <lgsst/core/random.hpp>
 #include <lgsst/stl/fragment.hpp>
 #include <lgsst/stl/parser.hpp>
+#include <lgsst/stl/robustness.hpp>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "catch.hpp"
 
 using lgsst::Region;
+using lgsst::Vec2;
 using lgsst::stl::extract_fragment;
 using lgsst::stl::Kind;
 using lgsst::stl::parse;
@@ -146,4 +150,76 @@ TEST_CASE("conjuncts outside the fragment are reported by node id", "[stl]") {
   const auto g = parse("F(dist((x,y),(1,2)) <= 1) | F(dist((x,y),(3,2)) <= 1)", kXYT);
   REQUIRE(extract_fragment(g, 0, 1).goals.empty());
   REQUIRE(extract_fragment(lgsst::stl::Formula{}, 0, 1).goals.empty());
+}
+
+TEST_CASE("convex polygons: conjunctions of half-planes linear in x and y", "[stl][fragment]") {
+  // A triangle, its half-planes in several written forms.
+  const auto g = frag("F[0,10](x + y <= 9 & 2 <= x & y - 3 >= 0)");
+  REQUIRE(g.goals.size() == 1);
+  const Region& t = g.goals[0].region;
+  REQUIRE(t.kind == Region::Kind::Polygon);
+  REQUIRE(t.vertex_count == 3);
+  CHECK(t.min.x() == Approx(2));
+  CHECK(t.min.y() == Approx(3));
+  CHECK(t.max.x() == Approx(6));
+  CHECK(t.max.y() == Approx(7));
+  CHECK(t.contains(Vec2(3, 4)));
+  CHECK(!t.contains(Vec2(5, 5)));  // x + y = 10
+  CHECK(t.distance(Vec2(5, 5)) == Approx(std::sqrt(0.5)));
+  CHECK(t.distance(Vec2(0, 3)) == Approx(2));
+  // Axis-aligned bounds stay a box; scaled and divided forms are linear too.
+  CHECK(frag("F(x >= 1 & x <= 2 & y >= 1 & y <= 2)").goals[0].region.kind == Region::Kind::Box);
+  CHECK(frag("F((x + y) / 2 <= 4.5 & -x <= -2 & 3 * (y - 3) >= 0)").goals[0].region.kind ==
+        Region::Kind::Polygon);
+  // Unbounded, empty, non-linear, or more than kMaxPolygonVertices half-planes: no region.
+  CHECK(frag("F(x + y <= 9 & x >= 2)").goals.empty());
+  CHECK(frag("F(x + y <= 1 & x >= 2 & y >= 3)").goals.empty());
+  CHECK(frag("F(x * y <= 9 & x >= 2 & y >= 3)").goals.empty());
+  // The keep-out: !(polygon) and its normal form written out.
+  const auto f = parse("G(!(x + y <= 9 & 2 <= x & y >= 3)) & G(x + y > 9 | x < 2 | y < 3)", kXYT);
+  const auto k = lgsst::stl::keep_outs(lgsst::stl::normalize(f), 0, 1);
+  REQUIRE(k.size() == 2);
+  for (const auto& ko : k) {
+    REQUIRE(ko.region.kind == Region::Kind::Polygon);
+    CHECK(ko.region.contains(Vec2(3, 4)));
+    CHECK(!ko.region.contains(Vec2(1, 4)));
+  }
+}
+
+TEST_CASE("convex polygons agree with the robustness of their formula (random half-planes)",
+          "[stl][fragment]") {
+  // Oracle: the offline robustness of the region's formula at one sample is >= 0 exactly inside.
+  lgsst::Rng rng(11);
+  int polygons = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int m = 3 + static_cast<int>(rng.uniform01() * 5);  // 3..7 half-planes
+    std::string body;
+    for (int k = 0; k < m; ++k) {
+      // A half-plane through a point near (5, 5) with a random outward normal: n . p <= n . q.
+      const double ang = rng.uniform(-3.14159, 3.14159), d = rng.uniform(0.5, 3.0);
+      const double nx = std::cos(ang), ny = std::sin(ang);
+      const double c = nx * (5 + d * nx) + ny * (5 + d * ny);
+      body += (k ? " & " : "") + std::to_string(nx) + " * x + " + std::to_string(ny) +
+              " * y <= " + std::to_string(c);
+    }
+    const auto f = parse(body, kXYT);
+    const auto r = lgsst::stl::detail::region_of(f, f.root(), 0, 1);
+    if (!r) continue;  // unbounded
+    ++polygons;
+    REQUIRE(r->kind == Region::Kind::Polygon);
+    REQUIRE(r->contains(r->center));
+    const Region wide = lgsst::grown(*r, 0.4);
+    for (int s = 0; s < 60; ++s) {
+      const Vec2 p(rng.uniform(0, 10), rng.uniform(0, 10));
+      const std::vector<double> t{0.0}, v{p.x(), p.y(), 0.0};
+      const double rho = lgsst::stl::robustness(f, lgsst::stl::SignalView{t, v, 3});
+      if (std::abs(rho) < 1e-6) continue;  // on an edge
+      INFO("trial " << trial << ": " << body << " at (" << p.x() << ", " << p.y() << ")");
+      CHECK(r->contains(p) == (rho > 0));
+      CHECK((r->distance(p) == 0) == (rho > 0));
+      // The grown polygon holds every point within 0.4 of the polygon.
+      if (r->distance(p) <= 0.4) CHECK(wide.contains(p));
+    }
+  }
+  CHECK(polygons > 100);
 }

@@ -96,9 +96,19 @@ TEST_CASE("keep-outs: !(box), the outside written out, discs, either side of the
     CHECK(k[0].region.radius == 0.5);
     CHECK(std::isinf(k[0].interval.b));
   }
-  // Not keep-outs: unbounded outside, an inside, a half-plane, a non-constant bound.
-  for (const char* text : {"G(x <= 4 | y >= 7)", "G(x >= 4 & x <= 6 & y >= 3 & y <= 7)", "G(x > 4)",
-                           "G(x <= y | x >= 6 | y <= 3 | y >= 7)", "F[0,3](x < 4 | x > 6 | y < 3 | y > 7)"}) {
+  // A bound against the other signal is a half-plane: the outside of a convex polygon (y < x < 6,
+  // 3 < y < 7), a keep-out since polygons are regions.
+  {
+    const auto k = keep_outs(normalize(parse("G(x <= y | x >= 6 | y <= 3 | y >= 7)", kXY)), 0, 1);
+    REQUIRE(k.size() == 1);
+    CHECK(k[0].region.kind == lgsst::Region::Kind::Polygon);
+    CHECK(k[0].region.contains(lgsst::Vec2(5, 4)));
+    CHECK(!k[0].region.contains(lgsst::Vec2(4, 5)));
+  }
+  // Not keep-outs: unbounded outside, an inside, a half-plane, a non-linear bound.
+  for (const char* text :
+       {"G(x <= 4 | y >= 7)", "G(x >= 4 & x <= 6 & y >= 3 & y <= 7)", "G(x > 4)",
+        "G(x * y <= 4 | x >= 6 | y <= 3 | y >= 7)", "F[0,3](x < 4 | x > 6 | y < 3 | y > 7)"}) {
     INFO(text);
     CHECK(keep_outs(normalize(parse(text, kXY)), 0, 1).empty());
   }

@@ -368,6 +368,8 @@ class LeadPath {
         const Region& g = regions_[i];
         Prim r;
         r.layer = layer + 1;
+        // A polygon's layer is its bounding box: a superset, so the band and the layers are never
+        // narrower than the polygon's (the goal test itself uses the polygon, Region::contains).
         if (g.kind == Region::Kind::Circle) {
           r.kind = Prim::Kind::Circle;
           r.a = g.center;

@@ -14,7 +14,9 @@
 /// Time-varying keep-outs (`G[a,b] !R`, issue 10): where a sub-path crosses R and the nominal
 /// traversal would overlap [a, b], the schedule waits on the stretch before R (kWaitStretch metres
 /// driven very slowly) so as to enter R only after b + kWaitMargin. The tree, paced by
-/// desired_speed(), then dawdles there instead of crossing R while it is forbidden.
+/// desired_speed(), then dawdles there instead of crossing R while it is forbidden. When the schedule
+/// is early for a goal (its window opens later), the slack is not spread over a crossing of R that it
+/// would push into [a, b]: R is crossed at nominal speed first, or waited for (spend_slack).
 
 #include <algorithm>
 #include <cmath>
@@ -74,6 +76,11 @@ class TimedLead {
         target = std::clamp(earliest, lo, std::max(lo, hi));
       }
       if (waits) target = std::max(target, kt.back());  // late after a wait: never back in time
+      if (target > earliest + 1e-9) {
+        // Early: the slack would slow the whole rest of the sub-path, maybe into a keep-out's interval.
+        spend_slack(i, keep_outs, v, target);
+        target = std::max(target, kt.back() + (cum.back() - ks.back()) / v);
+      }
       ks.push_back(cum.back());
       kt.push_back(target);
       arrive_[i] = target;
@@ -236,6 +243,49 @@ class TimedLead {
       kt.push_back(kt.back() + (s_wait - ks[ks.size() - 2]) / v);
       ks.push_back(c.s_in);
       kt.push_back(std::max(kt.back(), c.b + kWaitMargin));
+    }
+  }
+
+  /// The rest of sub-path i after its last knot is driven slower than nominal when the arrival
+  /// `target` is later than the earliest one (a window that opens later). For each time-varying
+  /// keep-out crossed after the last knot whose traversal at that slower pace would overlap its
+  /// interval, a pair of knots: across it at nominal speed when that ends before the interval starts
+  /// and the goal lies beyond it (the slack is then spent after it), else a wait before it until the
+  /// interval has ended (as add_waits).
+  void spend_slack(std::size_t i, std::span<const TimedRegion> keep_outs, double v, double target) {
+    struct Crossing {
+      double s_in, s_out, a, b;
+    };
+    std::vector<Crossing> crossings;
+    for (const TimedRegion& k : keep_outs) {
+      if (!std::isfinite(k.b)) continue;
+      for (const auto& [s_in, s_out] : stretches_inside(i, k.region))
+        crossings.push_back({s_in, s_out, k.a, k.b});
+    }
+    std::sort(crossings.begin(), crossings.end(),
+              [](const Crossing& x, const Crossing& y) { return x.s_in < y.s_in; });
+    auto& ks = knot_s_[i];
+    auto& kt = knot_t_[i];
+    const double total = cumulative_[i].back();
+    for (const Crossing& c : crossings) {
+      const double s0 = ks.back(), t0 = kt.back();
+      if (c.s_in <= s0 + 0.05 || total - s0 <= 1e-9) continue;
+      const double pace = std::max(target - t0, 0.0) / (total - s0);  // seconds per metre
+      const double t_in = t0 + (c.s_in - s0) * pace, t_out = t0 + (c.s_out - s0) * pace;
+      if (t_out <= c.a || t_in >= c.b + kWaitMargin) continue;
+      const double nominal_in = t0 + (c.s_in - s0) / v, nominal_out = t0 + (c.s_out - s0) / v;
+      if (c.s_out < total - 0.05 && nominal_out <= c.a) {
+        ks.push_back(c.s_in);
+        kt.push_back(nominal_in);
+        ks.push_back(c.s_out);
+        kt.push_back(nominal_out);
+      } else {
+        const double s_wait = std::max(s0, c.s_in - kWaitStretch);
+        ks.push_back(s_wait);
+        kt.push_back(t0 + (s_wait - s0) / v);
+        ks.push_back(c.s_in);
+        kt.push_back(std::max(kt.back(), c.b + kWaitMargin));
+      }
     }
   }
 

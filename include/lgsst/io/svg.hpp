@@ -195,7 +195,12 @@ class SvgScene {
     std::string& g = layer(Z::Goals);
     for (std::size_t i = 0; i < goals.size(); ++i) {
       const Region& r = goals[i].region;
-      g += region_shape(r, "fill=\"#fff59d\" fill-opacity=\"0.55\" stroke=\"#f57f17\" stroke-width=\"1.5\"");
+      // The other regions of an either-or goal (labels ending " or"): dashed, as alternatives.
+      const bool other = i < labels.size() && labels[i].ends_with(" or");
+      g += region_shape(
+          r, other ? "fill=\"#fff59d\" fill-opacity=\"0.3\" stroke=\"#f57f17\" stroke-width=\"1.5\" "
+                     "stroke-dasharray=\"4 3\""
+                   : "fill=\"#fff59d\" fill-opacity=\"0.55\" stroke=\"#f57f17\" stroke-width=\"1.5\"");
       g += "<circle cx=\"" + f(px(r.center.x())) + "\" cy=\"" + f(py(r.center.y())) +
            "\" r=\"1.8\" fill=\"#f57f17\"/>\n";
       std::string text = i < labels.size()
@@ -244,6 +249,22 @@ class SvgScene {
            "<rect x=\"0\" y=\"-6\" width=\"22\" height=\"12\" fill=\"url(#keepout)\" stroke=\"#c62828\" "
            "stroke-dasharray=\"5 3\"/>",
            "keep-out for a while (label: when)");
+  }
+
+  /// Stay-within regions `G[a,b] R`: a dashed blue outline, each labelled with when it holds.
+  void add_stay_within(std::span<const Region> regions, std::span<const std::string> labels) {
+    if (regions.empty()) return;
+    std::string& g = layer(Z::Goals);
+    for (std::size_t i = 0; i < regions.size(); ++i) {
+      const Region& r = regions[i];
+      g += region_shape(r, "fill=\"none\" stroke=\"#1565c0\" stroke-width=\"2\" stroke-dasharray=\"8 4\"");
+      if (i < labels.size())
+        place_label(labels[i], px(r.min.x()) + 4, py(r.max.y()) + 14, 0, 12, "#0d47a1", false);
+    }
+    legend(Z::Goals,
+           "<rect x=\"0\" y=\"-6\" width=\"22\" height=\"12\" fill=\"none\" stroke=\"#1565c0\" "
+           "stroke-width=\"2\" stroke-dasharray=\"8 4\"/>",
+           "stay within during [a,b]");
   }
 
   /// The lead path: sampler band (s_r) per layer and the propagation band (r_prop) as translucent strokes,
@@ -582,6 +603,11 @@ class SvgScene {
   /// A goal-style region (disc or box) as one SVG element with the given attributes.
   std::string region_shape(const Region& r, const std::string& style) const {
     using svg_detail::f;
+    if (r.kind == Region::Kind::Polygon) {
+      std::string pts;
+      for (const Vec2& v : r.polygon_vertices()) pts += f(px(v.x())) + "," + f(py(v.y())) + " ";
+      return "<polygon points=\"" + pts + "\" " + style + "/>\n";
+    }
     if (r.kind == Region::Kind::Circle)
       return "<circle cx=\"" + f(px(r.center.x())) + "\" cy=\"" + f(py(r.center.y())) + "\" r=\"" +
              f(r.radius * scale_) + "\" " + style + "/>\n";
@@ -628,6 +654,8 @@ class SvgScene {
 
   std::string region_shape(const Region& r, double grow, const std::string& style) const {
     using svg_detail::f;
+    // A polygon's goal layer is its bounding box (geometric/lead_path.hpp): draw what the planner uses.
+    if (r.kind == Region::Kind::Polygon) return region_shape(Region::box(r.min, r.max), grow, style);
     if (r.kind == Region::Kind::Circle)
       return "<circle cx=\"" + f(px(r.center.x())) + "\" cy=\"" + f(py(r.center.y())) + "\" r=\"" +
              f((r.radius + grow) * scale_) + "\" " + style + "/>\n";

@@ -188,6 +188,14 @@ class Guidance {
   static Vec2 sample_in_region(Rng& rng, const Region& r) {
     if (r.kind == Region::Kind::Box)
       return Vec2(rng.uniform(r.min.x(), r.max.x()), rng.uniform(r.min.y(), r.max.y()));
+    if (r.kind == Region::Kind::Polygon) {
+      // Rejection from the bounding box, a bounded number of times (then the centre, which is inside).
+      for (int k = 0; k < 32; ++k) {
+        const Vec2 p(rng.uniform(r.min.x(), r.max.x()), rng.uniform(r.min.y(), r.max.y()));
+        if (r.contains(p)) return p;
+      }
+      return r.center;
+    }
     const double rad = r.radius * std::sqrt(rng.uniform01());
     const double ang = rng.uniform(-std::numbers::pi, std::numbers::pi);
     return r.center + rad * Vec2(std::cos(ang), std::sin(ang));

@@ -124,6 +124,23 @@ PlanResult<D> empty_result(const D& dynamics, const PlannerOptions& options) {
   return result;
 }
 
+/// What pictures show of the task for alternative `alt` (TaskWorld::goals_of): its goals, the other
+/// regions of either-or goals and the other branches' goals ("or"), and its branch's keep-outs,
+/// keep-outs for a while and stay-within regions.
+inline void draw_task(const TaskWorld& task, std::size_t alt, PlanDiagnostics& d) {
+  const TaskWorld& branch = *task.branch_of(alt).first;
+  auto drawn = picture_goals(task, alt);
+  d.goals = std::move(drawn.first);
+  d.goal_labels = std::move(drawn.second);
+  d.keep_out = branch.keep_out;
+  auto timed = picture_timed_keep_outs(branch);
+  d.timed_keep_out = std::move(timed.first);
+  d.timed_labels = std::move(timed.second);
+  auto stay = picture_stay_within(branch);
+  d.stay_within = std::move(stay.first);
+  d.stay_labels = std::move(stay.second);
+}
+
 /// Alg. 2 as plan() uses it: the candidate orders (their search gets a tenth of the time limit),
 /// whether they guide the trees (LG-SST-STL with at least one order), and the planning horizon.
 struct OrderPlan {
@@ -177,12 +194,8 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   const TaskWorld task = compile_task(dynamics, workspace, spec, p0);
   result.unguided_conjuncts = task.unguided;
   if (hooks.diagnostics || hooks.collect_tree) {
-    auto drawn = picture_goals(task, 0);  // every region of the either-or goals too
-    result.diagnostics =
-        PlanDiagnostics{std::move(drawn.first), std::move(drawn.second), task.keep_out, {}, {}, {}, {}, {}};
-    auto timed = picture_timed_keep_outs(task);
-    result.diagnostics->timed_keep_out = std::move(timed.first);
-    result.diagnostics->timed_labels = std::move(timed.second);
+    result.diagnostics = PlanDiagnostics{};
+    detail::draw_task(task, 0, *result.diagnostics);
   }
   // Alg. 2: candidate orders, and the horizon of every tree.
   const detail::OrderPlan op = detail::order_plan(dynamics, task, p0, spec, options, t0, result.notes);
@@ -190,10 +203,17 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   result.statistics.candidates = orders.size();
 
   // Alg. 1 lines 2-8: per order a lead path (Alg. 3, lazily) and a tree (Alg. 4), scheduled in slices.
-  const detail::SearchInputs<D> inputs{dynamics, workspace, x0,
-                                       monitor,  spec,      task.goals,
-                                       orders,   options,   detail::sst_options(options, op.horizon),
-                                       t0,       hooks,     !task.unguided.empty(),
+  const detail::SearchInputs<D> inputs{dynamics,
+                                       workspace,
+                                       x0,
+                                       monitor,
+                                       spec,
+                                       orders,
+                                       options,
+                                       detail::sst_options(options, op.horizon),
+                                       t0,
+                                       hooks,
+                                       !task.unguided.empty(),
                                        task};
   detail::OrderSearch<D, Indexes> search(inputs);
   search.run();
@@ -205,18 +225,14 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
           : search.chosen();
   detail::report(search, chosen, orders, hooks, result);
   if (chosen >= 0 && task.alternatives() > 1) {
-    // Which region of each either-or goal the winning tree's lead path went to.
+    // Which region of each either-or goal (which branch of a disjunction) the winning tree's lead went to.
     const int order = search.jobs()[static_cast<std::size_t>(chosen)].order;
-    const auto alt =
-        order >= 0 ? static_cast<std::size_t>(orders[static_cast<std::size_t>(order)].alternative) : 0;
     if (order >= 0) {
-      result.notes += "either-or goals: alternative " + std::to_string(alt) + " of " +
-                      std::to_string(task.alternatives()) + ". ";
-      if (result.diagnostics) {
-        auto drawn = picture_goals(task, alt);
-        result.diagnostics->goals = std::move(drawn.first);
-        result.diagnostics->goal_labels = std::move(drawn.second);
-      }
+      const auto alt = static_cast<std::size_t>(orders[static_cast<std::size_t>(order)].alternative);
+      result.notes +=
+          (task.branches.empty() ? "either-or goals: alternative " : "task-level disjunction: alternative ") +
+          std::to_string(alt) + " of " + std::to_string(task.alternatives()) + ". ";
+      if (result.diagnostics) detail::draw_task(task, alt, *result.diagnostics);
     }
   }
   detail::recheck(dynamics, spec, options, x0, result);

@@ -99,7 +99,6 @@ struct SearchInputs {
   const typename D::State& start;     ///< normalised
   const stl::Monitor& monitor;
   const stl::Formula& spec;  ///< what the monitor was compiled from (offline goal test when it is not exact)
-  std::span<const TimedGoal> goals;
   std::span<const task::CandidateOrder> orders;  ///< empty = one unguided job (SST-STL)
   const PlannerOptions& options;
   kinodynamic::SstOptions sst;
@@ -262,7 +261,9 @@ class OrderSearch {
     const PlannerOptions& o = in_.options;
     const auto& candidate = in_.orders[static_cast<std::size_t>(job.order)];
     const auto& order = candidate.order;
-    job.goals = in_.task.goals_of(static_cast<std::size_t>(candidate.alternative));
+    // The conjunction the alternative belongs to (a branch of a task-level disjunction, or the task).
+    const auto [branch, local] = in_.task.branch_of(static_cast<std::size_t>(candidate.alternative));
+    job.goals = branch->goals_of(local);
     Rng lead_rng(mix_seed(o.seed, 1000 + static_cast<std::uint64_t>(job.order)));
     geometric::RrtStarOptions ropt;
     ropt.iterations = o.lead_iterations;
@@ -270,7 +271,7 @@ class OrderSearch {
     ropt.cancel = o.cancel;
     try {
       job.lead = std::make_unique<geometric::LeadPath>(
-          plan_lead_path(in_.task, job.goals, in_.dynamics.position(in_.start), order, ropt, lead_rng));
+          plan_lead_path(*branch, job.goals, in_.dynamics.position(in_.start), order, ropt, lead_rng));
     } catch (const Error& e) {
       job.failed = true;
       job.failure =
@@ -279,7 +280,7 @@ class OrderSearch {
     }
     if (o.timed_lead) {
       job.schedule = std::make_unique<geometric::TimedLead>(schedule_lead_path(
-          in_.task, job.goals, *job.lead, order, o.nominal_speed * in_.dynamics.max_speed()));
+          *branch, job.goals, *job.lead, order, o.nominal_speed * in_.dynamics.max_speed()));
     }
     return true;
   }

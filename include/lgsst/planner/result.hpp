@@ -58,6 +58,9 @@ struct PlanDiagnostics {
   /// and precedence doors ("door until G<k>"), with what each is (timed_labels, same order).
   std::vector<Region> timed_keep_out;
   std::vector<std::string> timed_labels;
+  /// Stay-within regions `G[a,b] R` (clipped to the workspace), with when each holds ("stay in [a,b]").
+  std::vector<Region> stay_within;
+  std::vector<std::string> stay_labels;
   std::optional<geometric::LeadPath> lead;        ///< the chosen order's lead path
   std::vector<std::pair<Vec2, Vec2>> tree_edges;  ///< the winning tree's edges, when PlanHooks::collect_tree
   std::vector<ProgressSample> progress;  ///< every PlanHooks::progress_period seconds, and at the end

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
+#include <exception>
 #include <optional>
 #include <span>
 #include <string>
@@ -53,9 +55,20 @@ int signal_index(const D& d, std::string_view name) {
 inline bool meets_workspace(const Region& r, const world::Workspace& workspace) {
   const Vec2 lo = workspace.lo(), hi = workspace.hi();
   const Vec2 nearest = r.center.cwiseMax(lo).cwiseMin(hi);
-  return r.kind == Region::Kind::Circle
-             ? (nearest - r.center).norm() <= r.radius
-             : (r.min.array() <= hi.array()).all() && (r.max.array() >= lo.array()).all();
+  if (r.kind == Region::Kind::Circle) return (nearest - r.center).norm() <= r.radius;
+  const bool boxes_meet = (r.min.array() <= hi.array()).all() && (r.max.array() >= lo.array()).all();
+  if (!boxes_meet || r.kind == Region::Kind::Box) return boxes_meet;
+  // Convex polygon and box: separated iff an edge of the polygon has the whole box outside it (the
+  // box's own axes are the bounding-box test above).
+  const auto v = r.polygon_vertices();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Vec2& a = v[i];
+    const Vec2& b = v[(i + 1) % v.size()];
+    if (cross(a, b, lo) < 0 && cross(a, b, hi) < 0 && cross(a, b, Vec2(lo.x(), hi.y())) < 0 &&
+        cross(a, b, Vec2(hi.x(), lo.y())) < 0)
+      return false;
+  }
+  return true;
 }
 
 /// A goal region that does not meet the workspace can never be visited: bad input, not a planning
@@ -94,11 +107,16 @@ inline void add_obstacle(world::Workspace& ws, const Region& r) {
   try {
     if (r.kind == Region::Kind::Circle)
       ws.add(world::Circle{r.center, r.radius});
+    else if (r.kind == Region::Kind::Polygon)
+      ws.add(world::Polygon{std::vector<Vec2>(r.polygon_vertices().begin(), r.polygon_vertices().end())});
     else
       ws.add(world::Box{r.min, r.max});
   } catch (const InvalidArgument&) {
   }
 }
+
+/// Seconds before a stay-within `G[a,b] R` (a > 0) in which its goal "be in R" has its window.
+inline constexpr double kStayArrival = 2.0;
 
 /// How far the lead path keeps from the specification's keep-out regions beyond lead_margin (m).
 inline constexpr double kKeepOutMargin = 0.3;
@@ -134,18 +152,49 @@ struct TaskWorld {
     std::vector<TimedGoal> alternatives;  ///< each a region and its window
   };
   std::vector<Choice> choices;
+  /// Stay-withins `G[a,b] R` (R of bounds on x and y), R clipped to the workspace, for pictures. The lead
+  /// path keeps inside R (grown inwards by kKeepOutMargin): R's outside, cut into boxes
+  /// (outside_boxes), is an obstacle of lead_world when [a,b] covers the lead path from t = 0, the last
+  /// `outside_pieces` of timed_keep_out otherwise; when a > 0, R is also a goal with window
+  /// [a - kStayArrival, a] (be in R when the stay begins).
+  std::vector<TimedRegion> stay_within;
+  std::size_t outside_pieces = 0;
+  /// How many goals the stay-withins added (they come last in `goals`): one per stay-within with a > 0.
+  std::size_t stay_goals() const noexcept {
+    return static_cast<std::size_t>(
+        std::count_if(stay_within.begin(), stay_within.end(), [](const TimedRegion& w) { return w.a > 0; }));
+  }
 
-  /// How many alternatives there are (1 without choices).
+  /// A task-level disjunction (`phi1 | phi2` of conjunctions, also inside a conjunction:
+  /// `(phi1 | phi2) & psi` is `(phi1 & psi) | (phi2 & psi)`): one task per conjunction, its *branches*.
+  /// Then the alternatives of the task are those of every branch, branch by branch; `goals` holds every
+  /// branch's goals (for the horizon), `unguided` the original top-level conjuncts some branch leaves
+  /// unguided, and the other members are empty (see branch_of).
+  std::vector<TaskWorld> branches;
+
+  /// How many alternatives there are (1 without choices and branches).
   std::size_t alternatives() const noexcept {
-    std::size_t n = 1;
+    std::size_t n = branches.empty() ? 1 : 0;
+    for (const auto& b : branches) n += b.alternatives();
     for (const auto& c : choices) n *= c.alternatives.size();
     return n;
+  }
+  /// The task alternative `alt` (< alternatives()) belongs to and its alternative there: its branch,
+  /// or this task itself without branches.
+  std::pair<const TaskWorld*, std::size_t> branch_of(std::size_t alt) const noexcept {
+    for (const auto& b : branches) {
+      const std::size_t n = b.alternatives();
+      if (alt < n) return {&b, alt};
+      alt -= n;
+    }
+    return {this, alt};
   }
   /// The goals of the unguided SST-STL tree (plain SST-STL, and the portfolio's unguided job): `goals`
   /// without the either-or goals, whose regions it could only bias towards one alternative (it met no
   /// goal for such a conjunct before either-or goals were templates, and so still does).
   std::vector<TimedGoal> unguided_goals() const {
     std::vector<TimedGoal> out;
+    if (!branches.empty()) return out;  // no goal belongs to every branch
     for (std::size_t i = 0; i < goals.size(); ++i) {
       bool choice = false;
       for (const auto& c : choices) choice = choice || c.goal == i;
@@ -155,6 +204,7 @@ struct TaskWorld {
   }
   /// The goals of alternative `alt` (< alternatives()): `goals` with each choice's pick.
   std::vector<TimedGoal> goals_of(std::size_t alt) const {
+    if (const auto [b, local] = branch_of(alt); b != this) return b->goals_of(local);
     std::vector<TimedGoal> out = goals;
     for (const auto& c : choices) {
       out[c.goal] = c.alternatives[alt % c.alternatives.size()];
@@ -198,6 +248,20 @@ inline std::vector<std::string> goal_labels(std::span<const TimedGoal> goals,
 /// goal, labelled like its goal with " or" for " either".
 inline std::pair<std::vector<TimedGoal>, std::vector<std::string>> picture_goals(const TaskWorld& task,
                                                                                  std::size_t alt) {
+  if (const auto [branch, local] = task.branch_of(alt); branch != &task) {
+    // A task-level disjunction: the branch's goals, then every other branch's, labelled "or".
+    auto out = picture_goals(*branch, local);
+    for (std::size_t k = 0; k < task.branches.size(); ++k) {
+      const TaskWorld& other = task.branches[k];
+      if (&other == branch) continue;
+      const auto goals = other.goals_of(0);
+      for (std::size_t i = 0; i < goals.size(); ++i) {
+        out.first.push_back(goals[i]);
+        out.second.push_back("branch " + std::to_string(k) + ": " + window_label(i, goals[i]) + " or");
+      }
+    }
+    return out;
+  }
   std::pair<std::vector<TimedGoal>, std::vector<std::string>> out{task.goals_of(alt), task.goal_labels};
   std::size_t rest = alt;
   for (const auto& c : task.choices) {
@@ -218,7 +282,9 @@ inline std::pair<std::vector<TimedGoal>, std::vector<std::string>> picture_goals
 inline std::pair<std::vector<Region>, std::vector<std::string>> picture_timed_keep_outs(
     const TaskWorld& task) {
   std::pair<std::vector<Region>, std::vector<std::string>> out;
-  for (const auto& k : task.timed_keep_out) {
+  // The outsides of stay-withins are drawn as their regions (picture_stay_within), not as keep-outs.
+  for (std::size_t i = 0; i + task.outside_pieces < task.timed_keep_out.size(); ++i) {
+    const TimedRegion& k = task.timed_keep_out[i];
     out.first.push_back(k.region);
     out.second.push_back("during [" + format_significant(k.a, 4) + "," + format_significant(k.b, 4) + "]");
   }
@@ -229,13 +295,163 @@ inline std::pair<std::vector<Region>, std::vector<std::string>> picture_timed_ke
   return out;
 }
 
+/// The outside of the box [lo, hi] (sides may be +-inf) within the workspace bounds [wlo, whi], cut into
+/// at most four boxes: the strips left and right of it (full height), then those below and above it
+/// (its width). Empty pieces are left out.
+inline std::vector<Region> outside_boxes(const Vec2& lo, const Vec2& hi, const Vec2& wlo, const Vec2& whi) {
+  std::vector<Region> out;
+  auto add = [&](double x0, double y0, double x1, double y1) {
+    if (x0 < x1 && y0 < y1) out.push_back(Region::box(Vec2(x0, y0), Vec2(x1, y1)));
+  };
+  const double xl = std::clamp(lo.x(), wlo.x(), whi.x()), xr = std::clamp(hi.x(), wlo.x(), whi.x());
+  add(wlo.x(), wlo.y(), xl, whi.y());
+  add(xr, wlo.y(), whi.x(), whi.y());
+  add(xl, wlo.y(), xr, std::clamp(lo.y(), wlo.y(), whi.y()));
+  add(xl, std::clamp(hi.y(), wlo.y(), whi.y()), xr, whi.y());
+  return out;
+}
+
+/// The stay-within regions and when each holds, for pictures: "stay in [a,b]".
+inline std::pair<std::vector<Region>, std::vector<std::string>> picture_stay_within(const TaskWorld& task) {
+  std::pair<std::vector<Region>, std::vector<std::string>> out;
+  for (const auto& w : task.stay_within) {
+    out.first.push_back(w.region);
+    out.second.push_back("stay in [" + format_significant(w.a, 4) + "," + format_significant(w.b, 4) +
+                         (std::isfinite(w.b) ? "]" : ")"));
+  }
+  return out;
+}
+
+namespace detail {
+
+/// One conjunction of a task-level disjunction (TaskWorld::branches): its text (the parser's syntax)
+/// and, for the top-level conjuncts it took from inside a disjunction, which original top-level
+/// conjunct each came from (both as the parser prints them).
+struct BranchText {
+  std::string text;
+  std::vector<std::pair<std::string, std::string>> origin;
+};
+
+/// The conjunctions of the task-level disjunction of `f`: each top-level conjunct that is a disjunction
+/// (`phi1 | phi2 | ...`, flattened) and not an either-or goal (task::either_or) is expanded, and the
+/// branches are every choice of one disjunct per expanded conjunct, with the other conjuncts (in
+/// source order). Empty when no conjunct is such a disjunction, or when there would be more than
+/// task::kMaxAlternatives branches (they then stay unguided).
+inline std::vector<BranchText> task_branches(const stl::Formula& f, std::size_t xi, std::size_t yi) {
+  using stl::Kind;
+  auto flatten = [&](int id, Kind junction) {
+    std::vector<int> out;
+    stl::for_each_postorder(
+        f, id,
+        [&](int v) {
+          if (f.node(v).kind != junction) out.push_back(v);
+        },
+        [&](int v) { return f.node(v).kind == junction; });
+    return out;
+  };
+  const std::vector<int> conjuncts = flatten(f.root(), Kind::And);
+  std::vector<std::vector<int>> options;
+  std::vector<bool> expanded;
+  std::size_t count = 1;
+  for (int c : conjuncts) {
+    const bool split = f.node(c).kind == Kind::Or && task::either_or(f, c, xi, yi).size() < 2;
+    options.push_back(split ? flatten(c, Kind::Or) : std::vector<int>{c});
+    expanded.push_back(split);
+    count *= options.back().size();
+    if (count > task::kMaxAlternatives) return {};
+  }
+  if (count < 2) return {};
+  std::vector<BranchText> out;
+  for (std::size_t k = 0; k < count; ++k) {
+    BranchText b;
+    std::size_t rest = k;
+    for (std::size_t c = 0; c < conjuncts.size(); ++c) {
+      const int o = options[c][rest % options[c].size()];
+      rest /= options[c].size();
+      b.text += (b.text.empty() ? "(" : " & (") + f.to_string(o) + ")";
+      if (expanded[c])
+        for (int q : flatten(o, Kind::And)) b.origin.emplace_back(f.to_string(q), f.to_string(conjuncts[c]));
+    }
+    out.push_back(std::move(b));
+  }
+  return out;
+}
+
+}  // namespace detail
+
+template <Dynamics D>
+TaskWorld compile_conjunction(const D& dynamics, const world::Workspace& workspace, const stl::Formula& spec,
+                              const Vec2& p0);
+
 /// Compiles the task of `spec` for a model whose position is (x, y); without such signals the task
-/// has no goals (the planner then runs without a lead path). Throws InvalidArgument (field "spec")
-/// when a goal lies outside the workspace.
+/// has no goals (the planner then runs without a lead path). A task-level disjunction
+/// (detail::task_branches) gives one branch per conjunction, each compiled on its own (a branch whose
+/// goals miss the workspace can never be met and is dropped; a branch without goals has nothing for a
+/// lead path and leaves its disjunction unguided). Throws InvalidArgument (field "spec") when a goal
+/// lies outside the workspace (in every branch).
 template <Dynamics D>
 TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, const stl::Formula& spec,
                        const Vec2& p0) {
-  TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}, {}};
+  const int xi = detail::signal_index(dynamics, "x");
+  const int yi = detail::signal_index(dynamics, "y");
+  if (xi < 0 || yi < 0 || spec.empty() || spec.root() < 0)
+    return compile_conjunction(dynamics, workspace, spec, p0);
+  const auto texts = detail::task_branches(spec, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
+  if (texts.empty()) return compile_conjunction(dynamics, workspace, spec, p0);
+  std::vector<std::string> names;
+  for (const auto& n : dynamics.state_names()) names.emplace_back(n);
+  TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}, {}, {}, 0, {}};
+  std::exception_ptr first_error;
+  auto note_unguided = [&](const std::string& text) {
+    if (std::find(task.unguided.begin(), task.unguided.end(), text) == task.unguided.end())
+      task.unguided.push_back(text);
+  };
+  for (const auto& b : texts) {
+    std::optional<TaskWorld> w;
+    try {
+      w = compile_task(dynamics, workspace, stl::parse(b.text, names), p0);
+    } catch (const InvalidArgument&) {
+      if (!first_error) first_error = std::current_exception();
+      continue;
+    }
+    // The branch's unguided conjuncts, named as the original top-level conjuncts they come from.
+    auto original = [&](const std::string& text) {
+      for (const auto& [sub, from] : b.origin)
+        if (sub == text) return from;
+      return text;
+    };
+    // Its goals' formula nodes are those of the branch's own formula: not to be read in `spec`.
+    auto forget = [](TaskWorld& t) {
+      for (auto& g : t.goals) g.formula_node = -1;
+      for (auto& c : t.choices)
+        for (auto& g : c.alternatives) g.formula_node = -1;
+    };
+    forget(*w);
+    for (auto& sub : w->branches) forget(sub);
+    for (const auto& u : w->unguided) note_unguided(original(u));
+    if (w->goals.empty())
+      for (const auto& [sub, from] : b.origin) note_unguided(from);
+    if (w->branches.empty()) {
+      task.branches.push_back(std::move(*w));
+    } else {
+      for (auto& sub : w->branches) task.branches.push_back(std::move(sub));
+    }
+  }
+  if (task.branches.empty()) std::rethrow_exception(first_error);
+  if (task.branches.size() == 1) {  // the others can never be met: the task is the one left
+    TaskWorld only = std::move(task.branches.front());
+    only.unguided = std::move(task.unguided);
+    return only;
+  }
+  for (const auto& b : task.branches) task.goals.insert(task.goals.end(), b.goals.begin(), b.goals.end());
+  return task;
+}
+
+/// Compiles one conjunction (compile_task without task-level disjunctions).
+template <Dynamics D>
+TaskWorld compile_conjunction(const D& dynamics, const world::Workspace& workspace, const stl::Formula& spec,
+                              const Vec2& p0) {
+  TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}, {}, {}, 0, {}};
   const int xi = detail::signal_index(dynamics, "x");
   const int yi = detail::signal_index(dynamics, "y");
   if (xi >= 0 && yi >= 0) {
@@ -286,6 +502,50 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
       if (t.kind == task::Template::Choice)
         task.choices.push_back(TaskWorld::Choice{first_extra + j, t.alternatives});
     }
+    // Stay-withins: R's outside is kept out of during [a,b]; a > 0 adds the goal "in R by a".
+    const std::size_t template_goals_end = task.goals.size();
+    for (const auto& w : tasks.guidance.stay_within) {
+      const Vec2 lo = w.lo.cwiseMax(workspace.lo()), hi = w.hi.cwiseMin(workspace.hi());
+      const bool later = w.interval.a > 0;
+      if (!(lo.array() < hi.array()).all() || (later && !std::isfinite(w.interval.b)) ||
+          (later && task.goals.size() + 1 > task::kMaxTemplateGoals)) {
+        // R misses the workspace (unsatisfiable), `G[a,inf] R` (every later goal would have to be in
+        // R: not a lead path's constraint), or no goal is left.
+        task.unguided.push_back(spec.to_string(w.origin));
+        continue;
+      }
+      task.stay_within.push_back(TimedRegion{Region::box(lo, hi), w.interval.a, w.interval.b});
+      if (later) {
+        // The lead goes to the point of R nearest the start (kept 0.5 m inside), not R's middle: R
+        // may be a whole room.
+        TimedGoal g;
+        g.region = Region::box(lo, hi);
+        const Vec2 in_lo = (lo.array() + 0.5).min(0.5 * (lo + hi).array());
+        const Vec2 in_hi = (hi.array() - 0.5).max(0.5 * (lo + hi).array());
+        g.region.center = p0.cwiseMax(in_lo).cwiseMin(in_hi);
+        // Arrive shortly before the stay begins, so that CandidatePlans puts the goals whose windows
+        // close before it first (arriving earlier and leaving again would be outside R at a).
+        g.a = std::max(0.0, w.interval.a - kStayArrival);
+        g.b = w.interval.a;
+        g.formula_node = w.origin;
+        task.goals.push_back(g);
+        task.dwell.push_back(0.0);
+      }
+      const bool always = stl::covers_lead(w.interval, task.goals);
+      for (const Region& piece : outside_boxes(w.lo, w.hi, workspace.lo(), workspace.hi())) {
+        // Goals may lie outside R (visited before a or after b), and so may the start when a > 0 (R is
+        // reached by the goal above): only a start outside R at a = 0 decides here.
+        const Region wide = grown(piece, kKeepOutMargin);
+        const Region& r = !later && wide.contains(p0) ? piece : wide;
+        if (!later && r.contains(p0)) continue;  // outside R when it must be in: left to the cost
+        if (always) {
+          add_obstacle(task.lead_world, r);
+        } else {
+          task.timed_keep_out.push_back(TimedRegion{r, w.interval.a, w.interval.b});
+          ++task.outside_pieces;
+        }
+      }
+    }
     for (const Region& bare : task.keep_out) {
       const auto avoid = avoided(bare);
       if (!avoid) continue;
@@ -303,7 +563,17 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
       }
     }
     std::erase_if(task.choices, [](const TaskWorld::Choice& c) { return c.alternatives.size() < 2; });
-    task.goal_labels = goal_labels(task.goals, tasks.extra);  // the windows of the kept first alternatives
+    // The windows of the kept first alternatives; then the stay-withins' goals.
+    task.goal_labels =
+        goal_labels(std::span<const TimedGoal>(task.goals).first(template_goals_end), tasks.extra);
+    for (std::size_t i = 0; i < template_goals_end; ++i) {  // a choice left with one region is a plain goal
+      const bool choice = std::any_of(task.choices.begin(), task.choices.end(),
+                                      [&](const TaskWorld::Choice& c) { return c.goal == i; });
+      if (!choice && task.goal_labels[i].ends_with(" either"))
+        task.goal_labels[i].resize(task.goal_labels[i].size() - 7);
+    }
+    for (std::size_t i = template_goals_end; i < task.goals.size(); ++i)
+      task.goal_labels.push_back(window_label(i, task.goals[i]) + " in (stay-within)");
   } else {
     task.unguided = stl::top_level_conjuncts(spec);
   }

@@ -127,10 +127,136 @@ inline bool add_box_atom(const Formula& f, int id, std::size_t xi, std::size_t y
   return true;
 }
 
+/// An affine function ax x + ay y + c of the signals x and y.
+struct Affine {
+  double ax = 0.0, ay = 0.0, c = 0.0;
+};
+
+/// Expression `id` as an affine function of x and y (numbers, x, y, unary -, +, -, * and / by a
+/// constant); nullopt for anything else.
+inline std::optional<Affine> affine_of(const Formula& f, int id, std::size_t xi, std::size_t yi) {
+  if (!is_expression(f.node(id).kind)) return std::nullopt;
+  std::vector<Affine> st;
+  bool ok = true;
+  for_each_postorder(
+      f, id,
+      [&](int v) {
+        if (!ok) return;
+        const Node& n = f.node(v);
+        switch (n.kind) {
+          case Kind::Number:
+            st.push_back({0.0, 0.0, n.number});
+            return;
+          case Kind::Signal: {
+            const int ax = axis_of(f, v, xi, yi);
+            if (ax < 0) ok = false;
+            st.push_back({ax == 0 ? 1.0 : 0.0, ax == 1 ? 1.0 : 0.0, 0.0});
+            return;
+          }
+          case Kind::Neg:
+            st.back() = {-st.back().ax, -st.back().ay, -st.back().c};
+            return;
+          case Kind::Add:
+          case Kind::Sub:
+          case Kind::Mul:
+          case Kind::Div: {
+            const Affine r = st.back();
+            st.pop_back();
+            Affine& l = st.back();
+            const double s = n.kind == Kind::Sub ? -1.0 : 1.0;
+            if (n.kind == Kind::Add || n.kind == Kind::Sub) {
+              l = {l.ax + s * r.ax, l.ay + s * r.ay, l.c + s * r.c};
+            } else if (n.kind == Kind::Mul && r.ax == 0.0 && r.ay == 0.0) {
+              l = {l.ax * r.c, l.ay * r.c, l.c * r.c};
+            } else if (n.kind == Kind::Mul && l.ax == 0.0 && l.ay == 0.0) {
+              l = {r.ax * l.c, r.ay * l.c, r.c * l.c};
+            } else if (n.kind == Kind::Div && r.ax == 0.0 && r.ay == 0.0 && r.c != 0.0) {
+              l = {l.ax / r.c, l.ay / r.c, l.c / r.c};
+            } else {
+              ok = false;
+            }
+            return;
+          }
+          default:
+            ok = false;
+            return;
+        }
+      },
+      [&](int) { return ok; });
+  if (!ok || st.size() != 1 || !std::isfinite(st[0].ax) || !std::isfinite(st[0].ay) ||
+      !std::isfinite(st[0].c))
+    return std::nullopt;
+  return st[0];
+}
+
+/// The convex polygon that the conjunction (`junction` And) or, with `complement`, the outside of the
+/// disjunction (`junction` Or, each atom read negated) of the half-planes under `id` is; nullopt when an
+/// atom is not linear in x and y, or the polygon is empty, unbounded, or has more than
+/// kMaxPolygonVertices vertices. Half-planes are clipped off a large square, counter-clockwise.
+inline std::optional<Region> polygon_of(const Formula& f, int id, std::size_t xi, std::size_t yi,
+                                        bool complement) {
+  const Kind junction = complement ? Kind::Or : Kind::And;
+  constexpr double kFar = 1e6;
+  std::vector<Vec2> poly{Vec2(-kFar, -kFar), Vec2(kFar, -kFar), Vec2(kFar, kFar), Vec2(-kFar, kFar)};
+  bool ok = true;
+  // Keeps the part of the polygon where ax x + ay y + c <= 0.
+  auto clip = [&](const Affine& h) {
+    auto value = [&](const Vec2& p) { return h.ax * p.x() + h.ay * p.y() + h.c; };
+    std::vector<Vec2> out;
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const Vec2& p = poly[i];
+      const Vec2& q = poly[(i + 1) % poly.size()];
+      const double vp = value(p), vq = value(q);
+      if (vp <= 0) out.push_back(p);
+      if ((vp < 0 && vq > 0) || (vp > 0 && vq < 0)) out.push_back(p + (vp / (vp - vq)) * (q - p));
+    }
+    poly = std::move(out);
+  };
+  for_each_postorder(
+      f, id,
+      [&](int v) {
+        const Node& n = f.node(v);
+        if (!ok || n.kind == junction) return;
+        if (!is_comparison(n.kind)) {
+          ok = false;
+          return;
+        }
+        const auto l = affine_of(f, f.child(v, 0), xi, yi), r = affine_of(f, f.child(v, 1), xi, yi);
+        if (!l || !r) {
+          ok = false;
+          return;
+        }
+        // l <= r (or l >= r), read negated when complement: the half-plane sign * (l - r) <= 0.
+        const bool le = (n.kind == Kind::Le || n.kind == Kind::Lt) != complement;
+        const double sign = le ? 1.0 : -1.0;
+        const Affine h{sign * (l->ax - r->ax), sign * (l->ay - r->ay), sign * (l->c - r->c)};
+        if (h.ax == 0.0 && h.ay == 0.0) {
+          ok = false;  // a constant comparison: no region
+          return;
+        }
+        clip(h);
+      },
+      [&](int v) { return ok && f.node(v).kind == junction; });
+  if (!ok) return std::nullopt;
+  // Drop repeated vertices (a clip through a vertex), then check what is left.
+  std::vector<Vec2> v;
+  for (const Vec2& p : poly)
+    if (v.empty() || (p - v.back()).norm() > 1e-9) v.push_back(p);
+  while (v.size() > 1 && (v.front() - v.back()).norm() <= 1e-9) v.pop_back();
+  if (v.size() < 3 || v.size() > kMaxPolygonVertices) return std::nullopt;
+  for (const Vec2& p : v)
+    if (std::abs(p.x()) >= 0.5 * kFar || std::abs(p.y()) >= 0.5 * kFar) return std::nullopt;  // unbounded
+  double area = 0.0;
+  for (std::size_t i = 0; i < v.size(); ++i) area += cross(Vec2::Zero(), v[i], v[(i + 1) % v.size()]);
+  if (!(area > 1e-12)) return std::nullopt;
+  return Region::polygon(v);
+}
+
 /// The region of a goal's operand: `dist((x,y),(cx,cy)) <= r` (or `<`, `r >= dist`, `r > dist`),
-/// or a conjunction of bounds on x and y giving a bounded non-empty box. With `complement`, the
-/// region whose outside the operand is: `dist(...) > r`, or a disjunction of negated bounds such as
-/// `x < 4 | x > 6 | y < 3 | y > 7` (the normal form of `!(box)`), in any order and on either side.
+/// a conjunction of bounds on x and y giving a bounded non-empty box, or else a conjunction of
+/// half-planes linear in x and y (`x + y <= 9`, `2*x - y >= 1`) giving a bounded convex polygon. With
+/// `complement`, the region whose outside the operand is: `dist(...) > r`, or a disjunction of negated bounds
+/// such as `x < 4 | x > 6 | y < 3 | y > 7` (the normal form of `!(box)`), in any order and on either side.
 inline std::optional<Region> region_of(const Formula& f, int id, std::size_t xi, std::size_t yi,
                                        bool complement = false) {
   const Node& n = f.node(id);
@@ -156,7 +282,7 @@ inline std::optional<Region> region_of(const Formula& f, int id, std::size_t xi,
         if (ok && f.node(v).kind != junction) ok = add_box_atom(f, v, xi, yi, box, complement);
       },
       [&](int v) { return ok && f.node(v).kind == junction; });
-  if (!ok) return std::nullopt;
+  if (!ok) return polygon_of(f, id, xi, yi, complement);  // some half-plane is not axis-aligned
   for (int ax = 0; ax < 2; ++ax)
     if (!std::isfinite(box.lo[ax]) || !std::isfinite(box.hi[ax]) || box.lo[ax] > box.hi[ax])
       return std::nullopt;
@@ -247,6 +373,42 @@ inline bool covers_lead(const Interval& i, std::span<const TimedGoal> goals) {
   return true;
 }
 
+/// A stay-within `G[a,b] R` of the original formula: R a conjunction of bounds on x and y (a box, or
+/// a half-plane or strip when some sides are missing: those bounds are +-inf).
+struct StayWithin {
+  Vec2 lo = Vec2::Constant(-kInf);
+  Vec2 hi = Vec2::Constant(kInf);
+  Interval interval;
+  int origin = -1;  ///< node id of the top-level conjunct
+};
+
+/// The stay-within region of conjunct `id` (`G_I` of a conjunction of bounds on x and y with at least
+/// one finite, non-empty), nullopt for anything else. Discs are not stay-withins the lead path can
+/// be kept in with boxes (their outside is no union of boxes): they stay unguided.
+inline std::optional<StayWithin> stay_within_of(const Formula& f, int id, std::size_t x_index,
+                                                std::size_t y_index) {
+  const Node& n = f.node(id);
+  if (n.kind != Kind::Always) return std::nullopt;
+  const int body = f.child(id, 0);
+  if (!is_comparison(f.node(body).kind) && f.node(body).kind != Kind::And) return std::nullopt;
+  detail::BoxBounds box;
+  bool ok = true;
+  for_each_postorder(
+      f, body,
+      [&](int v) {
+        if (ok && f.node(v).kind != Kind::And) ok = detail::add_box_atom(f, v, x_index, y_index, box);
+      },
+      [&](int v) { return ok && f.node(v).kind == Kind::And; });
+  if (!ok) return std::nullopt;
+  bool finite = false;
+  for (int ax = 0; ax < 2; ++ax) {
+    if (box.lo[ax] > box.hi[ax]) return std::nullopt;
+    finite = finite || std::isfinite(box.lo[ax]) || std::isfinite(box.hi[ax]);
+  }
+  if (!finite) return std::nullopt;
+  return StayWithin{Vec2(box.lo[0], box.lo[1]), Vec2(box.hi[0], box.hi[1]), n.interval, id};
+}
+
 /// What the task layer takes from a specification for the lead path.
 struct Guidance {
   Fragment fragment;                   ///< goals (from the original formula, as before)
@@ -255,14 +417,17 @@ struct Guidance {
   /// The keep-outs active for part of the lead path only, with an end (`G[a,b] !R`, b finite): the lead
   /// path's schedule waits for them (geometric/timed_lead.hpp).
   std::vector<KeepOut> timed_obstacles;
+  /// Stay-withins `G[a,b] R`, R of bounds on x and y: the lead path keeps out of R's outside during
+  /// [a,b] (planner/task_world.hpp cuts that outside into boxes of the workspace).
+  std::vector<StayWithin> stay_within;
   std::vector<std::string> unguided;  ///< original top-level conjuncts not (wholly) turned into guidance
 };
 
 /// Goals, keep-outs and the unguided rest of `f` over signals x_index, y_index. An original top-level
 /// conjunct is guided when it is a goal, or when every piece of its normal form is a keep-out that
 /// holds for the whole lead path (`G(!A & !B)` is two of them) or a keep-out with an end, which the
-/// schedule waits for; otherwise it is listed, as the parser prints it (FORMATS.md section 4,
-/// `unguided_conjuncts`).
+/// schedule waits for, or when it is a stay-within (stay_within_of); otherwise it is listed, as the parser
+/// prints it (FORMATS.md section 4, `unguided_conjuncts`).
 inline Guidance guidance(const Formula& f, std::size_t x_index, std::size_t y_index) {
   Guidance g;
   if (f.empty() || f.root() < 0) return g;
@@ -278,6 +443,11 @@ inline Guidance guidance(const Formula& f, std::size_t x_index, std::size_t y_in
     } else if (std::isfinite(k.interval.b)) {
       ++guided[static_cast<std::size_t>(k.origin)];
       g.timed_obstacles.push_back(k);
+    }
+  for (int id : g.fragment.other_conjuncts)
+    if (auto w = stay_within_of(f, id, x_index, y_index)) {
+      g.stay_within.push_back(*w);
+      guided[static_cast<std::size_t>(id)] = pieces[static_cast<std::size_t>(id)];
     }
   for (int id : g.fragment.other_conjuncts) {
     const auto i = static_cast<std::size_t>(id);

@@ -77,16 +77,26 @@ struct CandidateOptions {
 
 namespace detail {
 
-/// Euclidean distance between two regions (0 when they overlap); exact for disc/box pairs.
 /// Whether two regions are the same set (same kind and parameters).
 inline bool same_region(const Region& p, const Region& q) noexcept {
   if (p.kind != q.kind) return false;
   if (p.kind == Region::Kind::Circle) return p.center == q.center && p.radius == q.radius;
+  if (p.kind == Region::Kind::Polygon) {
+    if (p.vertex_count != q.vertex_count) return false;
+    for (std::size_t i = 0; i < p.vertex_count; ++i)
+      if (p.vertices[i] != q.vertices[i]) return false;
+    return true;
+  }
   return p.min == q.min && p.max == q.max;
 }
 
-inline double region_gap(const Region& p, const Region& q) noexcept {
+/// Euclidean distance between two regions (0 when they overlap); exact for disc/box pairs, a lower
+/// bound when a polygon is involved.
+inline double region_gap(const Region& p0, const Region& q0) noexcept {
   using K = Region::Kind;
+  // A polygon counts as its bounding box: a lower bound of the gap, as deadline pruning needs.
+  auto hull = [](const Region& r) { return r.kind == K::Polygon ? Region::box(r.min, r.max) : r; };
+  const Region p = hull(p0), q = hull(q0);
   if (p.kind == K::Circle && q.kind == K::Circle)
     return std::max(0.0, (p.center - q.center).norm() - p.radius - q.radius);
   if (p.kind == K::Box && q.kind == K::Box) {

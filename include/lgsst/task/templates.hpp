@@ -3,10 +3,10 @@
 /// goals of the lead path, besides the paper's reach `F[a,b] R`:
 ///
 /// - reach-and-stay `F[a,b] G[c,d] R`: a goal R with window [a+c, b+c] (the stay must start then) and
-///   a dwell of d - c (recorded; the schedule does not hold the robot there yet: partly guided);
+///   a dwell of d - c (the schedule holds the robot there that long: geometric/timed_lead.hpp);
 /// - precedence `phi U[a,b] K`: K is a goal with window [a,b] (until needs K then); when phi keeps out
 ///   of a region D (`!D`, or D's outside written out), D is K's *door*: an obstacle for the lead
-///   path's sub-paths before K (planner/order_search.hpp), free after; any other phi is left to the cost;
+///   path's sub-paths before K (planner/geo_planner.hpp), free after; any other phi is left to the cost;
 /// - bounded recurrence `G[a,b] F[0,c] R`: unrolled into the fewest visits of R with fixed windows
 ///   such that every t in [a,b] has a visit in [t, t+c] (a sufficient condition, so fully guided);
 /// - sequence `F[a,b](R1 & F[c,d] R2)`, nested to any depth (`F[a,b](R1 & F[c,d](R2 & F[e,f] R3))`):
@@ -19,6 +19,9 @@
 ///   its window; the high-level planner plans each combination of alternatives times each visiting
 ///   order, ranked together (planner/task_world.hpp). At most kMaxAlternatives combinations: a choice
 ///   that would exceed it stays unguided.
+///
+/// Stay-withins `G[a,b] R` and task-level disjunctions `phi1 | phi2` need the workspace or the model's
+/// signal names: planner/task_world.hpp compiles them.
 ///
 /// Goals only guide: the formula planned and checked stays the original one.
 
