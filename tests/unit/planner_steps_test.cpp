@@ -323,6 +323,11 @@ TEST_CASE("compile_task: stay-withins keep the lead path inside their region", "
   CHECK(!always.lead_world.valid(Vec2(5, 5.8)));
   CHECK(!always.lead_world.valid(Vec2(0.2, 3)));
   CHECK(always.goals.size() == 1);
+  // A goal overlapping R from outside (its centre beyond R's edge): that piece is no obstacle.
+  const auto overlap = lgsst::compile_task(
+      kCar, ws, parse("G(y <= 6 & x >= 0.5) & F[0,30](dist((x,y),(5,6.2)) <= 0.5)"), Vec2(1, 1));
+  CHECK(overlap.lead_world.valid(Vec2(5, 6.2)));
+  CHECK(!overlap.lead_world.valid(Vec2(0.4, 3)));  // the other piece still is
   // For a while from t = 0: the outside pieces are keep-outs for a while (the schedule waits before
   // leaving R); a half-plane has one piece.
   const auto early = lgsst::compile_task(

@@ -109,7 +109,7 @@ class TimedLead {
 
   /// Speed that would bring a state at `p` (of layer `layer`) at time `t` to the next knot of its
   /// sub-path (a wait's start or end, the goal) on schedule: 0 while early in a goal region (or
-  /// staying there), +inf when already late.
+  /// staying there) and past a wait's knot before its time, +inf when already late.
   double desired_speed(int layer, const Vec2& p, double t) const noexcept {
     std::size_t i;
     double s;
@@ -127,6 +127,9 @@ class TimedLead {
     const auto& kt = knot_t_[i];
     std::size_t k = 1;
     while (k + 1 < ks.size() && !(s < ks[k])) ++k;
+    // Past a wait's knot before its time (the end of a wait before a keep-out, reached early by a
+    // state a little off the path): hold, or the state would enter the keep-out before it ends.
+    if (k >= 2 && t < kt[k - 1]) return 0.0;
     const double remaining = ks[k] - s;
     const double left = kt[k] - t;
     if (left <= 1e-9) return remaining > 1e-9 ? kInf : 0.0;
@@ -216,21 +219,27 @@ class TimedLead {
   }
 
  private:
+  /// A stretch [s_in, s_out] of a sub-path inside a time-varying keep-out active during [a, b].
+  struct Crossing {
+    double s_in, s_out, a, b;
+  };
+
+  /// Every crossing of sub-path i through the keep-outs with an end, in order along it.
+  std::vector<Crossing> crossings_of(std::size_t i, std::span<const TimedRegion> keep_outs) const {
+    std::vector<Crossing> out;
+    for (const TimedRegion& k : keep_outs) {
+      if (!std::isfinite(k.b)) continue;
+      for (const auto& [s_in, s_out] : stretches_inside(i, k.region)) out.push_back({s_in, s_out, k.a, k.b});
+    }
+    std::sort(out.begin(), out.end(), [](const Crossing& x, const Crossing& y) { return x.s_in < y.s_in; });
+    return out;
+  }
+
   /// Appends to sub-path i's knots, in order along it, a wait before every time-varying keep-out whose
   /// nominal traversal would overlap its interval (keep-outs without an end, or entered at the
   /// departure itself, cannot be waited for: left to the cost).
   void add_waits(std::size_t i, std::span<const TimedRegion> keep_outs, double v) {
-    struct Crossing {
-      double s_in, s_out, a, b;
-    };
-    std::vector<Crossing> crossings;
-    for (const TimedRegion& k : keep_outs) {
-      if (!std::isfinite(k.b)) continue;
-      for (const auto& [s_in, s_out] : stretches_inside(i, k.region))
-        crossings.push_back({s_in, s_out, k.a, k.b});
-    }
-    std::sort(crossings.begin(), crossings.end(),
-              [](const Crossing& x, const Crossing& y) { return x.s_in < y.s_in; });
+    const std::vector<Crossing> crossings = crossings_of(i, keep_outs);
     auto& ks = knot_s_[i];
     auto& kt = knot_t_[i];
     for (const Crossing& c : crossings) {
@@ -253,17 +262,7 @@ class TimedLead {
   /// and the goal lies beyond it (the slack is then spent after it), else a wait before it until the
   /// interval has ended (as add_waits).
   void spend_slack(std::size_t i, std::span<const TimedRegion> keep_outs, double v, double target) {
-    struct Crossing {
-      double s_in, s_out, a, b;
-    };
-    std::vector<Crossing> crossings;
-    for (const TimedRegion& k : keep_outs) {
-      if (!std::isfinite(k.b)) continue;
-      for (const auto& [s_in, s_out] : stretches_inside(i, k.region))
-        crossings.push_back({s_in, s_out, k.a, k.b});
-    }
-    std::sort(crossings.begin(), crossings.end(),
-              [](const Crossing& x, const Crossing& y) { return x.s_in < y.s_in; });
+    const std::vector<Crossing> crossings = crossings_of(i, keep_outs);
     auto& ks = knot_s_[i];
     auto& kt = knot_t_[i];
     const double total = cumulative_[i].back();

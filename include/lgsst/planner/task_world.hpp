@@ -539,7 +539,9 @@ TaskWorld compile_conjunction(const D& dynamics, const world::Workspace& workspa
         const Region& r = !later && wide.contains(p0) ? piece : wide;
         if (!later && r.contains(p0)) continue;  // outside R when it must be in: left to the cost
         if (always) {
-          add_obstacle(task.lead_world, r);
+          // For the whole lead path, an obstacle: the bare piece when the grown one holds a goal's
+          // centre (a goal that overlaps R from outside it), none when the bare one does (the cost).
+          if (const auto avoid = avoided(piece)) add_obstacle(task.lead_world, *avoid);
         } else {
           task.timed_keep_out.push_back(TimedRegion{r, w.interval.a, w.interval.b});
           ++task.outside_pieces;
