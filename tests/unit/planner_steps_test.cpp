@@ -228,7 +228,7 @@ TEST_CASE("compile_task: a task-level disjunction becomes one branch per conjunc
   REQUIRE(task.branches.size() == 2);
   REQUIRE(task.alternatives() == 2);
   CHECK(task.unguided.empty());
-  CHECK(task.unguided_goals().empty());  // no goal belongs to both
+  CHECK(task.unguided_goals().empty());  // the formula alone has no fragment goal
   CHECK(task.goals.size() == 3);         // every branch's, for the horizon
   CHECK(task.goals_of(0).size() == 2);
   CHECK(task.goals_of(0)[1].region.center == Vec2(1, 8));
@@ -262,8 +262,18 @@ TEST_CASE("compile_task: a task-level disjunction becomes one branch per conjunc
     CHECK(b.choices.size() == 1);
     CHECK(b.goals.size() == 2);
   }
+  // The unguided tree keeps the goals plain SST-STL always had: none of the either-or conjunct.
+  CHECK(t2.unguided_goals().empty());
   REQUIRE(t2.unguided.size() == 1);
   CHECK(t2.unguided[0] == inner.to_string(inner.child(inner.root(), 0)));
+
+  // A fragment goal outside the disjunction stays a goal of the unguided tree.
+  const auto t4 = lgsst::compile_task(
+      kCar, ws, parse("(F[0,30](dist((x,y),(8,8)) <= 0.5) | G(x <= 9)) & F[0,60](dist((x,y),(5,9)) <= 0.5)"),
+      p0);
+  REQUIRE(t4.branches.size() == 2);
+  REQUIRE(t4.unguided_goals().size() == 1);
+  CHECK(t4.unguided_goals()[0].region.center == Vec2(5, 9));
 
   // A branch that can never be met (its goal outside the workspace) is dropped; the one left is the task.
   const auto one = lgsst::compile_task(

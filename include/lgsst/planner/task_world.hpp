@@ -171,6 +171,9 @@ struct TaskWorld {
   /// branch's goals (for the horizon), `unguided` the original top-level conjuncts some branch leaves
   /// unguided, and the other members are empty (see branch_of).
   std::vector<TaskWorld> branches;
+  /// With branches: the goals of the unguided SST-STL tree, those of the original formula compiled as
+  /// one conjunction (the fragment goals outside the disjunction, which plain SST-STL always had).
+  std::vector<TimedGoal> common_goals;
 
   /// How many alternatives there are (1 without choices and branches).
   std::size_t alternatives() const noexcept {
@@ -194,7 +197,7 @@ struct TaskWorld {
   /// goal for such a conjunct before either-or goals were templates, and so still does).
   std::vector<TimedGoal> unguided_goals() const {
     std::vector<TimedGoal> out;
-    if (!branches.empty()) return out;  // no goal belongs to every branch
+    if (!branches.empty()) return common_goals;
     for (std::size_t i = 0; i < goals.size(); ++i) {
       bool choice = false;
       for (const auto& c : choices) choice = choice || c.goal == i;
@@ -400,7 +403,7 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
   if (texts.empty()) return compile_conjunction(dynamics, workspace, spec, p0);
   std::vector<std::string> names;
   for (const auto& n : dynamics.state_names()) names.emplace_back(n);
-  TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}, {}, {}, 0, {}};
+  TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}, {}, {}, 0, {}, {}};
   std::exception_ptr first_error;
   auto note_unguided = [&](const std::string& text) {
     if (std::find(task.unguided.begin(), task.unguided.end(), text) == task.unguided.end())
@@ -444,6 +447,10 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
     return only;
   }
   for (const auto& b : task.branches) task.goals.insert(task.goals.end(), b.goals.begin(), b.goals.end());
+  try {  // the unguided tree's goals, as without branches
+    task.common_goals = compile_conjunction(dynamics, workspace, spec, p0).unguided_goals();
+  } catch (const InvalidArgument&) {
+  }
   return task;
 }
 
@@ -451,7 +458,7 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
 template <Dynamics D>
 TaskWorld compile_conjunction(const D& dynamics, const world::Workspace& workspace, const stl::Formula& spec,
                               const Vec2& p0) {
-  TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}, {}, {}, 0, {}};
+  TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}, {}, {}, 0, {}, {}};
   const int xi = detail::signal_index(dynamics, "x");
   const int yi = detail::signal_index(dynamics, "y");
   if (xi >= 0 && yi >= 0) {
