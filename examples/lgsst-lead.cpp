@@ -86,6 +86,12 @@ std::string order_text(const std::vector<int>& order) {
   return s;
 }
 
+std::string point_text(const lgsst::Vec2& p) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "(%g, %g)", p.x(), p.y());
+  return buf;
+}
+
 /// "disc centre (x, y) radius r", "box [x0, x1] x [y0, y1]" or "polygon (x, y) (x, y) ...".
 std::string region_text(const lgsst::Region& r) {
   char buf[160];
@@ -340,10 +346,15 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
         const auto times = lead.arrival_times(model.max_speed());
         for (std::size_t i = 0; i < lead.subpaths().size(); ++i) {
           const int g = chosen.order[i];
+          // A stay-within's goal is targeted per order (plan_lead_path): say where.
+          std::string target;
+          if (static_cast<std::size_t>(g) >=
+              chosen_goals.size() - std::min(branch.stay_goals(), chosen_goals.size()))
+            target = " (target " + point_text(lead.subpaths()[i].back()) + ")";
           std::printf(
-              "  layer %2zu: sub-path to G%d, %zu vertices; at top speed G%d is reached at t = %.2f s "
+              "  layer %2zu: sub-path to G%d%s, %zu vertices; at top speed G%d is reached at t = %.2f s "
               "(window %s)\n",
-              2 * i, g, lead.subpaths()[i].size(), g, times[i],
+              2 * i, g, target.c_str(), lead.subpaths()[i].size(), g, times[i],
               window(chosen_goals[static_cast<std::size_t>(g)]).c_str());
           if (i + 1 < lead.subpaths().size()) std::printf("  layer %2zu: region of G%d\n", 2 * i + 1, g);
         }
@@ -374,7 +385,8 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
                         std::to_string(lead.num_layers()) + " layers)");
         scene.add_lead_path(lead, popt.sampler_radius, popt.propagation_radius);
         draw_world(static_cast<std::size_t>(chosen.alternative));
-        const auto drawn = lgsst::picture_goals(task, static_cast<std::size_t>(chosen.alternative));
+        auto drawn = lgsst::picture_goals(task, static_cast<std::size_t>(chosen.alternative));
+        lgsst::mark_lead_targets(lead, drawn.first);
         scene.add_goals(drawn.first, drawn.second);
         scene.add_note("candidate orders: " + std::to_string(plans.orders.size()) + " of " +
                        std::to_string(plans.permutations) + " permutations");

@@ -383,6 +383,77 @@ TEST_CASE("compile_task: stay-withins keep the lead path inside their region", "
   CHECK(forever.unguided.size() == 1);
 }
 
+TEST_CASE("stay-within goals: after the goals due by the stay, lead target on the way out", "[planner]") {
+  // spec-stay-within-4's shape: G0 is due by the stay's start and lies in R; G1 comes after the stay.
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(10, 10));
+  const Vec2 p0(1, 1.5);
+  const auto task =
+      lgsst::compile_task(kCar, ws,
+                          parse("F[0,25](dist((x,y),(8,8)) <= 0.5) & G[25,35](x >= 6 & y >= 6) & "
+                                "F[35,60](dist((x,y),(2,8)) <= 0.5)"),
+                          p0);
+  REQUIRE(task.goals.size() == 3);
+  REQUIRE(task.stay_goals() == 1);
+  const auto pre = lgsst::stay_precedences(task, task.goals);
+  REQUIRE(pre.size() == 1);  // G0 closes at 25 = a; G1 closes later
+  CHECK(pre[0].before == 0);
+  CHECK(pre[0].after == 2);
+  const auto c = lgsst::candidate_orders(task, p0, 1.5, far_deadline());
+  REQUIRE(c.orders.size() == 1);  // without the rule, G2 -> G0 -> G1 too (ranked first, never solved)
+  CHECK(c.orders[0].order == std::vector<int>{0, 2, 1});
+  CHECK(c.plans.explanation.find("closes by the time the stay-within begins") != std::string::npos);
+  // The lead goes from G0 towards G1 and targets R's inside where that way leaves it: (6.5, 8).
+  lgsst::geometric::RrtStarOptions ropt;
+  ropt.iterations = 2000;
+  lgsst::Rng rng(3);
+  const auto lead = lgsst::plan_lead_path(task, task.goals, p0, c.orders[0].order, ropt, rng);
+  CHECK((lead.subpaths()[1].back() - Vec2(6.5, 8)).norm() < 1e-9);
+  CHECK((lead.subpaths()[2].front() - Vec2(6.5, 8)).norm() < 1e-9);
+  // Two stays with the same start: one order between their goals, not a cycle.
+  const auto two = lgsst::compile_task(kCar, ws,
+                                       parse("G[20,30](x >= 6) & G[20,30](y >= 6) & "
+                                             "F[0,20](dist((x,y),(8,8)) <= 0.5)"),
+                                       p0);
+  REQUIRE(two.stay_goals() == 2);
+  const auto c2 = lgsst::candidate_orders(two, p0, 1.5, far_deadline());
+  REQUIRE(!c2.orders.empty());
+  for (const auto& o : c2.orders) CHECK(o.order.front() == 0);  // the reach, due by 20, first
+}
+
+TEST_CASE("stay_target: inside R, on the shortest way from the goal before to the goal after", "[planner]") {
+  lgsst::Rng rng(11);
+  int crossing = 0, missing = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Vec2 lo(rng.uniform(0, 8), rng.uniform(0, 8));
+    const Vec2 hi = lo + Vec2(rng.uniform(0.4, 4), rng.uniform(0.4, 4));
+    const lgsst::Region r = lgsst::Region::box(lo, hi);
+    const auto in = lgsst::stay_inside(r);
+    const Vec2 from(rng.uniform(0, 12), rng.uniform(0, 12)), next(rng.uniform(0, 12), rng.uniform(0, 12));
+    const bool last = rng.bernoulli(0.2);
+    const Vec2 p = lgsst::stay_target(r, from, last ? nullptr : &next);
+    REQUIRE((p - in.nearest(p)).norm() <= 1e-9);
+    if (!in.contains(from)) REQUIRE((p - from).norm() >= 1e-12);  // never the point before it
+    // Brute force over a 1 cm grid of the inside: no point is on a shorter way (the target's own
+    // boundary search is 1 cm apart too).
+    auto cost = [&](const Vec2& q) { return (q - from).norm() + (last ? 0.0 : (next - q).norm()); };
+    double best = lgsst::kInf;
+    for (double x = in.lo.x(); x <= in.hi.x() + 1e-12; x += 0.01)
+      for (double y = in.lo.y(); y <= in.hi.y() + 1e-12; y += 0.01) best = std::min(best, cost(Vec2(x, y)));
+    best = std::min(best, cost(in.hi));
+    // 0.1 m allowed for the "not within 0.1 m of where the lead comes from" rule.
+    REQUIRE(cost(p) <= best + (in.contains(from) ? 0.2 + 1e-9 : 0.02));
+    if (!last && !in.contains(from)) {
+      const double on_way = (p - from).norm() + (next - p).norm() - (next - from).norm();
+      if (on_way < 1e-9)
+        ++crossing;
+      else
+        ++missing;
+    }
+  }
+  CHECK(crossing > 20);
+  CHECK(missing > 20);
+}
+
 TEST_CASE("candidate_orders: an impossible deadline falls back to the precedence-respecting orders",
           "[planner]") {
   const auto possible = lgsst::compile_task(

@@ -455,3 +455,83 @@ TEST_CASE("candidate_plans: branch and bound keeps exactly the orders of the ful
   }
   REQUIRE(cut > 1000);  // the bound did cut
 }
+
+TEST_CASE("candidate_plans: known precedences drop exactly the orders that break them, and no cycle",
+          "[task]") {
+  // Oracle, written independently: the orders of the windows alone, filtered by each known pair in
+  // turn, a pair skipped when its later goal already reaches its earlier one in the graph of the
+  // windows' precedences and the pairs taken so far (depth-first search).
+  lgsst::Rng rng(77);
+  int skipped = 0, removed = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = static_cast<int>(rng.uniform_int(2, 6));
+    std::vector<TimedGoal> goals;
+    for (int i = 0; i < n; ++i)
+      goals.push_back(disc(rng.uniform(0, 10), rng.uniform(0, 10),
+                           static_cast<double>(rng.uniform_int(0, 10)), 0, rng.uniform(0.1, 0.8)));
+    for (auto& g : goals) g.b = g.a + static_cast<double>(rng.uniform_int(0, 12));
+    const auto nn = static_cast<std::size_t>(n);
+    std::vector<std::vector<bool>> edge(nn, std::vector<bool>(nn, false));
+    for (std::size_t i = 0; i < nn; ++i)
+      for (std::size_t j = 0; j < nn; ++j) edge[i][j] = i != j && goals[i].b < goals[j].a;
+    auto reaches = [&](std::size_t from, std::size_t to) {
+      std::vector<bool> seen(nn, false);
+      std::vector<std::size_t> stack{from};
+      while (!stack.empty()) {
+        const std::size_t k = stack.back();
+        stack.pop_back();
+        if (k == to) return true;
+        if (seen[k]) continue;
+        seen[k] = true;
+        for (std::size_t m = 0; m < nn; ++m)
+          if (edge[k][m]) stack.push_back(m);
+      }
+      return false;
+    };
+    CandidateOptions o;
+    o.prune_deadlines = false;
+    const auto base = order_set(lgsst::task::candidate_plans(goals, Vec2(5, 5), 1.5, o));
+    const int pairs = static_cast<int>(rng.uniform_int(1, 4));
+    std::vector<std::pair<int, int>> taken;
+    for (int k = 0; k < pairs; ++k) {
+      const auto i = static_cast<int>(rng.uniform_int(0, n - 1));
+      auto j = static_cast<int>(rng.uniform_int(0, n - 2));
+      if (j >= i) ++j;
+      o.known.push_back({i, j, "test"});
+      if (reaches(static_cast<std::size_t>(j), static_cast<std::size_t>(i))) {
+        ++skipped;
+        continue;
+      }
+      edge[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = true;
+      taken.emplace_back(i, j);
+    }
+    std::set<std::vector<int>> expected;
+    for (const auto& order : base) {
+      bool ok = true;
+      for (const auto& [i, j] : taken) {
+        const auto pi = std::find(order.begin(), order.end(), i),
+                   pj = std::find(order.begin(), order.end(), j);
+        ok = ok && pi < pj;
+      }
+      if (ok) expected.insert(order);
+    }
+    removed += static_cast<int>(base.size() - expected.size());
+    const auto p = lgsst::task::candidate_plans(goals, Vec2(5, 5), 1.5, o);
+    REQUIRE(order_set(p) == expected);
+    REQUIRE(!p.orders.empty());  // windows' precedences and the taken pairs are acyclic
+    for (const auto& [i, j] : taken)
+      REQUIRE(std::find(p.precedences.begin(), p.precedences.end(), std::make_pair(i, j)) !=
+              p.precedences.end());
+  }
+  REQUIRE(skipped > 20);  // the cycle guard is exercised
+  REQUIRE(removed > 100);
+
+  // A pair naming no goal is bad input.
+  CandidateOptions bad;
+  bad.known.push_back({0, 5, "test"});
+  REQUIRE_THROWS_AS(lgsst::task::candidate_plans(exp2_goals(), Vec2(0.5, 1), 1.5, bad),
+                    lgsst::InvalidArgument);
+  bad.known = {{1, 1, "test"}};
+  REQUIRE_THROWS_AS(lgsst::task::candidate_plans(exp2_goals(), Vec2(0.5, 1), 1.5, bad),
+                    lgsst::InvalidArgument);
+}

@@ -6,6 +6,7 @@
 /// the schedule stays in a reach-and-stay goal for its dwell time and waits before a time-varying
 /// keep-out until it ends. lgsst-lead prints and draws exactly what this returns.
 
+#include <algorithm>
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -38,9 +39,32 @@ inline std::vector<std::vector<bool>> shut_doors(const TaskWorld& task, std::spa
 /// TaskWorld::goals_of) in that order, each sub-path planned in task.lead_world plus the doors still
 /// shut before it. Throws lgsst::Error when a sub-path cannot be planned (an order that would pass a
 /// door before its key usually cannot).
-inline geometric::LeadPath plan_lead_path(const TaskWorld& task, std::span<const TimedGoal> goals,
+///
+/// Beyond the paper: the target of a stay-within's goal (its region's centre, which the sub-path leads
+/// to) is chosen for the order, on the way from the goal before to the goal after (stay_target).
+inline geometric::LeadPath plan_lead_path(const TaskWorld& task, std::span<const TimedGoal> goals0,
                                           const Vec2& p0, std::span<const int> order,
                                           const geometric::RrtStarOptions& options, Rng& rng) {
+  std::vector<TimedGoal> moved;
+  std::span<const TimedGoal> goals = goals0;
+  const std::size_t first_stay = goals0.size() - std::min(task.stay_goals(), goals0.size());
+  if (first_stay < goals0.size()) {
+    moved.assign(goals0.begin(), goals0.end());
+    Vec2 from = p0;
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      const auto g = static_cast<std::size_t>(order[i]);
+      if (g >= moved.size()) break;  // LeadPath::plan names the bad order
+      if (g >= first_stay) {
+        const Vec2* next = nullptr;
+        if (i + 1 < order.size() && static_cast<std::size_t>(order[i + 1]) < moved.size())
+          next = &moved[static_cast<std::size_t>(order[i + 1])].region.center;
+        const Vec2 p = stay_target(moved[g].region, from, next);
+        if (task.lead_world.valid(p)) moved[g].region.center = p;
+      }
+      from = moved[g].region.center;
+    }
+    goals = moved;
+  }
   if (task.doors.empty()) return geometric::LeadPath::plan(task.lead_world, p0, goals, order, options, rng);
   // One world per run of sub-paths with the same doors shut.
   const auto shut = shut_doors(task, order);
@@ -57,6 +81,18 @@ inline geometric::LeadPath plan_lead_path(const TaskWorld& task, std::span<const
   return geometric::LeadPath::plan_per_subpath(
       [&](std::size_t i) -> const world::Workspace& { return worlds[world_of[i]]; }, p0, goals, order,
       options, rng);
+}
+
+/// Sets each goal's centre (`goals` in the planner's numbering, possibly followed by other regions
+/// for pictures) to where `lead` went to it: a stay-within's goal is targeted per order (above), so
+/// that pictures mark where the sub-paths end.
+inline void mark_lead_targets(const geometric::LeadPath& lead, std::vector<TimedGoal>& goals) {
+  const auto& regions = lead.goal_regions();
+  const auto& order = lead.order();
+  for (std::size_t i = 0; i < order.size() && i < regions.size(); ++i) {
+    const auto g = static_cast<std::size_t>(order[i]);
+    if (g < goals.size()) goals[g].region.center = regions[i].center;
+  }
 }
 
 /// The schedule of `lead` (planned for `order` through `goals`) at nominal speed `speed`: the goals' windows

@@ -235,6 +235,8 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
       if (result.diagnostics) detail::draw_task(task, alt, *result.diagnostics);
     }
   }
+  if (chosen >= 0 && result.diagnostics && result.diagnostics->lead)
+    mark_lead_targets(*result.diagnostics->lead, result.diagnostics->goals);
   detail::recheck(dynamics, spec, options, x0, result);
   result.statistics.planning_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -115,6 +115,73 @@ inline void add_obstacle(world::Workspace& ws, const Region& r) {
   }
 }
 
+/// The box a stay-within's lead target is chosen in: R (a box) shrunk by 0.5 m, or to its middle line
+/// where R is narrower than 1 m.
+struct StayInside {
+  Vec2 lo, hi;
+  bool contains(const Vec2& p) const noexcept {
+    return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
+  }
+  Vec2 nearest(const Vec2& p) const noexcept { return p.cwiseMax(lo).cwiseMin(hi); }
+};
+inline StayInside stay_inside(const Region& r) noexcept {
+  const Vec2 mid = 0.5 * (r.min + r.max);
+  return {(r.min.array() + 0.5).min(mid.array()), (r.max.array() - 0.5).max(mid.array())};
+}
+
+/// The lead target of a stay-within's goal (be in R when the stay begins) between the lead's point
+/// before it (`from`) and the target after it (`next`, null when it is the last): the point of R's
+/// inside (stay_inside) on the shortest way from one to the other, where that way leaves R (the lead
+/// then waits where it will leave, and enters R once: no detour into R's far side and back, no
+/// U-turn for a car). When the segment from -> next misses the inside, the inside's point with the
+/// least from -> p -> next (found on its boundary, 1 cm apart); without `next`, the inside's point
+/// nearest `from`. At least 0.1 m from `from` (no sub-path of length 0) when the inside allows.
+inline Vec2 stay_target(const Region& r, const Vec2& from, const Vec2* next) {
+  const StayInside in = stay_inside(r);
+  if (next == nullptr) {
+    if (!in.contains(from)) return in.nearest(from);
+    // Already inside: 0.1 m towards the inside's middle (or along x from the middle itself).
+    const Vec2 mid = 0.5 * (in.lo + in.hi);
+    const Vec2 d = (mid - from).norm() > 1e-9 ? Vec2((mid - from).normalized()) : Vec2(1, 0);
+    return in.nearest(from + 0.1 * d);
+  }
+  // Clip the segment from + t (next - from), t in [0, 1], to the inside (slab test).
+  const Vec2 d = *next - from;
+  double t0 = 0.0, t1 = 1.0;
+  for (int k = 0; k < 2 && t0 <= t1; ++k) {
+    if (std::abs(d[k]) < 1e-12) {
+      if (from[k] < in.lo[k] || from[k] > in.hi[k]) t1 = -1.0;
+      continue;
+    }
+    const double ta = (in.lo[k] - from[k]) / d[k], tb = (in.hi[k] - from[k]) / d[k];
+    t0 = std::max(t0, std::min(ta, tb));
+    t1 = std::min(t1, std::max(ta, tb));
+  }
+  const double len = d.norm();
+  if (t0 <= t1) {
+    // Where the way leaves the inside; the middle of the chord when `next` is inside too.
+    double t = t1 < 1.0 ? t1 : 0.5 * (t0 + t1);
+    if (len > 0 && t * len < 0.1) t = std::min(t1, 0.1 / len);
+    return from + t * d;
+  }
+  Vec2 best = in.nearest(from);
+  double best_cost = (best - from).norm() + (*next - best).norm();
+  const Vec2 corners[4] = {in.lo, Vec2(in.hi.x(), in.lo.y()), in.hi, Vec2(in.lo.x(), in.hi.y())};
+  for (int e = 0; e < 4; ++e) {
+    const Vec2 a = corners[e], b = corners[(e + 1) % 4];
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.01)));
+    for (int k = 0; k <= steps; ++k) {
+      const Vec2 p = a + (static_cast<double>(k) / steps) * (b - a);
+      const double c = (p - from).norm() + (*next - p).norm();
+      if (c < best_cost) {
+        best_cost = c;
+        best = p;
+      }
+    }
+  }
+  return best;
+}
+
 /// Seconds before a stay-within `G[a,b] R` (a > 0) in which its goal "be in R" has its window.
 inline constexpr double kStayArrival = 2.0;
 
@@ -525,11 +592,10 @@ TaskWorld compile_conjunction(const D& dynamics, const world::Workspace& workspa
       if (later) {
         // The lead goes to the point of R nearest the start (kept 0.5 m inside), not R's middle: R
         // may be a whole room.
+        // (plan_lead_path moves it, per order, onto the way from the goal before to the goal after.)
         TimedGoal g;
         g.region = Region::box(lo, hi);
-        const Vec2 in_lo = (lo.array() + 0.5).min(0.5 * (lo + hi).array());
-        const Vec2 in_hi = (hi.array() - 0.5).max(0.5 * (lo + hi).array());
-        g.region.center = p0.cwiseMax(in_lo).cwiseMin(in_hi);
+        g.region.center = stay_inside(g.region).nearest(p0);
         // Arrive shortly before the stay begins, so that CandidatePlans puts the goals whose windows
         // close before it first (arriving earlier and leaving again would be outside R at a).
         g.a = std::max(0.0, w.interval.a - kStayArrival);
@@ -604,16 +670,37 @@ struct OrderChoice {
 inline OrderChoice candidate_orders(const TaskWorld& task, const Vec2& p0, double max_speed,
                                     std::chrono::steady_clock::time_point deadline);
 
+/// The precedences of a task's stay-within goals (beyond the paper): the goal S of `G[a,b] R`, a > 0
+/// ("in R when the stay begins", window [a - kStayArrival, a]) comes after every other goal whose
+/// window closes by a. This drops orders, never a trajectory: one that satisfies the task visits such
+/// a goal g at t_g <= a and is in R at a, inside S's window, so it meets the order with g before S.
+/// (An order with S before g would lead to R, away to g and back; spec-stay-within-4 never solved with
+/// it.) `goals` are those of one of the task's alternatives (TaskWorld::goals_of): its stay goals last.
+inline std::vector<task::KnownPrecedence> stay_precedences(const TaskWorld& task,
+                                                           std::span<const TimedGoal> goals) {
+  std::vector<task::KnownPrecedence> out;
+  const std::size_t n = goals.size(), k = std::min(task.stay_goals(), goals.size());
+  for (std::size_t s = n - k; s < n; ++s)
+    for (std::size_t g = 0; g < n; ++g)
+      if (g != s && goals[g].b <= goals[s].b)
+        out.push_back({static_cast<int>(g), static_cast<int>(s),
+                       "its window closes by the time the stay-within begins"});
+  return out;
+}
+
 /// The candidate orders of `goals`. The search ends at `deadline` (very many unconstrained goals have
 /// more orders than any budget can enumerate; the best ones found are kept). When no order can meet
 /// the deadlines even in straight lines at top speed, the precedence-respecting orders are planned
-/// anyway: the user gets the best trajectory and satisfied = false.
+/// anyway: the user gets the best trajectory and satisfied = false. `known`: precedences of the task
+/// layer (stay_precedences).
 inline OrderChoice candidate_orders(std::span<const TimedGoal> goals, const Vec2& p0, double max_speed,
-                                    std::chrono::steady_clock::time_point deadline) {
+                                    std::chrono::steady_clock::time_point deadline,
+                                    std::vector<task::KnownPrecedence> known = {}) {
   OrderChoice c;
   if (goals.empty()) return c;
   task::CandidateOptions copt;
   copt.deadline = deadline;
+  copt.known = std::move(known);
   c.plans = task::candidate_plans(goals, p0, max_speed, copt);
   c.orders = c.plans.orders;
   if (!c.plans.complete) c.notes += "candidate orders: " + c.plans.explanation + ". ";
@@ -630,7 +717,9 @@ inline OrderChoice candidate_orders(std::span<const TimedGoal> goals, const Vec2
 inline OrderChoice candidate_orders(const TaskWorld& task, const Vec2& p0, double max_speed,
                                     std::chrono::steady_clock::time_point deadline) {
   const std::size_t n = task.alternatives();
-  if (n <= 1) return candidate_orders(std::span<const TimedGoal>(task.goals), p0, max_speed, deadline);
+  if (n <= 1)
+    return candidate_orders(std::span<const TimedGoal>(task.goals), p0, max_speed, deadline,
+                            stay_precedences(task, task.goals));
   OrderChoice all;
   const std::size_t max_orders = task::CandidateOptions{}.max_orders;
   bool any_feasible = false;
@@ -641,7 +730,8 @@ inline OrderChoice candidate_orders(const TaskWorld& task, const Vec2& p0, doubl
       continue;
     }
     const std::vector<TimedGoal> goals = task.goals_of(alt);
-    OrderChoice c = candidate_orders(std::span<const TimedGoal>(goals), p0, max_speed, deadline);
+    OrderChoice c = candidate_orders(std::span<const TimedGoal>(goals), p0, max_speed, deadline,
+                                     stay_precedences(*task.branch_of(alt).first, goals));
     const bool feasible = !c.plans.orders.empty();
     // Alternatives whose orders all miss a deadline count only when no alternative has a feasible one.
     if (feasible && !any_feasible) all.orders.clear();

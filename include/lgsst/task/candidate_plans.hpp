@@ -64,6 +64,13 @@ struct CandidatePlans {
   std::string explanation;                       ///< human-readable: precedences, deadline failures, summary
 };
 
+/// A precedence the caller knows beyond the windows' own (goal `before` is visited before goal
+/// `after`), and why (for the explanation).
+struct KnownPrecedence {
+  int before = -1, after = -1;
+  std::string why;
+};
+
 /// Options of candidate_plans().
 struct CandidateOptions {
   bool prune_deadlines = true;  ///< apply the straight-line, top-speed deadline test
@@ -73,6 +80,10 @@ struct CandidateOptions {
       50000000;  ///< DFS node budget: a guard against hanging on huge unconstrained sets
   /// Wall-clock limit of the search (checked every 65,536 nodes); the planner passes its own.
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  /// Precedences the task layer knows (beyond the paper; TaskWorld's stay-within goals), each of
+  /// which must drop orders only, never every order a trajectory meets. One that would close a cycle
+  /// with those already there (the windows' own first, then these in turn) is skipped.
+  std::vector<KnownPrecedence> known;
 };
 
 namespace detail {
@@ -302,6 +313,31 @@ inline CandidatePlans candidate_plans(std::span<const TimedGoal> goals, const Ve
       text += detail::goal_text(goals, static_cast<int>(i)) + " goes before " +
               detail::goal_text(goals, static_cast<int>(j)) + ": the same region, the earlier window\n";
     }
+
+  // The caller's precedences, each unless the goal it puts later already (transitively) precedes the
+  // other: a cycle would remove every order. `before[j]`: the goals known to come before j.
+  if (!options.known.empty()) {
+    std::vector<std::uint64_t> before(s.pred_mask);
+    for (std::size_t k = 0; k < n; ++k)  // transitive closure (n <= 64: n^2 mask operations)
+      for (std::size_t j = 0; j < n; ++j)
+        if (before[j] >> k & 1U) before[j] |= before[k];
+    for (const KnownPrecedence& p : options.known) {
+      if (p.before < 0 || p.after < 0 || static_cast<std::size_t>(p.before) >= n ||
+          static_cast<std::size_t>(p.after) >= n || p.before == p.after)
+        throw InvalidArgument("candidate_plans: known precedence (" + std::to_string(p.before) + ", " +
+                              std::to_string(p.after) + ") names no pair of the " + std::to_string(n) +
+                              " goals");
+      const auto i = static_cast<std::size_t>(p.before), j = static_cast<std::size_t>(p.after);
+      if (before[i] >> j & 1U) continue;       // j already comes before i
+      if (s.pred_mask[j] >> i & 1U) continue;  // already known
+      s.pred_mask[j] |= std::uint64_t{1} << i;
+      out.precedences.emplace_back(p.before, p.after);
+      text += detail::goal_text(goals, p.before) + " goes before " + detail::goal_text(goals, p.after) +
+              ": " + p.why + "\n";
+      for (std::size_t k = 0; k < n; ++k)
+        if (k == j || (before[k] >> j & 1U)) before[k] |= before[i] | (std::uint64_t{1} << i);
+    }
+  }
 
   s.start_gap.resize(n);
   s.gap.assign(n * n, 0.0);
