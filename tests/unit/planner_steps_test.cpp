@@ -492,4 +492,17 @@ TEST_CASE("slice_budget: doubling slices, none for a single job, capped by max_i
   REQUIRE(slice_budget(3, 2, 0) == 80000);
   REQUIRE(slice_budget(3, 2, 50000) == 50000);
   REQUIRE(slice_budget(3, 40, 0) == (std::uint64_t{20000} << 20));  // the doubling stops at round 20
+  // Weights in eighths of a slice: the guided orders' about 1 / (rank + 1), at least an eighth.
+  using lgsst::detail::guided_weight;
+  REQUIRE(slice_budget(3, 0, 0, 4) == 10000);
+  REQUIRE(slice_budget(3, 1, 0, 1) == 5000);
+  const std::vector<std::uint64_t> w{guided_weight(0), guided_weight(1),  guided_weight(2),
+                                     guided_weight(3), guided_weight(4),  guided_weight(5),
+                                     guided_weight(7), guided_weight(100)};
+  REQUIRE(w == std::vector<std::uint64_t>{8, 4, 3, 2, 2, 1, 1, 1});
+  // The unguided job: one slice when every conjunct is guided, the guided weights' sum otherwise.
+  REQUIRE(lgsst::detail::unguided_weight(8, false) == 8);
+  REQUIRE(lgsst::detail::unguided_weight(8, true) == 22);
+  REQUIRE(lgsst::detail::unguided_weight(1, true) == 8);
+  REQUIRE(lgsst::detail::unguided_weight(0, true) == 8);
 }

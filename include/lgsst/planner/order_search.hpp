@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <deque>
 #include <exception>
@@ -69,23 +70,44 @@ inline int best_partial(std::span<const PartialCandidate> jobs) {
 /// Iterations of one slice of the deterministic interleaving of jobs (doubling each round).
 inline constexpr std::uint64_t kSlice = 20000;
 
-/// Budget of a job's run in round `round`: `weight` times kSlice iterations doubling each round (0 =
-/// no slice, a single job runs until it stops), capped by what is left of max_iterations (`left`, 0 =
-/// no cap).
-inline std::uint64_t slice_budget(std::size_t jobs, int round, std::uint64_t left, std::uint64_t weight = 1) {
-  std::uint64_t budget = jobs == 1 ? 0 : (kSlice << std::min(round, 20)) * weight;
+/// Weights of jobs are counted in eighths of a slice.
+inline constexpr std::uint64_t kWeightUnit = 8;
+
+/// Budget of a job's run in round `round`: `weight` eighths of kSlice iterations, doubling each round
+/// (0 = no slice, a single job runs until it stops), capped by what is left of max_iterations (`left`,
+/// 0 = no cap).
+inline std::uint64_t slice_budget(std::size_t jobs, int round, std::uint64_t left,
+                                  std::uint64_t weight = kWeightUnit) {
+  std::uint64_t budget = jobs == 1 ? 0 : (kSlice << std::min(round, 20)) * weight / kWeightUnit;
   if (left != 0) budget = budget == 0 ? left : std::min(budget, left);
   return budget;
 }
 
+/// The weight (eighths of a slice) of the guided job of the order ranked `rank` (0 = best): about
+/// 1 / (rank + 1) slices, at least an eighth (beyond the paper). The best-ranked orders get most of
+/// the iterations, yet every order runs in the first round: the order ranked k gets at least
+/// 1 / ((k + 1) H_n) of the guided iterations (H_n the harmonic number of the n orders, 2.7 for 8),
+/// instead of 1 / n. issue-recurrence (8 orders; the first two, the shortest, win most seeds): a
+/// best order that needs a second slice no longer waits for seven slices of the others.
+inline std::uint64_t guided_weight(std::size_t rank) {
+  const auto w = static_cast<std::uint64_t>(
+      std::lround(static_cast<double>(kWeightUnit) / static_cast<double>(rank + 1)));
+  return std::max<std::uint64_t>(w, 1);
+}
+
 /// Guidance never hurts (beyond the paper): LG-SST-STL is a portfolio. Besides one job per candidate
 /// order it runs one unguided SST-STL job, the very tree plain SST-STL grows for the same seed, last in
-/// every round of the interleaving. Its weight (slices per round) is one order's when every top-level
+/// every round of the interleaving. Its weight is the best order's (one slice) when every top-level
 /// conjunct is guided, and the guided orders' sum (half of all iterations) when some conjunct is not:
 /// then every lead path ignores that conjunct and may contradict it. So, per iteration budget,
-/// LG-SST-STL finds what SST-STL finds with at most (orders + 1) / weight times its iterations.
+/// LG-SST-STL finds what SST-STL finds with at most (W + w) / w times its iterations, W the guided
+/// weights' sum (about H_n slices for n orders, an eighth of a slice per order beyond the 16th) and w
+/// the unguided one: for 8 orders of guided conjuncts, 3.75 times (it was 9 with equal weights).
 inline std::uint64_t unguided_weight(std::size_t guided_orders, bool some_conjunct_unguided) {
-  return some_conjunct_unguided ? std::max<std::uint64_t>(guided_orders, 1) : 1;
+  if (!some_conjunct_unguided) return kWeightUnit;
+  std::uint64_t sum = 0;
+  for (std::size_t i = 0; i < guided_orders; ++i) sum += guided_weight(i);
+  return std::max(sum, kWeightUnit);
 }
 
 /// The time weight (m/s) of the metrics of a tree whose schedule waits (OrderSearch::job_options).
@@ -128,8 +150,8 @@ class OrderSearch {
     std::unique_ptr<Planner> planner;
     bool failed = false;  ///< the lead path could not be planned
     std::string failure;
-    double started_at = -1;    ///< seconds since plan() started, when its tree first grew
-    std::uint64_t weight = 1;  ///< slices per round (unguided_weight for the portfolio's SST-STL job)
+    double started_at = -1;              ///< seconds since plan() started, when its tree first grew
+    std::uint64_t weight = kWeightUnit;  ///< eighths of a slice per round (guided_weight, unguided_weight)
   };
 
   explicit OrderSearch(const SearchInputs<D>& in)
@@ -143,6 +165,7 @@ class OrderSearch {
     // Guided: one job per order, then (unless disabled) the unguided SST-STL job of the portfolio.
     for (std::size_t i = 0; i < jobs_.size(); ++i) {
       jobs_[i].order = i < in.orders.size() ? static_cast<int>(i) : -1;
+      if (i < in.orders.size()) jobs_[i].weight = guided_weight(i);
       queue_.emplace_back(i, 0);
     }
     if (!in.orders.empty() && in.options.unguided_job)
