@@ -500,3 +500,87 @@ TEST_CASE("grid nearest: a gridded coordinate every point shares, and queries fa
     }
   }
 }
+
+TEST_CASE("grid lowest_within is the least (key, distance, id) within the radius, by brute force",
+          "[spatial]") {
+  // Keys as SST's costs: many exact ties (the paper's cost is flat between windows), infinities and
+  // a few NaN (never chosen); points in clusters and exact duplicates; inserts and removals mixed.
+  struct Entry {
+    std::array<double, 4> p;
+    std::uint64_t tag;
+    double key;
+  };
+  std::size_t checks = 0, ties_decided_by_distance = 0;
+  for (const double cell : {0.25, 1.0, 7.0}) {
+    Rng rng(4242 + static_cast<std::uint64_t>(cell * 100));
+    GridIndex<4> index(cell, {0, 1, 3});
+    std::map<std::size_t, Entry> brute;
+    std::vector<std::size_t> live;
+    std::size_t next_id = 0;
+    for (int step = 0; step < 5000; ++step) {
+      const double u = rng.uniform01();
+      if (u < 0.55 || live.empty()) {
+        std::array<double, 4> p{rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(-1, 1),
+                                rng.uniform(0, 3)};
+        if (rng.bernoulli(0.2)) p = {std::round(p[0]), 0.5 * std::round(2 * p[1]), 0.0, cell};
+        double key = static_cast<double>(rng.uniform_int(0, 3)) * 0.5;  // ties
+        if (rng.bernoulli(0.3)) key = rng.uniform(0, 2);
+        if (rng.bernoulli(0.03)) key = lgsst::kInf;
+        if (rng.bernoulli(0.03)) key = std::numeric_limits<double>::quiet_NaN();
+        const auto tag = static_cast<std::uint64_t>(rng.uniform_int(0, 2));
+        index.insert(next_id, p, tag, key);
+        brute[next_id] = {p, tag, key};
+        live.push_back(next_id);
+        next_id += static_cast<std::size_t>(rng.uniform_int(1, 3));
+      } else if (u < 0.85) {
+        const auto j =
+            static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(live.size()) - 1));
+        index.remove(live[j]);
+        brute.erase(live[j]);
+        live[j] = live.back();
+        live.pop_back();
+      } else {
+        std::array<double, 4> q{rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-1, 1),
+                                rng.uniform(0, 3)};
+        const auto tag = static_cast<std::uint64_t>(rng.uniform_int(0, 3));  // tag 3: never used
+        for (const double r : {0.0, 0.3 * cell, cell, 2.5, lgsst::kInf}) {
+          // Brute force: every point of the tag within r (squared distance summed in order).
+          bool found = false;
+          std::size_t best = 0;
+          double best_key = 0, best_d2 = 0;
+          int at_best_key = 0;
+          for (const auto& [id, e] : brute) {
+            if (e.tag != tag || std::isnan(e.key)) continue;
+            double d2 = 0;
+            for (int d = 0; d < 4; ++d) d2 += (q[d] - e.p[d]) * (q[d] - e.p[d]);
+            if (!(d2 <= r * r)) continue;
+            if (!found || e.key < best_key ||
+                (e.key == best_key && (d2 < best_d2 || (d2 == best_d2 && id < best)))) {
+              at_best_key = found && e.key == best_key ? at_best_key + 1 : 1;
+              found = true;
+              best = id;
+              best_key = e.key;
+              best_d2 = d2;
+            } else if (e.key == best_key) {
+              ++at_best_key;
+            }
+          }
+          const auto hit = index.lowest_within(q, r, tag);
+          REQUIRE(hit.has_value() == found);
+          ++checks;
+          if (!found) continue;
+          REQUIRE(hit->id == best);
+          REQUIRE(hit->key == best_key);
+          REQUIRE(hit->distance2 == best_d2);
+          if (at_best_key > 1) ++ties_decided_by_distance;
+        }
+      }
+    }
+    for (std::size_t id : live) index.remove(id);
+    REQUIRE(index.size() == 0);
+    REQUIRE(!index.lowest_within({0, 0, 0, 0}, lgsst::kInf, 0));
+  }
+  // The instances exercise what matters: many answers among equal keys.
+  CHECK(checks > 10000);
+  CHECK(ties_decided_by_distance > 1000);
+}

@@ -410,21 +410,27 @@ class LayeredSst {
   }
 
   /// SST BestNear: the lowest-cost active node within delta_BN of the sample, else the nearest one.
+  /// Ties of cost (common: the paper's cost is flat between windows) go to the nearest node, then to
+  /// the lower id, so the choice does not depend on the index's visiting order. A keyed index (the
+  /// grid) holds each node's cost next to its point and answers the query itself.
   NodeId best_near(const SelectionPoint& sq) const {
-    int best = -1;
-    double best_cost = kInf, best_d2 = kInf;
-    selection_.visit_within(sq, radii_.selection, [&](std::size_t id, double d2) {
-      const double c = nodes_.cost(static_cast<NodeId>(id));
-      // Lowest cost; ties (common: the paper's cost is flat between windows) go to the nearest node,
-      // then to the lower id, so the choice does not depend on the k-d tree's visiting order.
-      if (c < best_cost ||
-          (c == best_cost && (d2 < best_d2 || (d2 == best_d2 && static_cast<int>(id) < best)))) {
-        best = static_cast<int>(id);
-        best_cost = c;
-        best_d2 = d2;
-      }
-    });
-    if (best >= 0) return static_cast<NodeId>(best);
+    if constexpr (spatial::KeyedIndex<SelectionIndex>) {
+      if (const auto hit = selection_.lowest_within(sq, radii_.selection))
+        return static_cast<NodeId>(hit->id);
+    } else {
+      int best = -1;
+      double best_cost = kInf, best_d2 = kInf;
+      selection_.visit_within(sq, radii_.selection, [&](std::size_t id, double d2) {
+        const double c = nodes_.cost(static_cast<NodeId>(id));
+        if (c < best_cost ||
+            (c == best_cost && (d2 < best_d2 || (d2 == best_d2 && static_cast<int>(id) < best)))) {
+          best = static_cast<int>(id);
+          best_cost = c;
+          best_d2 = d2;
+        }
+      });
+      if (best >= 0) return static_cast<NodeId>(best);
+    }
     // Never empty: a node is deactivated only when its replacement is inserted.
     const auto n = selection_.nearest(sq);
     return n ? static_cast<NodeId>(n->id) : kRoot;
@@ -465,7 +471,11 @@ class LayeredSst {
   /// A new node with the monitor record in record_, active (in the selection index).
   NodeId add_node(const NodeData<D>& n) {
     const NodeId id = nodes_.add(n, record_.data());
-    selection_.insert(index(id), selection_point(n.state, static_cast<double>(n.step_index) * opt_.step));
+    const SelectionPoint p = selection_point(n.state, static_cast<double>(n.step_index) * opt_.step);
+    if constexpr (spatial::KeyedIndex<SelectionIndex>)
+      selection_.insert(index(id), p, 0, n.cost);  // the cost is fixed once the node exists
+    else
+      selection_.insert(index(id), p);
     ++stats_.tree_states;
     return id;
   }

@@ -11,12 +11,18 @@
 /// Points carry a tag (an exact-match key): queries see only points with the query's tag. SST uses
 /// it for the witness classes (layer, task progress) that must never share a witness.
 ///
+/// Points may also carry a key, a number fixed at insertion (an SST node's cost), and
+/// lowest_within() is SST's best-near as a query: the lowest key within a radius. Each cell keeps its
+/// points sorted by key, so the query reads a cell only up to the first key above the best so far:
+/// on plain SST-STL's dense trees the radius scan was three quarters of an iteration, and about one
+/// point in six has a key that low (docs/benchmarks.md, "The fair race").
+///
 /// Every answer is exact in the Euclidean distance over all Dim coordinates; the cells only decide
-/// which points are looked at. Each cell stores its points and ids contiguously (removal moves the
-/// cell's last point into the hole), so a query reads each overlapped cell as one sequential run of
-/// memory: on SST-STL's dense trees the radius query is most of an iteration, and a linked list over
-/// scattered slots cost a cache miss per point (docs/benchmarks.md). Nothing is allocated per
-/// operation beyond the amortised growth of the cells' arrays and of the cell table.
+/// which points are looked at. Each cell stores its points, ids and keys contiguously (in key order:
+/// insertion and removal shift the cell's later points), so a query reads each overlapped cell as one
+/// sequential run of memory: a linked list over scattered slots cost a cache miss per point
+/// (docs/benchmarks.md). Nothing is allocated per operation beyond the amortised growth of the
+/// cells' arrays and of the cell table.
 
 #include <lgsst/core/error.hpp>
 #include <lgsst/spatial/id_map.hpp>
@@ -49,6 +55,12 @@ class GridIndex {
     std::size_t id;
     double distance;
   };
+  /// A lowest_within() result: the caller's id, the point's key and its squared distance.
+  struct KeyedHit {
+    std::size_t id;
+    double key;
+    double distance2;
+  };
 
   /// Throws InvalidArgument unless `cell` is finite and > 0 and `dims` are distinct coordinates in
   /// [0, Dim). Radius queries are cheapest for radii around cell / 2.
@@ -66,9 +78,9 @@ class GridIndex {
     table_.assign(kInitialTable, kNil);
   }
 
-  /// Insert p under id with tag; throws InvalidArgument if id is present or p is not finite. An id
-  /// may be inserted again after its removal.
-  void insert(std::size_t id, const Point& p, std::uint64_t tag = 0) {
+  /// Insert p under id with tag and key (see lowest_within); throws InvalidArgument if id is present
+  /// or p is not finite. An id may be inserted again after its removal.
+  void insert(std::size_t id, const Point& p, std::uint64_t tag = 0, double key = 0.0) {
     for (int d = 0; d < Dim; ++d)
       if (!std::isfinite(p[d]))
         throw InvalidArgument("GridIndex::insert: point of id " + std::to_string(id) +
@@ -85,10 +97,15 @@ class GridIndex {
     const std::uint32_t c = find_or_add_cell(k);
     Cell& cell = cells_[c];
     slot_cell_.push_back(c);
-    slot_pos_.push_back(static_cast<std::uint32_t>(cell.ids.size()));
     slot_id_.push_back(id);
-    cell.pts.push_back(p);
-    cell.ids.push_back(id);
+    // After every key <= key (NaN keys last): equal keys keep their insertion order.
+    const auto at = std::isnan(key) ? cell.keys.end()
+                                    : std::partition_point(cell.keys.begin(), cell.keys.end(),
+                                                           [key](double x) { return x <= key; });
+    const auto i = at - cell.keys.begin();
+    cell.keys.insert(at, key);
+    cell.pts.insert(cell.pts.begin() + i, p);
+    cell.ids.insert(cell.ids.begin() + i, id);
   }
 
   /// Remove id; throws InvalidArgument if it is not in the index.
@@ -98,27 +115,20 @@ class GridIndex {
       throw InvalidArgument("GridIndex::remove: id " + std::to_string(id) + " is not in the index");
     const std::uint32_t s = *where;
     where_.erase(id);
-    // Out of its cell: the cell's last point moves into the hole.
+    // Out of its cell (found by a sequential pass over the cell's ids), keeping the key order.
     Cell& cell = cells_[slot_cell_[s]];
-    const std::uint32_t pos = slot_pos_[s];
-    const auto last_pos = static_cast<std::uint32_t>(cell.ids.size() - 1);
-    if (pos != last_pos) {
-      cell.pts[pos] = cell.pts[last_pos];
-      cell.ids[pos] = cell.ids[last_pos];
-      slot_pos_[*where_.find(cell.ids[pos])] = pos;
-    }
-    cell.pts.pop_back();
-    cell.ids.pop_back();
+    const auto i = std::find(cell.ids.begin(), cell.ids.end(), id) - cell.ids.begin();
+    cell.ids.erase(cell.ids.begin() + i);
+    cell.pts.erase(cell.pts.begin() + i);
+    cell.keys.erase(cell.keys.begin() + i);
     // Out of the dense slots: the last slot moves into the hole.
     const auto last = static_cast<std::uint32_t>(slot_id_.size() - 1);
     if (s != last) {
       slot_cell_[s] = slot_cell_[last];
-      slot_pos_[s] = slot_pos_[last];
       slot_id_[s] = slot_id_[last];
       *where_.find(slot_id_[s]) = s;
     }
     slot_cell_.pop_back();
-    slot_pos_.pop_back();
     slot_id_.pop_back();
   }
 
@@ -146,37 +156,37 @@ class GridIndex {
         if (d2 <= r2) visit(cell.ids[i], d2);
       }
     };
-    // The cell range is computed for a slightly larger radius: a point accepted by the rounded
-    // distance test may lie a few ulps outside the exact ball.
-    Key lo, hi;
-    lo.tag = hi.tag = tag;
-    double cells = 1.0;
-    for (int g = 0; g < G; ++g) {
-      const double x = q[dims_[g]];
-      const double pad = r + (std::abs(x) + r) * 1e-12;
-      lo.c[g] = coord(x - pad);
-      hi.c[g] = coord(x + pad);
-      cells *= static_cast<double>(hi.c[g] - lo.c[g]) + 1.0;
-    }
-    if (cells > static_cast<double>(std::max<std::size_t>(kMinScanCells, cells_.size()))) {
-      // A ball much larger than the cells: going through the occupied cells is cheaper than the lookups.
-      for (const Cell& cell : cells_)
-        if (cell.key.tag == tag && !cell.ids.empty() && box_d2(q, cell.key) <= r2) each(cell);
-      return;
-    }
-    Key k = lo;
-    for (;;) {
-      if (const std::uint32_t c = find_cell(k); c != kNil) each(cells_[c]);
-      int g = 0;  // odometer over the G cell coordinates
-      for (; g < G; ++g) {
-        if (k.c[g] < hi.c[g]) {
-          ++k.c[g];
-          break;
+    for_cells_within(q, r, tag, each);
+  }
+
+  /// The point with `tag` within distance r of q (squared distance <= r * r, as visit_within) with
+  /// the lowest key; among equal keys the nearest, then the lower id: SST's BestNear, the same answer
+  /// as visiting every point within r and keeping the least (key, squared distance, id). Points whose
+  /// key is NaN are never chosen. nullopt when no point with `tag` is within r.
+  std::optional<KeyedHit> lowest_within(const Point& q, double r, std::uint64_t tag = 0) const {
+    if (empty() || !(r >= 0.0)) return std::nullopt;
+    for (int d = 0; d < Dim; ++d)
+      if (std::isnan(q[d])) return std::nullopt;
+    const double r2 = r * r;
+    bool found = false;
+    KeyedHit best{0, kInfKey, kInfKey};
+    for_cells_within(q, r, tag, [&](const Cell& cell) {
+      // Keys ascend (NaN last), so the cell is read only while its keys could still win: a lower key
+      // within r, or an equal one nearer.
+      const std::size_t n = cell.ids.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        const double key = cell.keys[i];
+        if (!(key <= best.key)) break;
+        const double d2 = dist2(q, cell.pts[i]);
+        if (!(d2 <= r2)) continue;
+        if (key < best.key || d2 < best.distance2 || (d2 == best.distance2 && cell.ids[i] < best.id)) {
+          best = {cell.ids[i], key, d2};
+          found = true;
         }
-        k.c[g] = lo.c[g];
       }
-      if (g == G) break;
-    }
+    });
+    if (!found) return std::nullopt;
+    return best;
   }
 
   /// The closest point with `tag` to q (ties to the lower id), or nullopt when there is none.
@@ -265,7 +275,6 @@ class GridIndex {
   /// Remove every point and cell.
   void clear() {
     slot_cell_.clear();
-    slot_pos_.clear();
     slot_id_.clear();
     cells_.clear();
     lo_.fill(std::numeric_limits<std::int64_t>::max());
@@ -293,11 +302,50 @@ class GridIndex {
       return true;
     }
   };
+  static constexpr double kInfKey = std::numeric_limits<double>::infinity();
   struct Cell {
     Key key;
-    std::vector<Point> pts;        // the cell's points, contiguous (what a query reads)
+    std::vector<Point> pts;        // the cell's points, contiguous, by ascending key (NaN last)
     std::vector<std::size_t> ids;  // their ids, in the same order
+    std::vector<double> keys;      // their keys, in the same order
   };
+
+  /// Calls each(cell) for every cell with `tag` that the ball of radius r around q may meet.
+  template <class EachCell>
+  void for_cells_within(const Point& q, double r, std::uint64_t tag, EachCell&& each) const {
+    const double r2 = r * r;
+    // The cell range is computed for a slightly larger radius: a point accepted by the rounded
+    // distance test may lie a few ulps outside the exact ball.
+    Key lo, hi;
+    lo.tag = hi.tag = tag;
+    double cells = 1.0;
+    for (int g = 0; g < G; ++g) {
+      const double x = q[dims_[g]];
+      const double pad = r + (std::abs(x) + r) * 1e-12;
+      lo.c[g] = coord(x - pad);
+      hi.c[g] = coord(x + pad);
+      cells *= static_cast<double>(hi.c[g] - lo.c[g]) + 1.0;
+    }
+    if (cells > static_cast<double>(std::max<std::size_t>(kMinScanCells, cells_.size()))) {
+      // A ball much larger than the cells: going through the occupied cells is cheaper than the lookups.
+      for (const Cell& cell : cells_)
+        if (cell.key.tag == tag && !cell.ids.empty() && box_d2(q, cell.key) <= r2) each(cell);
+      return;
+    }
+    Key k = lo;
+    for (;;) {
+      if (const std::uint32_t c = find_cell(k); c != kNil) each(cells_[c]);
+      int g = 0;  // odometer over the G cell coordinates
+      for (; g < G; ++g) {
+        if (k.c[g] < hi.c[g]) {
+          ++k.c[g];
+          break;
+        }
+        k.c[g] = lo.c[g];
+      }
+      if (g == G) break;
+    }
+  }
 
   std::int64_t coord(double x) const noexcept {
     const double f = std::floor(x * inv_cell_);
@@ -384,7 +432,7 @@ class GridIndex {
     if (const std::uint32_t c = find_cell(k); c != kNil) return c;
     if (2 * (cells_.size() + 1) > table_.size()) grow_table();
     const auto c = static_cast<std::uint32_t>(cells_.size());
-    cells_.push_back(Cell{k, {}, {}});
+    cells_.push_back(Cell{k, {}, {}, {}});
     for (int g = 0; g < G; ++g) {
       lo_[g] = std::min(lo_[g], k.c[g]);
       hi_[g] = std::max(hi_[g], k.c[g]);
@@ -410,7 +458,6 @@ class GridIndex {
   std::array<int, G> dims_;
   // One dense slot per point (removal moves the last slot into the hole): where it lies.
   std::vector<std::uint32_t> slot_cell_;  // its cell
-  std::vector<std::uint32_t> slot_pos_;   // its index in the cell's arrays
   std::vector<std::size_t> slot_id_;      // its id (to re-point where_ when a slot moves)
   // Cells and their open-addressing table (linear probing, load <= 1/2, cells never removed).
   std::vector<Cell> cells_;

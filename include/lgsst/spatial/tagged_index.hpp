@@ -37,6 +37,19 @@ concept TaggedIndex = requires(I& i, const I& ci, std::size_t id, const typename
   { ci.nearest(p, tag)->distance } -> std::convertible_to<double>;
 };
 
+/// A TaggedIndex whose points also carry a key fixed at insertion, with SST's best-near as a query:
+/// the point with the lowest key within a radius (ties to the nearest, then the lower id). LayeredSst
+/// uses it when its selection index models it (the grid), else it visits the radius itself: the
+/// same answer.
+template <class I>
+concept KeyedIndex = TaggedIndex<I> &&
+    requires(I& i, const I& ci, std::size_t id, const typename I::Point& p, std::uint64_t tag, double r) {
+  i.insert(id, p, tag, r);
+  { ci.lowest_within(p, r, tag)->id } -> std::convertible_to<std::size_t>;
+  { ci.lowest_within(p, r, tag)->key } -> std::convertible_to<double>;
+  { ci.lowest_within(p, r, tag)->distance2 } -> std::convertible_to<double>;
+};
+
 /// KdTree<Dim> per tag: the TaggedIndex built on nanoflann. Ids may not be reused after removal
 /// (as in KdTree).
 template <int Dim>
@@ -106,7 +119,7 @@ struct UseKdTree {
   using type = TaggedKdTree<Dim>;
 };
 
-static_assert(TaggedIndex<GridIndex<5>>);
+static_assert(KeyedIndex<GridIndex<5>>);
 static_assert(TaggedIndex<TaggedKdTree<5>>);
 
 }  // namespace lgsst::spatial
