@@ -41,9 +41,10 @@ namespace lgsst::spatial {
 
 /// Points in R^Dim under caller ids, each with a tag, bucketed in cubic cells of edge `cell` over the
 /// G coordinates `dims`. Radius queries cost the cells the ball overlaps; nearest() searches growing
-/// shells of cells around the query while they cost less than one pass over the occupied cells, then
-/// walks the other occupied cells, skipping those whose box is farther than the best point so far
-/// (its cost grows with the number of cells, not of points).
+/// shells of cells around the query while they cost less than one pass over the blocks (kBlockSide^G
+/// cells each), then walks the blocks that hold points, skipping those whose box is farther than the
+/// best point so far, and the cells of the others likewise (its cost grows with the number of
+/// blocks, not of points).
 template <int Dim, int G = (Dim < 3 ? Dim : 3)>
 class GridIndex {
   static_assert(Dim >= 1 && G >= 1 && G <= Dim, "GridIndex needs 1 <= G <= Dim");
@@ -76,6 +77,7 @@ class GridIndex {
           throw InvalidArgument("GridIndex: grid coordinate " + std::to_string(dims[g]) + " given twice");
     }
     table_.assign(kInitialTable, kNil);
+    block_table_.assign(kInitialTable, kNil);
   }
 
   /// Insert p under id with tag and key (see lowest_within); throws InvalidArgument if id is present
@@ -96,6 +98,7 @@ class GridIndex {
     for (int g = 0; g < G; ++g) k.c[g] = coord(p[dims_[g]]);
     const std::uint32_t c = find_or_add_cell(k);
     Cell& cell = cells_[c];
+    ++blocks_[cell.block].points;
     slot_cell_.push_back(c);
     slot_id_.push_back(id);
     // After every key <= key (NaN keys last): equal keys keep their insertion order.
@@ -121,6 +124,7 @@ class GridIndex {
     cell.ids.erase(cell.ids.begin() + i);
     cell.pts.erase(cell.pts.begin() + i);
     cell.keys.erase(cell.keys.begin() + i);
+    --blocks_[cell.block].points;
     // Out of the dense slots: the last slot moves into the hole.
     const auto last = static_cast<std::uint32_t>(slot_id_.size() - 1);
     if (s != last) {
@@ -214,8 +218,8 @@ class GridIndex {
     Key centre;
     centre.tag = tag;
     for (int g = 0; g < G; ++g) centre.c[g] = coord(q[dims_[g]]);
-    // Shells grow while their cells cost less than one pass over the occupied cells (step 2).
-    const double budget = static_cast<double>(std::max<std::size_t>(kMinScanCells, cells_.size()));
+    // Shells grow while their cells cost less than one pass over the blocks (step 2).
+    const double budget = static_cast<double>(std::max<std::size_t>(kMinScanCells, blocks_.size()));
     double work = 0.0;
     std::int64_t k = 0;
     for (;; ++k) {
@@ -244,29 +248,36 @@ class GridIndex {
         return Hit{best, std::sqrt(best_d2)};
       }
       if (found && best_d2 < face_d2) return Hit{best, std::sqrt(best_d2)};
-      work += std::pow(static_cast<double>(2 * k + 3), G);  // the next block
+      double next = 1.0;  // the next block's cells, (2k + 3)^G
+      for (int g = 0; g < G; ++g) next *= static_cast<double>(2 * k + 3);
+      work += next;
       if (work > budget) break;
     }
     // 2. Farther: every other occupied cell whose box could hold a point as near as the best so
-    //    far (cost: the number of cells, not of points); the nearest box first if nothing was found.
+    //    far, found through the blocks of kBlockSide^G cells (cost: the number of blocks, plus the
+    //    cells of the blocks near enough); the nearest box first if nothing was found.
     if (!found) {
-      std::size_t first = cells_.size();
+      std::uint32_t first = kNil;
       double first_d2 = std::numeric_limits<double>::infinity();
-      for (std::size_t c = 0; c < cells_.size(); ++c)
-        if (cells_[c].key.tag == tag && !cells_[c].ids.empty())
-          if (const double d2 = box_d2(q, cells_[c].key); first == cells_.size() || d2 < first_d2) {
-            first = c;
+      for (std::uint32_t b = 0; b < blocks_.size(); ++b)
+        if (blocks_[b].points != 0 && blocks_[b].key.tag == tag)
+          if (const double d2 = block_box_d2(q, blocks_[b].key); first == kNil || d2 < first_d2) {
+            first = b;
             first_d2 = d2;
           }
-      if (first == cells_.size()) return std::nullopt;
-      visit_cell(cells_[first]);
+      if (first == kNil) return std::nullopt;
+      for (const std::uint32_t c : blocks_[first].cells) visit_cell(cells_[c]);
     }
-    for (const Cell& cell : cells_) {
-      if (cell.key.tag != tag || cell.ids.empty() || box_d2(q, cell.key) > best_d2) continue;
-      bool seen = true;  // within shell k: visited above
-      for (int g = 0; g < G; ++g)
-        seen = seen && cell.key.c[g] >= centre.c[g] - k && cell.key.c[g] <= centre.c[g] + k;
-      if (!seen) visit_cell(cell);
+    for (const Block& block : blocks_) {
+      if (block.points == 0 || block.key.tag != tag || block_box_d2(q, block.key) > best_d2) continue;
+      for (const std::uint32_t c : block.cells) {
+        const Cell& cell = cells_[c];
+        if (cell.ids.empty() || box_d2(q, cell.key) > best_d2) continue;
+        bool seen = true;  // within shell k: visited above
+        for (int g = 0; g < G; ++g)
+          seen = seen && cell.key.c[g] >= centre.c[g] - k && cell.key.c[g] <= centre.c[g] + k;
+        if (!seen) visit_cell(cell);
+      }
     }
     if (!found) return std::nullopt;
     return Hit{best, std::sqrt(best_d2)};
@@ -277,6 +288,8 @@ class GridIndex {
     slot_cell_.clear();
     slot_id_.clear();
     cells_.clear();
+    blocks_.clear();
+    block_table_.assign(kInitialTable, kNil);
     lo_.fill(std::numeric_limits<std::int64_t>::max());
     hi_.fill(std::numeric_limits<std::int64_t>::min());
     table_.assign(kInitialTable, kNil);
@@ -308,6 +321,14 @@ class GridIndex {
     std::vector<Point> pts;        // the cell's points, contiguous, by ascending key (NaN last)
     std::vector<std::size_t> ids;  // their ids, in the same order
     std::vector<double> keys;      // their keys, in the same order
+    std::uint32_t block;           // its block
+  };
+  // kBlockSide^G neighbouring cells of one tag: the coarse level of nearest()'s far search.
+  static constexpr std::int64_t kBlockSide = 4;
+  struct Block {
+    Key key;                           // floor(cell coordinate / kBlockSide) per gridded coordinate
+    std::vector<std::uint32_t> cells;  // its cells ever made
+    std::size_t points = 0;            // points in them now
   };
 
   /// Calls each(cell) for every cell with `tag` that the ball of radius r around q may meet.
@@ -428,11 +449,69 @@ class GridIndex {
     }
   }
 
+  static Key block_of(const Key& k) noexcept {
+    Key b;
+    b.tag = k.tag;
+    for (int g = 0; g < G; ++g) {
+      const std::int64_t c = k.c[g];
+      b.c[g] = c >= 0 ? c / kBlockSide : -((-c - 1) / kBlockSide) - 1;  // floor division
+    }
+    return b;
+  }
+
+  /// A lower bound of the squared distance from q to any point of a cell of block `b` (as box_d2).
+  double block_box_d2(const Point& q, const Key& b) const noexcept {
+    constexpr auto kEdge = static_cast<std::int64_t>(kMaxCoord);
+    double s = 0.0;
+    for (int g = 0; g < G; ++g) {
+      const double x = q[dims_[g]];
+      const std::int64_t c0 = b.c[g] * kBlockSide, c1 = c0 + kBlockSide - 1;
+      const double lo =
+          c0 <= -kEdge ? -std::numeric_limits<double>::infinity() : static_cast<double>(c0) * cell_;
+      const double hi =
+          c1 >= kEdge ? std::numeric_limits<double>::infinity() : static_cast<double>(c1 + 1) * cell_;
+      double gap = std::max({0.0, lo - x, x - hi});
+      gap = std::max(0.0, gap - (std::abs(x) + cell_) * 1e-9);
+      s += gap * gap;
+    }
+    return s;
+  }
+
+  std::uint32_t find_block(const Key& b) const noexcept {
+    const std::size_t mask = block_table_.size() - 1;
+    for (std::size_t i = hash(b) & mask;; i = (i + 1) & mask) {
+      const std::uint32_t x = block_table_[i];
+      if (x == kNil) return kNil;
+      if (blocks_[x].key == b) return x;
+    }
+  }
+
+  void place_block(std::uint32_t x) noexcept {
+    const std::size_t mask = block_table_.size() - 1;
+    std::size_t i = hash(blocks_[x].key) & mask;
+    while (block_table_[i] != kNil) i = (i + 1) & mask;
+    block_table_[i] = x;
+  }
+
+  std::uint32_t find_or_add_block(const Key& b) {
+    if (const std::uint32_t x = find_block(b); x != kNil) return x;
+    if (2 * (blocks_.size() + 1) > block_table_.size()) {
+      block_table_.assign(2 * block_table_.size(), kNil);
+      for (std::uint32_t x = 0; x < blocks_.size(); ++x) place_block(x);
+    }
+    const auto x = static_cast<std::uint32_t>(blocks_.size());
+    blocks_.push_back(Block{b, {}, 0});
+    place_block(x);
+    return x;
+  }
+
   std::uint32_t find_or_add_cell(const Key& k) {
     if (const std::uint32_t c = find_cell(k); c != kNil) return c;
+    const std::uint32_t b = find_or_add_block(block_of(k));
     if (2 * (cells_.size() + 1) > table_.size()) grow_table();
     const auto c = static_cast<std::uint32_t>(cells_.size());
-    cells_.push_back(Cell{k, {}, {}, {}});
+    cells_.push_back(Cell{k, {}, {}, {}, b});
+    blocks_[b].cells.push_back(c);
     for (int g = 0; g < G; ++g) {
       lo_[g] = std::min(lo_[g], k.c[g]);
       hi_[g] = std::max(hi_[g], k.c[g]);
@@ -461,6 +540,10 @@ class GridIndex {
   std::vector<std::size_t> slot_id_;      // its id (to re-point where_ when a slot moves)
   // Cells and their open-addressing table (linear probing, load <= 1/2, cells never removed).
   std::vector<Cell> cells_;
+  // Blocks of cells and their table: nearest()'s far search skips empty and far regions a block at
+  // a time (a pass over every cell was a third of LG-SST-STL's iteration among 10,000 boxes, perf).
+  std::vector<Block> blocks_;
+  std::vector<std::uint32_t> block_table_;
   // Range of the cell coordinates of every cell ever made (cells are never removed): no point lies
   // outside it, whatever its tag.
   std::array<std::int64_t, G> lo_ = filled(std::numeric_limits<std::int64_t>::max());
