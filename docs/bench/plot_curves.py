@@ -22,6 +22,16 @@ def rows(name):
     return list(csv.DictReader(open(os.path.join(here, name))))
 
 
+def finish(axis, title, xlabel, ylabel=None, legend_size=7):
+    """Labels, title, legend and grid of one panel (scales are set by the panel)."""
+    axis.set_xlabel(xlabel)
+    if ylabel:
+        axis.set_ylabel(ylabel)
+    axis.set_title(title, fontsize=10)
+    axis.legend(fontsize=legend_size)
+    axis.grid(True, which="both", alpha=0.3)
+
+
 fig, ax = plt.subplots(2, 2, figsize=(11, 8.5))
 
 # (a) per-iteration cost against the tree size
@@ -34,11 +44,8 @@ for label, pts in styles.items():
     a.plot([p[0] for p in pts], [p[1] for p in pts], "o-", ms=3, label=label)
 a.set_xscale("log")
 a.set_yscale("log")
-a.set_xlabel("tree size (graph states)")
-a.set_ylabel("time per iteration (us), median")
-a.set_title("(a) per-iteration cost against the tree size", fontsize=10)
-a.legend(fontsize=7)
-a.grid(True, which="both", alpha=0.3)
+finish(a, "(a) per-iteration cost against the tree size", "tree size (graph states)",
+       "time per iteration (us), median")
 
 # (b) goals on a ring
 b = ax[0][1]
@@ -52,11 +59,7 @@ b.plot(n, [max(float(r["enumeration_ms"]), 0.05) / 1000 for r in ring], "x:", co
 b.axhline(2.0, color="#888", ls="--", lw=1)
 b.text(2, 2.1, "2 s (issue 12, 12 goals)", fontsize=7, color="#555")
 b.set_yscale("log")
-b.set_xlabel("goals on the ring")
-b.set_ylabel("seconds (median over 20 seeds; SST-STL 5)")
-b.set_title("(b) goals on a ring", fontsize=10)
-b.legend(fontsize=7)
-b.grid(True, which="both", alpha=0.3)
+finish(b, "(b) goals on a ring", "goals on the ring", "seconds (median over 20 seeds; SST-STL 5)")
 
 # (c) obstacles: the tree's iterations per second (wall clock, one run each) and, where measured,
 # callgrind's instructions per iteration relative to the empty map's
@@ -76,11 +79,8 @@ c.plot([max(int(r["boxes"]), 10) for r in ins],
 c.axhline(empty_rate / 2000, color="#888", ls=":", lw=1)
 c.text(12, empty_rate / 2000 * 1.05, "50% of the empty map (target)", fontsize=7, color="#555")
 c.set_xscale("log")
-c.set_xlabel("random 0.2 m boxes in 40 x 40 m (0 plotted at 10)")
-c.set_ylabel("thousand iterations / s (tree phase)")
-c.set_title("(c) iterations per second against the obstacles", fontsize=10)
-c.legend(fontsize=6)
-c.grid(True, which="both", alpha=0.3)
+finish(c, "(c) iterations per second against the obstacles", "random 0.2 m boxes in 40 x 40 m (0 plotted at 10)",
+       "thousand iterations / s (tree phase)", legend_size=6)
 
 # (d) monitor
 d = ax[1][1]
@@ -91,10 +91,7 @@ d.plot(k, [float(r["verdict_ns_per_edge"]) for r in mon], "s-", label="verdict, 
 d.plot(k, [float(r["offline_ns_per_sample"]) for r in mon], "^--", label="offline robustness, ns / sample")
 d.set_xscale("log", base=2)
 d.set_yscale("log")
-d.set_xlabel("timed conjuncts in the specification")
-d.set_title("(d) STL monitor cost against the specification size", fontsize=10)
-d.legend(fontsize=7)
-d.grid(True, which="both", alpha=0.3)
+finish(d, "(d) STL monitor cost against the specification size", "timed conjuncts in the specification")
 
 fig.suptitle("Issue 12 curves (one thread, this machine; data: docs/bench/curves-*.csv)", fontsize=11)
 fig.tight_layout()

@@ -373,24 +373,28 @@ class GridIndex {
     return static_cast<std::int64_t>(std::clamp(f, -kMaxCoord, kMaxCoord));
   }
 
-  /// A lower bound of the squared distance from q to any point of the cell `k` (over the gridded
-  /// coordinates only, the box shrunk by a relative 1e-9 against rounding in coord(); the clamped
-  /// outermost cells extend to infinity).
-  double box_d2(const Point& q, const Key& k) const noexcept {
+  /// A lower bound of the squared distance from q to any point of the cells c0[g]..c1[g] (over the
+  /// gridded coordinates only, the box shrunk by a relative 1e-9 against rounding in coord(); the
+  /// clamped outermost cells extend to infinity).
+  double span_d2(const Point& q, const std::array<std::int64_t, G>& c0,
+                 const std::array<std::int64_t, G>& c1) const noexcept {
     constexpr auto kEdge = static_cast<std::int64_t>(kMaxCoord);
     double s = 0.0;
     for (int g = 0; g < G; ++g) {
       const double x = q[dims_[g]];
       const double lo =
-          k.c[g] <= -kEdge ? -std::numeric_limits<double>::infinity() : static_cast<double>(k.c[g]) * cell_;
+          c0[g] <= -kEdge ? -std::numeric_limits<double>::infinity() : static_cast<double>(c0[g]) * cell_;
       const double hi =
-          k.c[g] >= kEdge ? std::numeric_limits<double>::infinity() : static_cast<double>(k.c[g] + 1) * cell_;
+          c1[g] >= kEdge ? std::numeric_limits<double>::infinity() : static_cast<double>(c1[g] + 1) * cell_;
       double gap = std::max({0.0, lo - x, x - hi});
       gap = std::max(0.0, gap - (std::abs(x) + cell_) * 1e-9);
       s += gap * gap;
     }
     return s;
   }
+
+  /// span_d2 of the cell `k`.
+  double box_d2(const Point& q, const Key& k) const noexcept { return span_d2(q, k.c, k.c); }
 
   /// A lower bound of the squared distance from q to any point outside the block of cells within k
   /// of `centre` (0 when the block reaches the clamped outermost cells), shrunk against rounding.
@@ -440,14 +444,29 @@ class GridIndex {
     return h;
   }
 
-  std::uint32_t find_cell(const Key& k) const noexcept {
-    const std::size_t mask = table_.size() - 1;
+  /// The index of the item with key k in `items` through its open-addressing `table` (linear
+  /// probing), or kNil.
+  template <class Items>
+  static std::uint32_t probe(const std::vector<std::uint32_t>& table, const Items& items,
+                             const Key& k) noexcept {
+    const std::size_t mask = table.size() - 1;
     for (std::size_t i = hash(k) & mask;; i = (i + 1) & mask) {
-      const std::uint32_t c = table_[i];
-      if (c == kNil) return kNil;
-      if (cells_[c].key == k) return c;
+      const std::uint32_t x = table[i];
+      if (x == kNil) return kNil;
+      if (items[x].key == k) return x;
     }
   }
+
+  /// Enters item x of `items` into its `table` (which has a free slot).
+  template <class Items>
+  static void put(std::vector<std::uint32_t>& table, const Items& items, std::uint32_t x) noexcept {
+    const std::size_t mask = table.size() - 1;
+    std::size_t i = hash(items[x].key) & mask;
+    while (table[i] != kNil) i = (i + 1) & mask;
+    table[i] = x;
+  }
+
+  std::uint32_t find_cell(const Key& k) const noexcept { return probe(table_, cells_, k); }
 
   static Key block_of(const Key& k) noexcept {
     Key b;
@@ -459,39 +478,18 @@ class GridIndex {
     return b;
   }
 
-  /// A lower bound of the squared distance from q to any point of a cell of block `b` (as box_d2).
+  /// span_d2 of the cells of block `b`.
   double block_box_d2(const Point& q, const Key& b) const noexcept {
-    constexpr auto kEdge = static_cast<std::int64_t>(kMaxCoord);
-    double s = 0.0;
+    std::array<std::int64_t, G> c0, c1;
     for (int g = 0; g < G; ++g) {
-      const double x = q[dims_[g]];
-      const std::int64_t c0 = b.c[g] * kBlockSide, c1 = c0 + kBlockSide - 1;
-      const double lo =
-          c0 <= -kEdge ? -std::numeric_limits<double>::infinity() : static_cast<double>(c0) * cell_;
-      const double hi =
-          c1 >= kEdge ? std::numeric_limits<double>::infinity() : static_cast<double>(c1 + 1) * cell_;
-      double gap = std::max({0.0, lo - x, x - hi});
-      gap = std::max(0.0, gap - (std::abs(x) + cell_) * 1e-9);
-      s += gap * gap;
+      c0[g] = b.c[g] * kBlockSide;
+      c1[g] = c0[g] + kBlockSide - 1;
     }
-    return s;
+    return span_d2(q, c0, c1);
   }
 
-  std::uint32_t find_block(const Key& b) const noexcept {
-    const std::size_t mask = block_table_.size() - 1;
-    for (std::size_t i = hash(b) & mask;; i = (i + 1) & mask) {
-      const std::uint32_t x = block_table_[i];
-      if (x == kNil) return kNil;
-      if (blocks_[x].key == b) return x;
-    }
-  }
-
-  void place_block(std::uint32_t x) noexcept {
-    const std::size_t mask = block_table_.size() - 1;
-    std::size_t i = hash(blocks_[x].key) & mask;
-    while (block_table_[i] != kNil) i = (i + 1) & mask;
-    block_table_[i] = x;
-  }
+  std::uint32_t find_block(const Key& b) const noexcept { return probe(block_table_, blocks_, b); }
+  void place_block(std::uint32_t x) noexcept { put(block_table_, blocks_, x); }
 
   std::uint32_t find_or_add_block(const Key& b) {
     if (const std::uint32_t x = find_block(b); x != kNil) return x;
@@ -520,12 +518,7 @@ class GridIndex {
     return c;
   }
 
-  void place(std::uint32_t c) noexcept {
-    const std::size_t mask = table_.size() - 1;
-    std::size_t i = hash(cells_[c].key) & mask;
-    while (table_[i] != kNil) i = (i + 1) & mask;
-    table_[i] = c;
-  }
+  void place(std::uint32_t c) noexcept { put(table_, cells_, c); }
 
   void grow_table() {
     table_.assign(2 * table_.size(), kNil);
