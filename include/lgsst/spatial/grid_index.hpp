@@ -13,9 +13,10 @@
 ///
 /// Points may also carry a key, a number fixed at insertion (an SST node's cost), and
 /// lowest_within() is SST's best-near as a query: the lowest key within a radius. Each cell keeps its
-/// points sorted by key, so the query reads a cell only up to the first key above the best so far:
-/// on plain SST-STL's dense trees the radius scan was three quarters of an iteration, and about one
-/// point in six has a key that low (docs/benchmarks.md, "The fair race").
+/// points sorted by key, so the query reads a cell only up to the first key above the best so far.
+/// On plain SST-STL's dense trees the radius scan was three quarters of an iteration; with the
+/// paper's cost most keys near a sample tie with the best (75% of a cell's points on experiment 2),
+/// so the query still reads most of them (docs/benchmarks.md, "The fair race").
 ///
 /// Every answer is exact in the Euclidean distance over all Dim coordinates; the cells only decide
 /// which points are looked at. Each cell stores its points, ids and keys contiguously (in key order:
