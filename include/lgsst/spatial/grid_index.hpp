@@ -16,7 +16,10 @@
 /// points sorted by key, so the query reads a cell only up to the first key above the best so far.
 /// On plain SST-STL's dense trees the radius scan was three quarters of an iteration; with the
 /// paper's cost most keys near a sample tie with the best (75% of a cell's points on experiment 2),
-/// so the query still reads most of them (docs/benchmarks.md, "The fair race").
+/// so sorting alone still read most of them (docs/benchmarks.md, "The fair race"). The query reads
+/// the sample's own cell first: the nearest of the tied points is usually there, and another cell
+/// whose box lies farther than it is read only if its first key is lower (docs/benchmarks.md,
+/// "Best-near from the query's own cell").
 ///
 /// Every answer is exact in the Euclidean distance over all Dim coordinates; the cells only decide
 /// which points are looked at. Each cell stores its points, ids and keys contiguously (in key order:
@@ -77,8 +80,8 @@ class GridIndex {
         if (dims[h] == dims[g])
           throw InvalidArgument("GridIndex: grid coordinate " + std::to_string(dims[g]) + " given twice");
     }
-    table_.assign(kInitialTable, kNil);
-    block_table_.assign(kInitialTable, kNil);
+    table_.assign(kInitialTable, kEmpty);
+    block_table_.assign(kInitialTable, kEmpty);
   }
 
   /// Insert p under id with tag and key (see lowest_within); throws InvalidArgument if id is present
@@ -173,23 +176,57 @@ class GridIndex {
     for (int d = 0; d < Dim; ++d)
       if (std::isnan(q[d])) return std::nullopt;
     const double r2 = r * r;
+    const Point qv = q;
     bool found = false;
     KeyedHit best{0, kInfKey, kInfKey};
-    for_cells_within(q, r, tag, [&](const Cell& cell) {
+    auto scan = [&](const Cell& cell) {
       // Keys ascend (NaN last), so the cell is read only while its keys could still win: a lower key
-      // within r, or an equal one nearer.
+      // within r, or an equal one nearer. The best so far, the query and the arrays are locals of the
+      // loop (through the captured references the compiler reloaded them at every point).
+      const Point qc = qv;
+      const double* keys = cell.keys.data();
+      const Point* pts = cell.pts.data();
+      const std::size_t* ids = cell.ids.data();
       const std::size_t n = cell.ids.size();
+      double bk = best.key, bd = best.distance2;
+      std::size_t bid = best.id;
+      bool changed = false;
       for (std::size_t i = 0; i < n; ++i) {
-        const double key = cell.keys[i];
-        if (!(key <= best.key)) break;
-        const double d2 = dist2(q, cell.pts[i]);
-        if (!(d2 <= r2)) continue;
-        if (key < best.key || d2 < best.distance2 || (d2 == best.distance2 && cell.ids[i] < best.id)) {
-          best = {cell.ids[i], key, d2};
-          found = true;
-        }
+        const double key = keys[i];
+        if (!(key <= bk)) break;
+        const double d2 = dist2(qc, pts[i]);
+        const std::size_t id = ids[i];
+        // Without branches: whether a point is in the ball and nearer is a coin toss per point;
+        // perf put the loop's time on those two branches, and dropping them made plain SST-STL's
+        // iteration 1.3x faster on experiment 2.
+        const bool better = (d2 <= r2) & ((key < bk) | (d2 < bd) | ((d2 == bd) & (id < bid)));
+        bk = better ? key : bk;
+        bd = better ? d2 : bd;
+        bid = better ? id : bid;
+        changed |= better;
       }
-    });
+      if (changed) {
+        best = {bid, bk, bd};
+        found = true;
+      }
+    };
+    // The query's own cell first: with the paper's cost most points tie with the best key, and the
+    // nearest of them is usually in this cell, so that another cell whose box lies farther than it
+    // can only win with a lower key, which its first key tells (most are then not read at all).
+    Key own;
+    own.tag = tag;
+    for (int g = 0; g < G; ++g) own.c[g] = coord(qv[dims_[g]]);
+    const std::uint32_t oc = find_cell(own);
+    const Cell* first = oc != kNil ? &cells_[oc] : nullptr;
+    if (first != nullptr) scan(*first);
+    for_cells_within(
+        qv, r, tag,
+        [&](const Cell& cell) {
+          if (cell.keys.empty()) return;
+          if (found && !(cell.keys.front() < best.key) && box_d2(qv, cell.key) > best.distance2) return;
+          scan(cell);
+        },
+        &own);
     if (!found) return std::nullopt;
     return best;
   }
@@ -290,15 +327,18 @@ class GridIndex {
     slot_id_.clear();
     cells_.clear();
     blocks_.clear();
-    block_table_.assign(kInitialTable, kNil);
+    block_table_.assign(kInitialTable, kEmpty);
     lo_.fill(std::numeric_limits<std::int64_t>::max());
     hi_.fill(std::numeric_limits<std::int64_t>::min());
-    table_.assign(kInitialTable, kNil);
+    table_.assign(kInitialTable, kEmpty);
     where_.clear();
   }
 
  private:
   static constexpr std::uint32_t kNil = std::numeric_limits<std::uint32_t>::max();
+  // A hash table entry: the item's index in the low half, the high half of its key's hash in the high
+  // half (so that a probe compares keys only on a hash match); kEmpty marks a free slot.
+  static constexpr std::uint64_t kEmpty = std::numeric_limits<std::uint64_t>::max();
   static constexpr std::size_t kMaxSlots = std::size_t{1} << 31;
   static constexpr std::size_t kInitialTable = 64;
   static constexpr std::size_t kMinScanCells = 64;
@@ -332,9 +372,11 @@ class GridIndex {
     std::size_t points = 0;            // points in them now
   };
 
-  /// Calls each(cell) for every cell with `tag` that the ball of radius r around q may meet.
+  /// Calls each(cell) for every cell with `tag` that the ball of radius r around q may meet, except
+  /// the cell `skip` (when given: the caller has read it already).
   template <class EachCell>
-  void for_cells_within(const Point& q, double r, std::uint64_t tag, EachCell&& each) const {
+  void for_cells_within(const Point& q, double r, std::uint64_t tag, EachCell&& each,
+                        const Key* skip = nullptr) const {
     const double r2 = r * r;
     // The cell range is computed for a slightly larger radius: a point accepted by the rounded
     // distance test may lie a few ulps outside the exact ball.
@@ -351,12 +393,15 @@ class GridIndex {
     if (cells > static_cast<double>(std::max<std::size_t>(kMinScanCells, cells_.size()))) {
       // A ball much larger than the cells: going through the occupied cells is cheaper than the lookups.
       for (const Cell& cell : cells_)
-        if (cell.key.tag == tag && !cell.ids.empty() && box_d2(q, cell.key) <= r2) each(cell);
+        if (cell.key.tag == tag && !cell.ids.empty() && box_d2(q, cell.key) <= r2 &&
+            !(skip != nullptr && cell.key == *skip))
+          each(cell);
       return;
     }
     Key k = lo;
     for (;;) {
-      if (const std::uint32_t c = find_cell(k); c != kNil) each(cells_[c]);
+      if (skip == nullptr || !(k == *skip))
+        if (const std::uint32_t c = find_cell(k); c != kNil) each(cells_[c]);
       int g = 0;  // odometer over the G cell coordinates
       for (; g < G; ++g) {
         if (k.c[g] < hi.c[g]) {
@@ -448,23 +493,27 @@ class GridIndex {
   /// The index of the item with key k in `items` through its open-addressing `table` (linear
   /// probing), or kNil.
   template <class Items>
-  static std::uint32_t probe(const std::vector<std::uint32_t>& table, const Items& items,
+  static std::uint32_t probe(const std::vector<std::uint64_t>& table, const Items& items,
                              const Key& k) noexcept {
     const std::size_t mask = table.size() - 1;
-    for (std::size_t i = hash(k) & mask;; i = (i + 1) & mask) {
-      const std::uint32_t x = table[i];
-      if (x == kNil) return kNil;
-      if (items[x].key == k) return x;
+    const std::uint64_t h = hash(k);
+    const std::uint64_t tag = h & ~std::uint64_t{0xFFFFFFFFu};
+    for (std::size_t i = h & mask;; i = (i + 1) & mask) {
+      const std::uint64_t e = table[i];
+      if (e == kEmpty) return kNil;
+      const auto x = static_cast<std::uint32_t>(e);
+      if ((e & ~std::uint64_t{0xFFFFFFFFu}) == tag && items[x].key == k) return x;
     }
   }
 
   /// Enters item x of `items` into its `table` (which has a free slot).
   template <class Items>
-  static void put(std::vector<std::uint32_t>& table, const Items& items, std::uint32_t x) noexcept {
+  static void put(std::vector<std::uint64_t>& table, const Items& items, std::uint32_t x) noexcept {
     const std::size_t mask = table.size() - 1;
-    std::size_t i = hash(items[x].key) & mask;
-    while (table[i] != kNil) i = (i + 1) & mask;
-    table[i] = x;
+    const std::uint64_t h = hash(items[x].key);
+    std::size_t i = h & mask;
+    while (table[i] != kEmpty) i = (i + 1) & mask;
+    table[i] = (h & ~std::uint64_t{0xFFFFFFFFu}) | x;
   }
 
   std::uint32_t find_cell(const Key& k) const noexcept { return probe(table_, cells_, k); }
@@ -495,7 +544,7 @@ class GridIndex {
   std::uint32_t find_or_add_block(const Key& b) {
     if (const std::uint32_t x = find_block(b); x != kNil) return x;
     if (2 * (blocks_.size() + 1) > block_table_.size()) {
-      block_table_.assign(2 * block_table_.size(), kNil);
+      block_table_.assign(2 * block_table_.size(), kEmpty);
       for (std::uint32_t x = 0; x < blocks_.size(); ++x) place_block(x);
     }
     const auto x = static_cast<std::uint32_t>(blocks_.size());
@@ -522,7 +571,7 @@ class GridIndex {
   void place(std::uint32_t c) noexcept { put(table_, cells_, c); }
 
   void grow_table() {
-    table_.assign(2 * table_.size(), kNil);
+    table_.assign(2 * table_.size(), kEmpty);
     for (std::uint32_t c = 0; c < cells_.size(); ++c) place(c);
   }
 
@@ -537,12 +586,12 @@ class GridIndex {
   // Blocks of cells and their table: nearest()'s far search skips empty and far regions a block at
   // a time (a pass over every cell was a third of LG-SST-STL's iteration among 10,000 boxes, perf).
   std::vector<Block> blocks_;
-  std::vector<std::uint32_t> block_table_;
+  std::vector<std::uint64_t> block_table_;
   // Range of the cell coordinates of every cell ever made (cells are never removed): no point lies
   // outside it, whatever its tag.
   std::array<std::int64_t, G> lo_ = filled(std::numeric_limits<std::int64_t>::max());
   std::array<std::int64_t, G> hi_ = filled(std::numeric_limits<std::int64_t>::min());
-  std::vector<std::uint32_t> table_;
+  std::vector<std::uint64_t> table_;
   detail::IdMap where_;  // id -> slot
 };
 
