@@ -97,10 +97,7 @@ class GridIndex {
     const auto slot = static_cast<std::uint32_t>(slot_id_.size());
     if (!where_.try_emplace(id, slot).second)
       throw InvalidArgument("GridIndex::insert: id " + std::to_string(id) + " is already in the index");
-    Key k;
-    k.tag = tag;
-    for (int g = 0; g < G; ++g) k.c[g] = coord(p[dims_[g]]);
-    const std::uint32_t c = find_or_add_cell(k);
+    const std::uint32_t c = find_or_add_cell(cell_of(p, tag));
     Cell& cell = cells_[c];
     ++blocks_[cell.block].points;
     slot_cell_.push_back(c);
@@ -176,14 +173,13 @@ class GridIndex {
     for (int d = 0; d < Dim; ++d)
       if (std::isnan(q[d])) return std::nullopt;
     const double r2 = r * r;
-    const Point qv = q;
     bool found = false;
     KeyedHit best{0, kInfKey, kInfKey};
     auto scan = [&](const Cell& cell) {
       // Keys ascend (NaN last), so the cell is read only while its keys could still win: a lower key
       // within r, or an equal one nearer. The best so far, the query and the arrays are locals of the
       // loop (through the captured references the compiler reloaded them at every point).
-      const Point qc = qv;
+      const Point qc = q;
       const double* keys = cell.keys.data();
       const Point* pts = cell.pts.data();
       const std::size_t* ids = cell.ids.data();
@@ -213,17 +209,13 @@ class GridIndex {
     // The query's own cell first: with the paper's cost most points tie with the best key, and the
     // nearest of them is usually in this cell, so that another cell whose box lies farther than it
     // can only win with a lower key, which its first key tells (most are then not read at all).
-    Key own;
-    own.tag = tag;
-    for (int g = 0; g < G; ++g) own.c[g] = coord(qv[dims_[g]]);
-    const std::uint32_t oc = find_cell(own);
-    const Cell* first = oc != kNil ? &cells_[oc] : nullptr;
-    if (first != nullptr) scan(*first);
+    const Key own = cell_of(q, tag);
+    if (const std::uint32_t c = find_cell(own); c != kNil) scan(cells_[c]);
     for_cells_within(
-        qv, r, tag,
+        q, r, tag,
         [&](const Cell& cell) {
           if (cell.keys.empty()) return;
-          if (found && !(cell.keys.front() < best.key) && box_d2(qv, cell.key) > best.distance2) return;
+          if (found && !(cell.keys.front() < best.key) && box_d2(q, cell.key) > best.distance2) return;
           scan(cell);
         },
         &own);
@@ -253,9 +245,7 @@ class GridIndex {
     // 1. The query's cell, then the shell of its neighbours (skipping cells whose box is already
     //    farther than the best), by lookup. After shell k every unseen point lies outside the block
     //    of cells within k of the query's, so a best nearer than the block's faces is the nearest.
-    Key centre;
-    centre.tag = tag;
-    for (int g = 0; g < G; ++g) centre.c[g] = coord(q[dims_[g]]);
+    const Key centre = cell_of(q, tag);
     // Shells grow while their cells cost less than one pass over the blocks (step 2).
     const double budget = static_cast<double>(std::max<std::size_t>(kMinScanCells, blocks_.size()));
     double work = 0.0;
@@ -339,6 +329,7 @@ class GridIndex {
   // A hash table entry: the item's index in the low half, the high half of its key's hash in the high
   // half (so that a probe compares keys only on a hash match); kEmpty marks a free slot.
   static constexpr std::uint64_t kEmpty = std::numeric_limits<std::uint64_t>::max();
+  static constexpr std::uint64_t kHighHalf = ~std::uint64_t{0xFFFFFFFFu};
   static constexpr std::size_t kMaxSlots = std::size_t{1} << 31;
   static constexpr std::size_t kInitialTable = 64;
   static constexpr std::size_t kMinScanCells = 64;
@@ -412,6 +403,14 @@ class GridIndex {
       }
       if (g == G) break;
     }
+  }
+
+  /// The key of the cell holding p, with `tag`.
+  Key cell_of(const Point& p, std::uint64_t tag) const noexcept {
+    Key k;
+    k.tag = tag;
+    for (int g = 0; g < G; ++g) k.c[g] = coord(p[dims_[g]]);
+    return k;
   }
 
   std::int64_t coord(double x) const noexcept {
@@ -497,12 +496,11 @@ class GridIndex {
                              const Key& k) noexcept {
     const std::size_t mask = table.size() - 1;
     const std::uint64_t h = hash(k);
-    const std::uint64_t tag = h & ~std::uint64_t{0xFFFFFFFFu};
     for (std::size_t i = h & mask;; i = (i + 1) & mask) {
       const std::uint64_t e = table[i];
       if (e == kEmpty) return kNil;
       const auto x = static_cast<std::uint32_t>(e);
-      if ((e & ~std::uint64_t{0xFFFFFFFFu}) == tag && items[x].key == k) return x;
+      if ((e & kHighHalf) == (h & kHighHalf) && items[x].key == k) return x;
     }
   }
 
@@ -513,7 +511,7 @@ class GridIndex {
     const std::uint64_t h = hash(items[x].key);
     std::size_t i = h & mask;
     while (table[i] != kEmpty) i = (i + 1) & mask;
-    table[i] = (h & ~std::uint64_t{0xFFFFFFFFu}) | x;
+    table[i] = (h & kHighHalf) | x;
   }
 
   std::uint32_t find_cell(const Key& k) const noexcept { return probe(table_, cells_, k); }
