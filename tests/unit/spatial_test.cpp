@@ -381,8 +381,11 @@ void check_tagged(const Index& index, const TaggedBrute<static_cast<int>(Dim)>& 
 }
 
 template <class Index>
-Index make_index(double cell) {
-  return Index(cell, {0, 1, 3});
+Index make_index(double cell, double finest) {
+  if constexpr (std::is_same_v<Index, GridIndex<4>>)
+    return Index(cell, {0, 1, 3}, finest);
+  else
+    return Index(cell, {0, 1, 3});
 }
 
 }  // namespace
@@ -390,14 +393,18 @@ Index make_index(double cell) {
 TEMPLATE_TEST_CASE("tagged indexes match brute force under inserts, removals and tags", "[spatial]",
                    (GridIndex<4>), (TaggedKdTree<4>)) {
   constexpr bool kGrid = std::is_same_v<TestType, GridIndex<4>>;
-  for (const double cell : {0.25, 1.0, 7.0}) {
-    Rng rng(9000 + static_cast<std::uint64_t>(cell * 100));
-    TestType index = make_index<TestType>(cell);
+  // The last pair lets the grid halve its cells as the points grow dense (kd trees ignore it).
+  int refined = 0;  // configurations whose cells were halved
+  for (const auto& [cell, finest] : {std::pair{0.25, 0.25}, {1.0, 1.0}, {7.0, 7.0}, {7.0, 0.4}}) {
+    Rng rng(9000 + static_cast<std::uint64_t>(cell * 100 + 1 / finest));
+    TestType index = make_index<TestType>(cell, finest);
     TaggedBrute<4> brute;
     std::vector<std::size_t> live;
     std::size_t next_id = 0;
-    for (int step = 0; step < 4000; ++step) {
-      const double u = rng.uniform01();
+    // Where the cells may halve, 3000 insertions first so that the points grow dense enough.
+    const int preload = kGrid && finest < cell ? 3000 : 0;
+    for (int step = -preload; step < 4000; ++step) {
+      const double u = step < 0 ? 0.0 : rng.uniform01();
       if (u < 0.55 || live.empty()) {
         std::array<double, 4> p{rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-1, 1),
                                 rng.uniform(0, 3)};
@@ -425,10 +432,12 @@ TEMPLATE_TEST_CASE("tagged indexes match brute force under inserts, removals and
           check_tagged(index, brute, q, tag, r, kGrid);
       }
     }
+    if constexpr (kGrid) refined += index.cell_size() < cell ? 1 : 0;
     for (std::size_t id : live) index.remove(id);
     REQUIRE(index.size() == 0);
     REQUIRE(!index.nearest({0, 0, 0, 0}, 0));
   }
+  if constexpr (kGrid) CHECK(refined == 1);  // the last grid halved its cells, and only it
 }
 
 TEST_CASE("grid index validates its input and answers NaN queries with nothing", "[spatial]") {
@@ -469,17 +478,19 @@ TEST_CASE("grid nearest: a gridded coordinate every point shares, and queries fa
   // SST-STL's selection index grids the time coordinate, which is 0 for every node of an unscheduled
   // tree and lies on a cell boundary; the shell search must still stop early, and must stay exact
   // when it grows many shells (sparse points, far queries) or falls back to the scan of every cell.
-  for (const double cell : {0.1, 0.5, 3.0}) {
-    Rng rng(7100 + static_cast<std::uint64_t>(cell * 10));
-    GridIndex<4> index(cell, {0, 1, 3});
+  int refined = 0;
+  for (const auto& [cell, finest] : {std::pair{0.1, 0.1}, {0.5, 0.5}, {3.0, 3.0}, {3.0, 0.3}}) {
+    Rng rng(7100 + static_cast<std::uint64_t>(cell * 10 + 1 / finest));
+    GridIndex<4> index(cell, {0, 1, 3}, finest);
     TaggedBrute<4> brute;
     std::vector<std::size_t> live;
-    for (int step = 0; step < 3000; ++step) {
-      const double u = rng.uniform01();
+    const int preload = finest < cell ? 3000 : 0;  // dense enough to halve the cells
+    for (int step = -preload; step < 3000; ++step) {
+      const double u = step < 0 ? 0.0 : rng.uniform01();
       if (u < 0.5 || live.empty()) {
         const std::array<double, 4> p{rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-1, 1), 0.0};
         const auto tag = static_cast<std::uint64_t>(rng.uniform_int(0, 1));
-        const std::size_t id = static_cast<std::size_t>(step);
+        const std::size_t id = static_cast<std::size_t>(step + preload);
         index.insert(id, p, tag);
         brute.pts[id] = {p, tag};
         live.push_back(id);
@@ -498,7 +509,9 @@ TEST_CASE("grid nearest: a gridded coordinate every point shares, and queries fa
         check_tagged(index, brute, q, tag, cell, true);
       }
     }
+    refined += index.cell_size() < cell ? 1 : 0;
   }
+  CHECK(refined == 1);  // the last grid halved its cells as the points grew dense, and only it
 }
 
 TEST_CASE("grid lowest_within is the least (key, distance, id) within the radius, by brute force",
@@ -511,14 +524,16 @@ TEST_CASE("grid lowest_within is the least (key, distance, id) within the radius
     double key;
   };
   std::size_t checks = 0, ties_decided_by_distance = 0;
-  for (const double cell : {0.25, 1.0, 7.0}) {
-    Rng rng(4242 + static_cast<std::uint64_t>(cell * 100));
-    GridIndex<4> index(cell, {0, 1, 3});
+  int refined = 0;
+  for (const auto& [cell, finest] : {std::pair{0.25, 0.25}, {1.0, 1.0}, {7.0, 7.0}, {7.0, 0.2}}) {
+    Rng rng(4242 + static_cast<std::uint64_t>(cell * 100 + 1 / finest));
+    GridIndex<4> index(cell, {0, 1, 3}, finest);
     std::map<std::size_t, Entry> brute;
     std::vector<std::size_t> live;
     std::size_t next_id = 0;
-    for (int step = 0; step < 5000; ++step) {
-      const double u = rng.uniform01();
+    const int preload = finest < cell ? 3000 : 0;  // dense enough to halve the cells
+    for (int step = -preload; step < 5000; ++step) {
+      const double u = step < 0 ? 0.0 : rng.uniform01();
       if (u < 0.55 || live.empty()) {
         std::array<double, 4> p{rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(-1, 1),
                                 rng.uniform(0, 3)};
@@ -576,11 +591,42 @@ TEST_CASE("grid lowest_within is the least (key, distance, id) within the radius
         }
       }
     }
+    refined += index.cell_size() < cell ? 1 : 0;
     for (std::size_t id : live) index.remove(id);
     REQUIRE(index.size() == 0);
     REQUIRE(!index.lowest_within({0, 0, 0, 0}, lgsst::kInf, 0));
   }
-  // The instances exercise what matters: many answers among equal keys.
+  // The instances exercise what matters: many answers among equal keys, and cells halved while the
+  // points grew dense (re-bucketed cells must stay sorted by key, or the early stop goes wrong).
   CHECK(checks > 10000);
   CHECK(ties_decided_by_distance > 1000);
+  CHECK(refined == 1);
+}
+
+TEST_CASE("grid cells halve while the points are dense, never below the finest size", "[spatial]") {
+  CHECK_THROWS_WITH(GridIndex<3>(1.0, {0, 1, 2}, 2.0), Catch::Contains("finest") && Catch::Contains("2"));
+  CHECK_THROWS_WITH(GridIndex<3>(1.0, {0, 1, 2}, -0.5), Catch::Contains("-0.5"));
+  // Points on one spot: no halving spreads them, so the cells halve down to the finest size and stop.
+  GridIndex<3> spot(8.0, {0, 1, 2}, 1.0);
+  for (std::size_t i = 0; i < 1000; ++i) spot.insert(i, {0.5, 0.5, 0.5}, 0, static_cast<double>(i % 7));
+  CHECK(spot.cell_size() == 1.0);
+  const auto hit = spot.lowest_within({0.6, 0.5, 0.5}, 0.2);
+  REQUIRE(hit);
+  CHECK(hit->id == 0);  // key 0, all at the same distance: the lowest id
+  spot.clear();
+  CHECK(spot.cell_size() == 8.0);  // a cleared index starts over with the constructor's cells
+  // A sparse spread keeps the coarse cells: 600 points over 100 x 100 cells of 1 are ~1 per cell.
+  GridIndex<3> sparse(1.0, {0, 1, 2}, 0.25);
+  Rng rng(31);
+  for (std::size_t i = 0; i < 600; ++i) sparse.insert(i, {rng.uniform(0, 100), rng.uniform(0, 100), 0.0});
+  CHECK(sparse.cell_size() == 1.0);
+  // 64 points in one cell, then one more: halved once (the 65 spread over four finer cells).
+  GridIndex<3> grid(2.0, {0, 1, 2}, 0.5);
+  for (std::size_t i = 0; i < 64; ++i)
+    grid.insert(i, {0.5 + static_cast<double>(i % 2), 0.5 + static_cast<double>(i / 2 % 2), 0.0});
+  CHECK(grid.cell_size() == 2.0);
+  grid.insert(64, {0.5, 0.5, 0.0});
+  CHECK(grid.cell_size() == 1.0);
+  CHECK(grid.size() == 65);
+  CHECK(grid.nearest({1.4, 1.4, 0.0})->distance == Approx(std::sqrt(0.02)));  // (1.5, 1.5)
 }

@@ -103,7 +103,8 @@ class LayeredSst {
         metric_(dynamics, options.angle_weight),
         rng_(seed),
         nodes_(monitor.record_size()),
-        selection_(kCellPerRadius * options.selection_radius, {0, 1, kSelDim - 1}),
+        selection_(kCellPerRadius * options.selection_radius, {0, 1, kSelDim - 1},
+                   kFinestCellPerRadius * options.selection_radius),
         witnesses_(kCellPerRadius * options.pruning_radius, std::array<int, 3>{0, 1, kWitDim - 1}),
         radii_{options.selection_radius, options.pruning_radius, 0} {
     if (goals.size() > 32)
@@ -632,6 +633,9 @@ class LayeredSst {
   // Cells twice the query radius: every ball meets 2 cells per gridded coordinate (measured best,
   // docs/benchmarks.md).
   static constexpr double kCellPerRadius = 2.0;
+  // ... and down to one radius for the active nodes once they grow dense (GridIndex halves its cells
+  // then): 1.29x on experiment 3's plain SST-STL (docs/benchmarks.md, "Cells that follow the density").
+  static constexpr double kFinestCellPerRadius = 1.0;
   // Offline candidate checks (check_candidate) at most once per this many clock checks (256
   // iterations): one check re-integrates and evaluates a whole trajectory, some hundred iterations' work.
   static constexpr std::uint64_t kChecksPerCandidate = 8;

@@ -19,7 +19,10 @@
 /// so sorting alone still read most of them (docs/benchmarks.md, "The fair race"). The query reads
 /// the sample's own cell first: the nearest of the tied points is usually there, and another cell
 /// whose box lies farther than it is read only if its first key is lower (docs/benchmarks.md,
-/// "Best-near from the query's own cell").
+/// "Best-near from the query's own cell"). When the points grow dense the cells halve, down to a
+/// size the caller allows, and every point is re-bucketed: a dense tree then reads fewer points per
+/// query, a thin one keeps the few lookups of coarse cells (docs/benchmarks.md, "Cells that follow
+/// the density").
 ///
 /// Every answer is exact in the Euclidean distance over all Dim coordinates; the cells only decide
 /// which points are looked at. Each cell stores its points, ids and keys contiguously (in key order:
@@ -67,11 +70,23 @@ class GridIndex {
     double distance2;
   };
 
-  /// Throws InvalidArgument unless `cell` is finite and > 0 and `dims` are distinct coordinates in
-  /// [0, Dim). Radius queries are cheapest for radii around cell / 2.
-  GridIndex(double cell, std::array<int, G> dims) : cell_(cell), inv_cell_(1.0 / cell), dims_(dims) {
+  /// Throws InvalidArgument unless `cell` is finite and > 0, `finest` is finite, > 0 and <= cell
+  /// (default: cell), and `dims` are distinct coordinates in [0, Dim). Radius queries are cheapest for
+  /// radii around cell / 2. When the points grow dense (more than kDensePoints per occupied cell on
+  /// average), the cells are halved, down to `finest`, and every point re-bucketed: a radius query
+  /// then reads fewer points per lookup where the cost was the points, and a thin index keeps the
+  /// coarse cells where the cost is the lookups (docs/benchmarks.md, "Cells that follow the density").
+  GridIndex(double cell, std::array<int, G> dims, double finest = 0.0)
+      : cell_(cell),
+        inv_cell_(1.0 / cell),
+        coarsest_(cell),
+        finest_(finest == 0.0 ? cell : finest),
+        dims_(dims) {
     if (!(cell > 0) || !std::isfinite(cell) || !std::isfinite(inv_cell_))
       throw InvalidArgument("GridIndex: cell size must be finite and > 0, got " + format_number(cell));
+    if (!(finest_ > 0) || !(finest_ <= cell) || !std::isfinite(1.0 / finest_))
+      throw InvalidArgument("GridIndex: finest cell size must be finite, > 0 and <= the cell size " +
+                            format_number(cell) + ", got " + format_number(finest));
     for (int g = 0; g < G; ++g) {
       if (dims[g] < 0 || dims[g] >= Dim)
         throw InvalidArgument("GridIndex: grid coordinate " + std::to_string(dims[g]) + " is not in [0, " +
@@ -97,19 +112,10 @@ class GridIndex {
     const auto slot = static_cast<std::uint32_t>(slot_id_.size());
     if (!where_.try_emplace(id, slot).second)
       throw InvalidArgument("GridIndex::insert: id " + std::to_string(id) + " is already in the index");
-    const std::uint32_t c = find_or_add_cell(cell_of(p, tag));
-    Cell& cell = cells_[c];
-    ++blocks_[cell.block].points;
-    slot_cell_.push_back(c);
-    slot_id_.push_back(id);
-    // After every key <= key (NaN keys last): equal keys keep their insertion order.
-    const auto at = std::isnan(key) ? cell.keys.end()
-                                    : std::partition_point(cell.keys.begin(), cell.keys.end(),
-                                                           [key](double x) { return x <= key; });
-    const auto i = at - cell.keys.begin();
-    cell.keys.insert(at, key);
-    cell.pts.insert(cell.pts.begin() + i, p);
-    cell.ids.insert(cell.ids.begin() + i, id);
+    place_point(id, p, tag, key);
+    if (static_cast<double>(slot_id_.size()) > kDensePoints * static_cast<double>(occupied_) &&
+        cell_ * 0.5 >= finest_)
+      refine();
   }
 
   /// Remove id; throws InvalidArgument if it is not in the index.
@@ -126,6 +132,7 @@ class GridIndex {
     cell.pts.erase(cell.pts.begin() + i);
     cell.keys.erase(cell.keys.begin() + i);
     --blocks_[cell.block].points;
+    if (cell.ids.empty()) --occupied_;
     // Out of the dense slots: the last slot moves into the hole.
     const auto last = static_cast<std::uint32_t>(slot_id_.size() - 1);
     if (s != last) {
@@ -143,8 +150,10 @@ class GridIndex {
   std::size_t size() const noexcept { return slot_id_.size(); }
   /// True when the index holds no point.
   bool empty() const noexcept { return slot_id_.empty(); }
-  /// Number of cells ever occupied (cells are kept when they empty).
+  /// Number of cells ever occupied since the last re-bucketing (cells are kept when they empty).
   std::size_t cells() const noexcept { return cells_.size(); }
+  /// The cell edge now: the constructor's, halved each time the points grew dense (never below finest).
+  double cell_size() const noexcept { return cell_; }
 
   /// Calls visit(id, squared_distance) for every point with `tag` at distance <= r from q (squared
   /// distance <= r * r, summed over the coordinates in order), in no particular order.
@@ -311,20 +320,20 @@ class GridIndex {
     return Hit{best, std::sqrt(best_d2)};
   }
 
-  /// Remove every point and cell.
+  /// Remove every point and cell; the cells take the constructor's size again.
   void clear() {
-    slot_cell_.clear();
-    slot_id_.clear();
-    cells_.clear();
-    blocks_.clear();
-    block_table_.assign(kInitialTable, kEmpty);
-    lo_.fill(std::numeric_limits<std::int64_t>::max());
-    hi_.fill(std::numeric_limits<std::int64_t>::min());
-    table_.assign(kInitialTable, kEmpty);
+    clear_cells();
     where_.clear();
+    set_cell(coarsest_);
   }
 
  private:
+  // Mean points per occupied cell above which the cells are halved. On experiment 2 plain SST-STL's
+  // tree holds about 130 points per cell of twice the radius, where cells of one radius made an
+  // iteration 1.10x faster; the empty 40 x 40 m problem's 18 per cell lost 20% with them (9 lookups
+  // per query instead of 4). docs/benchmarks.md, "Cells that follow the density".
+  static constexpr double kDensePoints = 64.0;
+
   static constexpr std::uint32_t kNil = std::numeric_limits<std::uint32_t>::max();
   // A hash table entry: the item's index in the low half, the high half of its key's hash in the high
   // half (so that a probe compares keys only on a hash match); kEmpty marks a free slot.
@@ -377,8 +386,11 @@ class GridIndex {
     for (int g = 0; g < G; ++g) {
       const double x = q[dims_[g]];
       const double pad = r + (std::abs(x) + r) * 1e-12;
-      lo.c[g] = coord(x - pad);
-      hi.c[g] = coord(x + pad);
+      // No cell lies outside the range of the cells ever made: on a coordinate every point shares
+      // (the time of an unscheduled tree, 0, on a cell boundary) the ball's two cells become one.
+      lo.c[g] = std::max(coord(x - pad), lo_[g]);
+      hi.c[g] = std::min(coord(x + pad), hi_[g]);
+      if (lo.c[g] > hi.c[g]) return;
       cells *= static_cast<double>(hi.c[g] - lo.c[g]) + 1.0;
     }
     if (cells > static_cast<double>(std::max<std::size_t>(kMinScanCells, cells_.size()))) {
@@ -568,6 +580,57 @@ class GridIndex {
 
   void place(std::uint32_t c) noexcept { put(table_, cells_, c); }
 
+  /// Puts the point into its cell and a new dense slot (where_ already maps id to that slot).
+  void place_point(std::size_t id, const Point& p, std::uint64_t tag, double key) {
+    const std::uint32_t c = find_or_add_cell(cell_of(p, tag));
+    Cell& cell = cells_[c];
+    if (cell.ids.empty()) ++occupied_;
+    ++blocks_[cell.block].points;
+    slot_cell_.push_back(c);
+    slot_id_.push_back(id);
+    // After every key <= key (NaN keys last): equal keys keep their order of placement.
+    const auto at = std::isnan(key) ? cell.keys.end()
+                                    : std::partition_point(cell.keys.begin(), cell.keys.end(),
+                                                           [key](double x) { return x <= key; });
+    const auto i = at - cell.keys.begin();
+    cell.keys.insert(at, key);
+    cell.pts.insert(cell.pts.begin() + i, p);
+    cell.ids.insert(cell.ids.begin() + i, id);
+  }
+
+  /// Halves the cells and re-buckets every point: O(n), at most log2(coarsest / finest) times over
+  /// the index's life (a later insertion halves again if the points are still dense). Each old cell's
+  /// points are placed in key order, so every new cell is again sorted by key; no query's answer
+  /// depends on the order of equal keys (ties go to the distance, then the id).
+  void refine() {
+    const std::vector<Cell> old = std::move(cells_);
+    clear_cells();
+    set_cell(cell_ * 0.5);
+    for (const Cell& cell : old)
+      for (std::size_t i = 0; i < cell.ids.size(); ++i) {
+        *where_.find(cell.ids[i]) = static_cast<std::uint32_t>(slot_id_.size());
+        place_point(cell.ids[i], cell.pts[i], cell.key.tag, cell.keys[i]);
+      }
+  }
+
+  /// Every point and cell out, the ids' map kept.
+  void clear_cells() {
+    slot_cell_.clear();
+    slot_id_.clear();
+    cells_.clear();
+    blocks_.clear();
+    block_table_.assign(kInitialTable, kEmpty);
+    table_.assign(kInitialTable, kEmpty);
+    lo_.fill(std::numeric_limits<std::int64_t>::max());
+    hi_.fill(std::numeric_limits<std::int64_t>::min());
+    occupied_ = 0;
+  }
+
+  void set_cell(double cell) noexcept {
+    cell_ = cell;
+    inv_cell_ = 1.0 / cell;
+  }
+
   void grow_table() {
     table_.assign(2 * table_.size(), kEmpty);
     for (std::uint32_t c = 0; c < cells_.size(); ++c) place(c);
@@ -575,7 +638,10 @@ class GridIndex {
 
   double cell_;
   double inv_cell_;
+  double coarsest_;  // the constructor's cell size
+  double finest_;    // the smallest cell size refine() may reach
   std::array<int, G> dims_;
+  std::size_t occupied_ = 0;  // cells holding at least one point
   // One dense slot per point (removal moves the last slot into the hole): where it lies.
   std::vector<std::uint32_t> slot_cell_;  // its cell
   std::vector<std::size_t> slot_id_;      // its id (to re-point where_ when a slot moves)

@@ -27,7 +27,8 @@ namespace lgsst::spatial {
 template <class I>
 concept TaggedIndex = requires(I& i, const I& ci, std::size_t id, const typename I::Point& p,
                                std::uint64_t tag, double r, std::array<int, 3> dims) {
-  I(r, dims);  // (cell size hint, coordinates the cells are cut along); a k-d tree ignores both
+  I(r, dims);     // (cell size hint, coordinates the cells are cut along); a k-d tree ignores both
+  I(r, dims, r);  // ... and the finest cell size the cells may shrink to as the points grow dense
   i.insert(id, p, tag);
   i.remove(id);
   { ci.size() } -> std::convertible_to<std::size_t>;
@@ -59,7 +60,7 @@ class TaggedKdTree {
   using Hit = typename KdTree<Dim>::Hit;
 
   /// The arguments are the grid's tuning and are ignored.
-  TaggedKdTree(double /*cell*/ = 0.0, std::array<int, 3> /*dims*/ = {}) {}
+  TaggedKdTree(double /*cell*/ = 0.0, std::array<int, 3> /*dims*/ = {}, double /*finest*/ = 0.0) {}
 
   void insert(std::size_t id, const Point& p, std::uint64_t tag = 0) {
     const auto [it, fresh] = ordinal_.try_emplace(tag, static_cast<std::uint32_t>(trees_.size()));
