@@ -3,7 +3,8 @@
 /// (inflated by the robot radius) meets the cell, so that point, segment and clearance queries look only at
 /// nearby shapes. The grid is only a filter: every candidate still goes through the same exact test as a
 /// linear scan, and the cells visited always include every cell that can hold an obstacle the exact test
-/// could answer "hit" for (a one-cell margin absorbs rounding at cell edges), so answers are identical.
+/// could answer "hit" for (the cell functions are monotone and shared by insertion and queries; a relative
+/// margin absorbs the rounding of a segment's x-range per row), so answers are identical.
 
 #include <lgsst/core/geometry.hpp>
 
@@ -59,14 +60,18 @@ class ObstacleGrid {
 
   /// Calls f(cell) for every cell that can hold an obstacle whose inflated bounding box comes within `pad`
   /// of the segment [a, b] (pad >= 0); f returns false to stop (then so does this, returning false).
-  /// Row by row: the segment's x-range over the row widened by one row and `pad` on each side, plus one
-  /// cell, so rounding of the cell arithmetic can never drop a cell the segment (or its pad) touches.
+  /// Row by row: the segment's x-range over the row widened by one row and `pad` on each side. col() and
+  /// row() are monotone and are what insert() used, so a point of the segment inside a box's bounding
+  /// box lands in one of the box's cells; `pad` grows by a relative 1e-9 against the rounding of the
+  /// x-range's interpolation (a whole cell of margin on every side read 9 cells for a short segment
+  /// where 1 to 4 hold the answer: docs/benchmarks.md, "Cells that follow the density").
   template <class F>
   bool visit_segment(const Vec2& a, const Vec2& b, double pad, F&& f) const {
+    const double eps = 1e-9 * (a.cwiseAbs().maxCoeff() + b.cwiseAbs().maxCoeff() + sx_ + sy_ + pad);
     const double ylo = std::min(a.y(), b.y()) - pad;
     const double yhi = std::max(a.y(), b.y()) + pad;
-    const int r0 = std::max(0, row(ylo) - 1);
-    const int r1 = std::min(ny_ - 1, row(yhi) + 1);
+    const int r0 = row(ylo - eps);
+    const int r1 = row(yhi + eps);
     const double dy = b.y() - a.y();
     for (int r = r0; r <= r1; ++r) {
       // y band of rows r-1..r+1 widened by pad, cut to the segment's own y range.
@@ -82,8 +87,8 @@ class ObstacleGrid {
         xa = std::max(xa, std::min(x1, x2));
         xb = std::min(xb, std::max(x1, x2));
       }
-      const int c0 = std::max(0, col(xa - pad) - 1);
-      const int c1 = std::min(nx_ - 1, col(xb + pad) + 1);
+      const int c0 = col(xa - pad - eps);
+      const int c1 = col(xb + pad + eps);
       for (int c = c0; c <= c1; ++c)
         if (!f(cells_[index(c, r)])) return false;
     }
