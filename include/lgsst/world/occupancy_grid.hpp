@@ -121,11 +121,14 @@ class OccupancyGrid {
   }
 
   /// Calls f(square) for every non-free cell in the window [x0 - pad, x1 + pad] x [y0 - pad, y1 + pad]
-  /// widened by one cell (rounding at cell edges); stops when f returns false.
+  /// widened by a relative 1e-9 (col() and row() are monotone, so that covers the rounding at cell
+  /// edges; a whole cell of margin on every side read 36 cells where 16 hold the answer, and LG-SST-STL
+  /// in a 2000 x 2000 map ran 1.3x slower: docs/benchmarks.md); stops when f returns false.
   template <class F>
   void scan_window(double x0, double x1, double y0, double y1, double pad, F&& f) const {
-    const int c0 = std::max(0, col(x0 - pad) - 1), c1 = std::min(w_ - 1, col(x1 + pad) + 1);
-    const int j0 = std::max(0, row(y0 - pad) - 1), j1 = std::min(h_ - 1, row(y1 + pad) + 1);
+    const double eps = 1e-9 * (std::abs(x0) + std::abs(x1) + std::abs(y0) + std::abs(y1) + s_ + pad);
+    const int c0 = col(x0 - pad - eps), c1 = col(x1 + pad + eps);
+    const int j0 = row(y0 - pad - eps), j1 = row(y1 + pad + eps);
     for (int j = j0; j <= j1; ++j) {
       const std::uint8_t* line = blocked_.data() + index(0, j);
       for (int c = c0; c <= c1; ++c)
