@@ -98,7 +98,7 @@ std::string problem_text(int n, std::uint64_t iterations, int map_cells = 0,
 }
 
 struct Figure {
-  double rate = 0;   // tree iterations per second (median over runs), lead path and orders excluded
+  double rate = 0;   // tree iterations per second (median over runs): iterations / tree_time
   double total = 0;  // iterations / planning time (median), everything included
   double first = 0;  // time to first solution (median; -1 none)
 };
@@ -111,23 +111,13 @@ Figure run(const lgsst::io::Problem& problem, lgsst::Algorithm algorithm, int ru
       options.algorithm = algorithm;
       options.seed = static_cast<std::uint64_t>(seed);
       lgsst::PlanHooks hooks;
-      hooks.progress_period = 0.02;
-      hooks.diagnostics = true;  // the progress samples
       const auto r = lgsst::plan(dynamics, problem.workspace, lgsst::io::start_state(dynamics, problem),
                                  lgsst::io::parse_spec(dynamics, problem), options, hooks);
-      // The tree's own rate: from the first progress sample with iterations (the lead path, RRT*, and
-      // CandidatePlans are done by then) to the end.
-      double t1 = 0;
-      std::uint64_t i1 = 0;
-      for (const auto& p : r.diagnostics->progress)
-        if (p.iterations > 0) {
-          t1 = p.time;
-          i1 = p.iterations;
-          break;
-        }
-      rates.push_back(r.statistics.planning_time > t1 ? static_cast<double>(r.statistics.iterations - i1) /
-                                                            (r.statistics.planning_time - t1)
-                                                      : 0.0);
+      // The tree's own rate: iterations over the time spent inside the trees' runs (tree_time), so that
+      // neither RRT* nor CandidatePlans count, nor the lead path of an order tried in a later slice.
+      rates.push_back(r.statistics.tree_time > 0
+                          ? static_cast<double>(r.statistics.iterations) / r.statistics.tree_time
+                          : 0.0);
       totals.push_back(static_cast<double>(r.statistics.iterations) / r.statistics.planning_time);
       firsts.push_back(r.statistics.time_to_first_solution);
       return 0;

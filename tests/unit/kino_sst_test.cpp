@@ -199,8 +199,20 @@ TEST_CASE("SST tree invariants with pruning, guided (LG-SST-STL)", "[kino]") {
   const Guide guide(w);
   const lgsst::stl::Monitor mon(w.formula);
   Sst sst(w.car, w.ws, Car::State(0.5, 1.0, M_PI / 2), mon, w.goals, &guide.lead, o, 11, &guide.schedule);
-  sst.run(std::chrono::steady_clock::now() + std::chrono::hours(1));
+  // run_time is the time inside run(), summed over the calls (the last returns at once: the budget is
+  // spent), within the wall time around them.
+  const auto t0 = std::chrono::steady_clock::now();
+  sst.run(t0 + std::chrono::hours(1), nullptr, {}, 0.05, 12000);
+  const double first = sst.stats().run_time;
+  sst.run(t0 + std::chrono::hours(1));
+  const double second = sst.stats().run_time;
+  sst.run(t0 + std::chrono::hours(1));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   REQUIRE(sst.stats().iterations == 20000);
+  REQUIRE(first > 0);
+  REQUIRE(second > first);
+  REQUIRE(sst.stats().run_time >= second);
+  REQUIRE(sst.stats().run_time <= wall);
   check_tree(sst, w, o, &guide.lead, true);
 }
 

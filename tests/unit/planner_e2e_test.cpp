@@ -148,6 +148,10 @@ TEST_CASE("an impossible deadline ends at the time limit with the best trajector
   REQUIRE_FALSE(r.satisfied);
   REQUIRE(r.robustness < 0);
   REQUIRE(r.statistics.planning_time < o.time_limit * 1.5 + 0.5);
+  // The trees grew until the deadline: their own time is most of the planning time, and never more
+  // (a slice counted twice, or the lead path counted in, would exceed it; not counted would be 0).
+  REQUIRE(r.statistics.tree_time > 0.2 * r.statistics.planning_time);
+  REQUIRE(r.statistics.tree_time <= r.statistics.planning_time);
   REQUIRE(!r.trajectory.states.empty());
   REQUIRE(r.notes.find("deadline") != std::string::npos);
 }

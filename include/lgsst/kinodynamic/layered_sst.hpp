@@ -148,10 +148,11 @@ class LayeredSst {
     constexpr std::uint64_t kCheck = 32;
     for (;;) {
       for (std::uint64_t i = 0; i < kCheck; ++i) {
-        if (opt_.max_iterations != 0 && stats_.iterations >= opt_.max_iterations) return finish(progress);
-        if (stats_.iterations >= budget_end) return finish(progress);
+        if (opt_.max_iterations != 0 && stats_.iterations >= opt_.max_iterations)
+          return finish(progress, started);
+        if (stats_.iterations >= budget_end) return finish(progress, started);
         iterate();
-        if (stats_.solved && opt_.stop_at_first) return finish(progress);
+        if (stats_.solved && opt_.stop_at_first) return finish(progress, started);
       }
       const auto now = Clock::now();
       if (progress && now >= next_progress) {
@@ -163,11 +164,12 @@ class LayeredSst {
           (stats_.iterations / kCheck) % kChecksPerCandidate == 0) {
         check_candidate(pending_);
         pending_ = kNoNode;
-        if (stats_.solved && opt_.stop_at_first) return finish(progress);
+        if (stats_.solved && opt_.stop_at_first) return finish(progress, started);
       }
-      if (now >= deadline) return finish(progress);
-      if (stop != nullptr && stop->load(std::memory_order_relaxed)) return finish(progress);
-      if (opt_.cancel != nullptr && opt_.cancel->load(std::memory_order_relaxed)) return finish(progress);
+      if (now >= deadline) return finish(progress, started);
+      if (stop != nullptr && stop->load(std::memory_order_relaxed)) return finish(progress, started);
+      if (opt_.cancel != nullptr && opt_.cancel->load(std::memory_order_relaxed))
+        return finish(progress, started);
     }
   }
 
@@ -619,7 +621,9 @@ class LayeredSst {
     std::reverse(durations.begin(), durations.end());
   }
 
-  void finish(const std::function<void(const SstStats&)>& progress) {
+  /// End of a run(): its time joins the tree's own (SstStats::run_time), then the last progress report.
+  void finish(const std::function<void(const SstStats&)>& progress, Clock::time_point started) {
+    stats_.run_time += std::chrono::duration<double>(Clock::now() - started).count();
     if (progress) progress(stats());
   }
 

@@ -71,6 +71,9 @@ struct SstStats {
   double best_robustness = -kInf;  ///< robustness of the best trajectory so far (satisfying or not)
   double first_solution_time =
       -1;  ///< seconds from the start of run() to the first satisfying node, -1 if none
+  /// Seconds spent inside run(), over every call: the tree's own time (a lead path planned between two
+  /// slices of the order search is not in it), so iterations / run_time is the tree's iteration rate.
+  double run_time = 0;
   std::uint64_t rejected_collision = 0, rejected_propagation = 0, rejected_layer = 0, rejected_horizon = 0,
                 rejected_dominated = 0;
   std::uint64_t offline_checks = 0;  ///< candidates decided by offline robustness (monitor not exact)

@@ -51,6 +51,7 @@ void report(const OrderSearch<D, Indexes>& search, int chosen, std::span<const t
     const auto st = j.planner->stats();
     stats.iterations += st.iterations;
     stats.tree_states += st.tree_states;
+    stats.tree_time += st.run_time;
   }
   if (chosen < 0) return;
   const auto& job = search.jobs()[static_cast<std::size_t>(chosen)];

@@ -43,10 +43,14 @@ struct PlanStatistics {
   double time_to_first_solution = -1;  ///< seconds, -1 if none
   double planning_time = 0;            ///< seconds
   std::uint64_t iterations = 0;        ///< over every order tried
-  std::size_t tree_states = 0;         ///< nodes in the trees at the end, over every order tried
-  std::size_t candidates = 0;          ///< candidate orders (after pruning)
-  std::size_t tried = 0;               ///< orders whose tree was grown
-  std::size_t bytes_per_node = 0;      ///< of the winning tree's node arrays
+  /// Seconds spent growing trees (SstStats::run_time summed over every job; CPU-seconds with threads):
+  /// planning_time less the lead paths, CandidatePlans and the final checks. iterations / tree_time is
+  /// the trees' own iteration rate (docs/algorithm.md, "What one iteration is").
+  double tree_time = 0;
+  std::size_t tree_states = 0;     ///< nodes in the trees at the end, over every order tried
+  std::size_t candidates = 0;      ///< candidate orders (after pruning)
+  std::size_t tried = 0;           ///< orders whose tree was grown
+  std::size_t bytes_per_node = 0;  ///< of the winning tree's node arrays
 };
 
 /// Data for pictures and benchmark logs, filled only when PlanHooks::diagnostics is set.
