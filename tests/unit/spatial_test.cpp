@@ -514,6 +514,49 @@ TEST_CASE("grid nearest: a gridded coordinate every point shares, and queries fa
   CHECK(refined == 1);  // the last grid halved its cells as the points grew dense, and only it
 }
 
+TEST_CASE("grid nearest on a thin index: a few points per block, by brute force", "[spatial]") {
+  // With few blocks and few points per block, nearest() goes from the query's own cell straight to the
+  // pass over the blocks (no shell of neighbours): that pass must find the nearest point alone, in
+  // the query's block or any other, near or far, among clusters and lone points.
+  for (const auto& [cap, spread] : {std::pair{3, 2.0}, {12, 2.0}, {12, 20.0}, {25, 6.0}, {25, 60.0}}) {
+    Rng rng(7300 + static_cast<std::uint64_t>(cap * 100 + spread));
+    GridIndex<4> index(0.5, {0, 1, 3}, 0.5);
+    TaggedBrute<4> brute;
+    std::vector<std::size_t> live;
+    for (int step = 0; step < 2500; ++step) {
+      const double u = rng.uniform01();
+      if ((u < 0.45 && live.size() < static_cast<std::size_t>(cap)) || live.empty()) {
+        std::array<double, 4> p{rng.uniform(-spread, spread), rng.uniform(-spread, spread),
+                                rng.uniform(-1, 1), rng.uniform(0, 2)};
+        if (rng.bernoulli(0.3) && !live.empty()) {  // a cluster: next to a live point
+          p = brute.pts
+                  .at(live[static_cast<std::size_t>(
+                      rng.uniform_int(0, static_cast<std::int64_t>(live.size()) - 1))])
+                  .first;
+          p[0] += rng.uniform(-0.3, 0.3);
+        }
+        const auto tag = static_cast<std::uint64_t>(rng.uniform_int(0, 1));
+        const auto id = static_cast<std::size_t>(step);
+        index.insert(id, p, tag);
+        brute.pts[id] = {p, tag};
+        live.push_back(id);
+      } else if (u < 0.6) {
+        const auto j =
+            static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(live.size()) - 1));
+        index.remove(live[j]);
+        brute.pts.erase(live[j]);
+        live[j] = live.back();
+        live.pop_back();
+      } else {
+        const double far = rng.bernoulli(0.5) ? spread : 4 * spread;
+        const std::array<double, 4> q{rng.uniform(-far, far), rng.uniform(-far, far), rng.uniform(-1, 1),
+                                      rng.uniform(-1, 3)};
+        check_tagged(index, brute, q, static_cast<std::uint64_t>(rng.uniform_int(0, 2)), 0.5, true);
+      }
+    }
+  }
+}
+
 TEST_CASE("grid lowest_within is the least (key, distance, id) within the radius, by brute force",
           "[spatial]") {
   // Keys as SST's costs: many exact ties (the paper's cost is flat between windows), infinities and

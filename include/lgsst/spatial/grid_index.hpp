@@ -255,8 +255,15 @@ class GridIndex {
     //    farther than the best), by lookup. After shell k every unseen point lies outside the block
     //    of cells within k of the query's, so a best nearer than the block's faces is the nearest.
     const Key centre = cell_of(q, tag);
-    // Shells grow while their cells cost less than one pass over the blocks (step 2).
-    const double budget = static_cast<double>(std::max<std::size_t>(kMinScanCells, blocks_.size()));
+    // Shells grow while their cells cost less than one pass over the blocks (step 2), which reads every
+    // block and the points of the near ones: about the blocks plus a block's points, the latter capped
+    // by kMinScanCells. A thin tree (a few points per block; in clutter nearly every sample falls back
+    // here) thus goes to the blocks after the query's cell instead of probing 26 mostly empty cells
+    // first (docs/benchmarks.md, "Thin trees and the tree's own time").
+    const double per_block =
+        static_cast<double>(size()) / static_cast<double>(std::max<std::size_t>(1, blocks_.size()));
+    const double budget = std::max(static_cast<double>(blocks_.size()),
+                                   std::min(static_cast<double>(kMinScanCells), per_block));
     double work = 0.0;
     std::int64_t k = 0;
     for (;; ++k) {
