@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -45,6 +46,30 @@ inline double heap_in_use() {
   const struct mallinfo2 m = mallinfo2();
   return static_cast<double>(m.uordblks) + static_cast<double>(m.hblkhd);
 }
+
+/// The peak of heap_in_use() over a run, sampled at most every `period` seconds and never for more than
+/// about 2% of the run: mallinfo2 walks the allocator's bins, and with the millions of small arrays of
+/// a 10^6-node tree one call took milliseconds (perf: 13.5% of lgsst-bench's time past 10^6 nodes when
+/// taken every 0.05 s, which the per-iteration curve then counted as the tree's cost).
+class HeapPeak {
+ public:
+  explicit HeapPeak(double period) : period_(period), start_(heap_in_use()), peak_(start_) {}
+  /// Samples when `now` (seconds since the run started) has reached the next sampling time.
+  void maybe_sample(double now) {
+    if (now < next_) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    peak_ = std::max(peak_, heap_in_use());
+    const double cost = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    next_ = now + std::max(period_, 50.0 * cost);
+  }
+  /// Samples now, whatever the time (the end of a run).
+  void sample() { peak_ = std::max(peak_, heap_in_use()); }
+  /// Peak growth over the heap at construction, MiB.
+  double growth_mib() const { return (peak_ - start_) / (1024.0 * 1024.0); }
+
+ private:
+  double period_, start_, peak_, next_ = 0.0;
+};
 
 /// Median, min and max of a metric over runs (NaN when no run has a value).
 struct Stats {

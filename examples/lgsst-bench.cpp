@@ -230,16 +230,11 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
       lgsst::PlanHooks hooks;
       hooks.progress_period = kSamplePeriod;
       hooks.diagnostics = true;  // the progress samples
-      // Memory: the peak growth of the heap in use, sampled about every kProgressPeriod from the progress
-      // hook (the planner thread calls it, the last time before the trees are freed).
-      const double heap0 = heap_in_use();
-      double heap_peak = heap0;
-      double next_heap = 0;
-      hooks.on_progress = [&](const lgsst::ProgressSample& s) {
-        if (s.time < next_heap) return;
-        next_heap = s.time + kProgressPeriod;
-        heap_peak = std::max(heap_peak, heap_in_use());
-      };
+      // Memory: the peak growth of the heap in use, sampled from the progress hook (the planner thread
+      // calls it, the last time before the trees are freed) about every kProgressPeriod, less often
+      // when a sample costs more than 2% of that (HeapPeak).
+      HeapPeak heap(kProgressPeriod);
+      hooks.on_progress = [&](const lgsst::ProgressSample& s) { heap.maybe_sample(s.time); };
       lgsst::PlanResult<D> r;
       try {
         r = bench_planner.kdtree ? lgsst::plan<D, lgsst::spatial::UseKdTree>(dynamics, problem.workspace,
@@ -280,7 +275,7 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
       at(row, C::Robustness) = r.robustness;
       at(row, C::FirstSolution) = std::isfinite(first) ? first : std::nan("");
       at(row, C::Length) = length;
-      at(row, C::Memory) = (heap_peak - heap0) / (1024.0 * 1024.0);
+      at(row, C::Memory) = heap.growth_mib();
       at(row, C::Seed) = static_cast<double>(i);
       at(row, C::Rate) = rate;
       at(row, C::TrajectoryCost) = r.cost;

@@ -499,24 +499,21 @@ RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::P
   planner->setup();
 
   // Progress: a sampler thread, as OMPL's Benchmark does (it reads only atomics).
-  const double heap0 = heap_in_use();
-  std::atomic<double> heap_peak{heap0};
+  HeapPeak heap(kProgressPeriod);  // the sampler thread's alone until it is joined
   std::vector<std::vector<double>> samples;
   std::atomic<bool> done{false};
   shared.started = Clock::now();
   std::thread sampler([&] {
     // 10x finer than the log's grid (resample_progress then takes the last sample before each grid time);
-    // the heap every kProgressPeriod (mallinfo2 walks the allocator's bins).
-    const auto ratio = static_cast<std::size_t>(std::llround(kProgressPeriod / kSamplePeriod));
+    // the heap about every kProgressPeriod, less often when a sample costs more than 2% of that
+    // (HeapPeak: mallinfo2 walks the allocator's bins, and this thread shares the planner's core when
+    // the run is pinned to one).
     for (std::size_t k = 1; !done.load(); ++k) {
       std::this_thread::sleep_until(
           shared.started + std::chrono::duration_cast<Clock::duration>(
                                std::chrono::duration<double>(static_cast<double>(k) * kSamplePeriod)));
       if (done.load()) break;
-      if (k % ratio == 0) {
-        const double h = heap_in_use();
-        if (h > heap_peak.load()) heap_peak.store(h);
-      }
+      heap.maybe_sample(std::chrono::duration<double>(Clock::now() - shared.started).count());
       samples.push_back({std::chrono::duration<double>(Clock::now() - shared.started).count(),
                          shared.best_cost.load(), shared.best_robustness.load(),
                          static_cast<double>(shared.nodes.load()),
@@ -527,8 +524,7 @@ RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::P
   const double planning_time = std::chrono::duration<double>(Clock::now() - shared.started).count();
   done.store(true);
   sampler.join();
-  const double h = heap_in_use();
-  if (h > heap_peak.load()) heap_peak.store(h);
+  heap.sample();
   const std::size_t tree = planner->tree_size();
   samples.push_back({planning_time, shared.best_cost.load(), shared.best_robustness.load(),
                      static_cast<double>(tree), static_cast<double>(shared.iterations.load())});
@@ -594,7 +590,7 @@ RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::P
   at(out.row, C::Robustness) = rho;
   at(out.row, C::FirstSolution) = first >= 0 ? first : std::nan("");
   at(out.row, C::Length) = length;
-  at(out.row, C::Memory) = (heap_peak.load() - heap0) / (1024.0 * 1024.0);
+  at(out.row, C::Memory) = heap.growth_mib();
   at(out.row, C::Seed) = static_cast<double>(seed);
   at(out.row, C::Rate) = out.rate;
   at(out.row, C::TrajectoryCost) = pdef->hasSolution() ? path_cost : std::nan("");
