@@ -138,3 +138,47 @@ TEST_CASE("WitnessSet: nearest witness of the class within the radius", "[kino]"
   REQUIRE(w.representative(1) == NodeId{11});
   REQUIRE(lgsst::kinodynamic::witness_tag(3, 5) == ((std::uint64_t{5} << 32) | 3));
 }
+
+TEST_CASE("WitnessSet: the grid (keyed once large) and the k-d tree give every answer alike", "[kino]") {
+  // Five coordinates as LayeredSst's witnesses (x, y, the heading's chords, time), gridded along x, y
+  // and time. Past kKeyAfter witnesses a grid whose radius is small against the chords' spread keys
+  // them by the first chord and reads each cell only within the radius along it; the k-d tree always
+  // visits the whole ball: the same witness (ties to the lower index) or none, before and after.
+  using Grid = lgsst::kinodynamic::WitnessSet<lgsst::spatial::GridIndex<5>, 5>;
+  using Tree = lgsst::kinodynamic::WitnessSet<lgsst::spatial::TaggedKdTree<5>, 5>;
+  static_assert(Grid::kKeyable && !Tree::kKeyable && Grid::kKeyCoord == 2);
+  for (const double radius : {0.05, 0.1, 0.3}) {
+    Grid g(2 * radius, std::array<int, 3>{0, 1, 4});
+    Tree t(2 * radius, std::array<int, 3>{0, 1, 4});
+    g.set_query_radius(radius);
+    t.set_query_radius(radius);
+    lgsst::Rng rng(4400 + static_cast<std::uint64_t>(radius * 100));
+    auto point = [&] {
+      const double th = rng.uniform(-M_PI, M_PI);
+      std::array<double, 5> p{rng.uniform(0, 3), rng.uniform(0, 3), 0.3 * std::cos(th), 0.3 * std::sin(th),
+                              rng.uniform(0, 1)};
+      if (rng.bernoulli(0.1)) p[2] = 0.3 * std::round(p[2] / 0.3);  // equal keys: chords at 0 and +-0.3
+      return p;
+    };
+    const int n = static_cast<int>(Grid::kKeyAfter) + 4000;
+    int hits = 0, keyed_queries = 0;
+    for (int i = 0; i < n; ++i) {
+      const auto p = point();
+      const auto tag = lgsst::kinodynamic::witness_tag(static_cast<int>(rng.uniform_int(0, 1)), 0);
+      REQUIRE(g.add(p, tag, NodeId{i}) == t.add(p, tag, NodeId{i}));
+      if (i % 8 != 0 && i < n - 2000) continue;  // every query near the end, an eighth before
+      auto q = rng.bernoulli(0.3) ? p : point();
+      if (rng.bernoulli(0.2)) q[2] += rng.bernoulli(0.5) ? radius : -radius;  // at the key range's edge
+      const auto qtag = lgsst::kinodynamic::witness_tag(static_cast<int>(rng.uniform_int(0, 2)), 0);
+      const int a = g.nearest(q, qtag, radius);
+      REQUIRE(a == t.nearest(q, qtag, radius));
+      hits += a >= 0 ? 1 : 0;
+      keyed_queries += g.keyed() ? 1 : 0;
+    }
+    CHECK(hits > 300);  // the balls are not all empty
+    // Keyed once past kKeyAfter where 2 r is under half the chords' spread of 0.6, never at 0.3.
+    REQUIRE(g.keyed() == (radius < 0.15));
+    REQUIRE(!t.keyed());
+    if (g.keyed()) REQUIRE(keyed_queries >= 2000);
+  }
+}

@@ -14,6 +14,7 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <tuple>
 #include <vector>
 
 #include "catch.hpp"
@@ -553,6 +554,51 @@ TEST_CASE("grid nearest on a thin index: a few points per block, by brute force"
                                       rng.uniform(-1, 3)};
         check_tagged(index, brute, q, static_cast<std::uint64_t>(rng.uniform_int(0, 2)), 0.5, true);
       }
+    }
+  }
+}
+
+TEST_CASE("grid visit_within_keys: the points within the radius whose key is in the range, by brute force",
+          "[spatial]") {
+  for (const double cell : {0.3, 2.0}) {
+    Rng rng(7500 + static_cast<std::uint64_t>(cell * 10));
+    GridIndex<4> index(cell, {0, 1, 3});
+    std::map<std::size_t, std::tuple<std::array<double, 4>, std::uint64_t, double>> pts;
+    for (int step = 0; step < 3000; ++step) {
+      if (rng.uniform01() < 0.6 || pts.empty()) {
+        const std::array<double, 4> p{rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-1, 1),
+                                      rng.uniform(0, 2)};
+        const double key = rng.bernoulli(0.2) ? std::round(rng.uniform(-2, 2)) : rng.uniform(-2, 2);
+        const auto tag = static_cast<std::uint64_t>(rng.uniform_int(0, 1));
+        const auto id = static_cast<std::size_t>(step);
+        index.insert(id, p, tag, key);
+        pts[id] = {p, tag, key};
+      } else if (rng.uniform01() < 0.3) {
+        const auto it = std::next(pts.begin(), rng.uniform_int(0, static_cast<std::int64_t>(pts.size()) - 1));
+        index.remove(it->first);
+        pts.erase(it);
+      }
+      const std::array<double, 4> q{rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(-1, 1),
+                                    rng.uniform(0, 2)};
+      const double r = rng.uniform(0, 2 * cell);
+      const double lo = rng.bernoulli(0.2) ? std::round(rng.uniform(-2, 2)) : rng.uniform(-2.5, 2.5);
+      const double hi = rng.bernoulli(0.2) ? lo : lo + rng.uniform(-0.5, 2);  // sometimes empty (hi < lo)
+      const auto tag = static_cast<std::uint64_t>(rng.uniform_int(0, 2));
+      std::map<std::size_t, double> got, want;
+      index.visit_within_keys(
+          q, r, lo, hi,
+          [&](std::size_t id, double d2) {
+            REQUIRE(got.count(id) == 0);
+            got[id] = d2;
+          },
+          tag);
+      for (const auto& [id, e] : pts) {
+        const auto& [p, t, key] = e;
+        double d2 = 0;
+        for (int d = 0; d < 4; ++d) d2 += (q[d] - p[d]) * (q[d] - p[d]);
+        if (t == tag && key >= lo && key <= hi && d2 <= r * r) want[id] = d2;
+      }
+      REQUIRE(got == want);
     }
   }
 }

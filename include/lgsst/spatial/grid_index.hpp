@@ -173,6 +173,29 @@ class GridIndex {
     for_cells_within(q, r, tag, each);
   }
 
+  /// visit_within() restricted to the points whose key lies in [key_lo, key_hi]: each cell is read
+  /// from the first such key (a binary search: the cells keep their points in key order) to the last.
+  /// With the key a coordinate the cells do not cut (WitnessSet: the heading's first chord coordinate)
+  /// and the range q's coordinate +- r, the same points as visit_within(), for fewer points read.
+  template <class Visitor>
+  void visit_within_keys(const Point& q, double r, double key_lo, double key_hi, Visitor&& visit,
+                         std::uint64_t tag = 0) const {
+    if (empty() || !(r >= 0.0) || !(key_lo <= key_hi)) return;
+    for (int d = 0; d < Dim; ++d)
+      if (std::isnan(q[d])) return;
+    const double r2 = r * r;
+    auto each = [&](const Cell& cell) {
+      const std::size_t n = cell.keys.size();
+      std::size_t i = static_cast<std::size_t>(std::lower_bound(cell.keys.begin(), cell.keys.end(), key_lo) -
+                                               cell.keys.begin());
+      for (; i < n && cell.keys[i] <= key_hi; ++i) {
+        const double d2 = dist2(q, cell.pts[i]);
+        if (d2 <= r2) visit(cell.ids[i], d2);
+      }
+    };
+    for_cells_within(q, r, tag, each);
+  }
+
   /// The point with `tag` within distance r of q (squared distance <= r * r, as visit_within) with
   /// the lowest key; among equal keys the nearest, then the lower id: SST's BestNear, the same answer
   /// as visiting every point within r and keeping the least (key, squared distance, id). Points whose
