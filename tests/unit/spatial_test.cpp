@@ -357,6 +357,25 @@ struct TaggedBrute {
   }
 };
 
+/// Inserts p under id into the index and its brute-force twin, and remembers id as live.
+template <class Index, int Dim>
+void add_live(Index& index, TaggedBrute<Dim>& brute, std::vector<std::size_t>& live, std::size_t id,
+              const std::array<double, static_cast<std::size_t>(Dim)>& p, std::uint64_t tag) {
+  index.insert(id, p, tag);
+  brute.pts[id] = {p, tag};
+  live.push_back(id);
+}
+
+/// Removes a live id drawn by rng from the index and its twin.
+template <class Index, int Dim>
+void remove_random_live(Index& index, TaggedBrute<Dim>& brute, std::vector<std::size_t>& live, Rng& rng) {
+  const auto j = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(live.size()) - 1));
+  index.remove(live[j]);
+  brute.pts.erase(live[j]);
+  live[j] = live.back();
+  live.pop_back();
+}
+
 template <class Index, std::size_t Dim>
 void check_tagged(const Index& index, const TaggedBrute<static_cast<int>(Dim)>& brute,
                   const std::array<double, Dim>& q, std::uint64_t tag, double r, bool exact_ties) {
@@ -413,17 +432,10 @@ TEMPLATE_TEST_CASE("tagged indexes match brute force under inserts, removals and
         if (rng.bernoulli(0.2)) p = {std::round(p[0]), 0.5 * std::round(2 * p[1]), 0.0, cell};
         if (rng.bernoulli(0.01)) p[0] = 1e150;
         const auto tag = static_cast<std::uint64_t>(rng.uniform_int(0, 3)) << 32;
-        index.insert(next_id, p, tag);
-        brute.pts[next_id] = {p, tag};
-        live.push_back(next_id);
+        add_live(index, brute, live, next_id, p, tag);
         next_id += static_cast<std::size_t>(rng.uniform_int(1, 3));
       } else if (u < 0.9) {
-        const auto j =
-            static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(live.size()) - 1));
-        index.remove(live[j]);
-        brute.pts.erase(live[j]);
-        live[j] = live.back();
-        live.pop_back();
+        remove_random_live(index, brute, live, rng);
       } else {
         std::array<double, 4> q{rng.uniform(-6, 6), rng.uniform(-6, 6), rng.uniform(-1, 1),
                                 rng.uniform(0, 3)};
@@ -492,16 +504,9 @@ TEST_CASE("grid nearest: a gridded coordinate every point shares, and queries fa
         const std::array<double, 4> p{rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-1, 1), 0.0};
         const auto tag = static_cast<std::uint64_t>(rng.uniform_int(0, 1));
         const std::size_t id = static_cast<std::size_t>(step + preload);
-        index.insert(id, p, tag);
-        brute.pts[id] = {p, tag};
-        live.push_back(id);
+        add_live(index, brute, live, id, p, tag);
       } else if (u < 0.8) {
-        const auto j =
-            static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(live.size()) - 1));
-        index.remove(live[j]);
-        brute.pts.erase(live[j]);
-        live[j] = live.back();
-        live.pop_back();
+        remove_random_live(index, brute, live, rng);
       } else {
         const double spread = rng.bernoulli(0.5) ? 6.0 : 40.0;
         const std::array<double, 4> q{rng.uniform(-spread, spread), rng.uniform(-spread, spread),
@@ -538,16 +543,9 @@ TEST_CASE("grid nearest on a thin index: a few points per block, by brute force"
         }
         const auto tag = static_cast<std::uint64_t>(rng.uniform_int(0, 1));
         const auto id = static_cast<std::size_t>(step);
-        index.insert(id, p, tag);
-        brute.pts[id] = {p, tag};
-        live.push_back(id);
+        add_live(index, brute, live, id, p, tag);
       } else if (u < 0.6) {
-        const auto j =
-            static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(live.size()) - 1));
-        index.remove(live[j]);
-        brute.pts.erase(live[j]);
-        live[j] = live.back();
-        live.pop_back();
+        remove_random_live(index, brute, live, rng);
       } else {
         const double far = rng.bernoulli(0.5) ? spread : 4 * spread;
         const std::array<double, 4> q{rng.uniform(-far, far), rng.uniform(-far, far), rng.uniform(-1, 1),
