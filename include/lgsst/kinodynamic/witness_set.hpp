@@ -36,9 +36,10 @@ class WitnessSet {
   /// coordinate kKeyCoord is keyed by it: LayeredSst's grid cuts x, y and time, and this coordinate
   /// (the heading's first chord, or the first velocity) then lets a query read of each cell only the
   /// points within the radius along it. Most points of a dense tree's cell lie at other headings
-  /// (small-radii exp. 2 at 10^6 nodes: 1.11x per iteration). Small sets and the paper's radii (2 x 0.3
-  /// against chords in [-0.3, 0.3]) are not keyed: keyed insertion shifts the cell's later points and
-  /// a query pays a binary search per cell, 3-6% on experiments 2 and 3 (docs/benchmarks.md).
+  /// (small-radii exp. 2, 120 s: 1.05x-1.08x over the run, 1.15x-1.2x at 3-5 x 10^5 nodes). Small sets
+  /// and the paper's radii (2 x 0.3 against chords in [-0.3, 0.3]) are not keyed: keyed insertion
+  /// shifts the cell's later points and a query pays a binary search per cell, 3-6% on experiments 2
+  /// and 3 (docs/benchmarks.md, "The tree to 10^6 nodes, again").
   static constexpr int kKeyCoord = Dim >= 4 ? 2 : 0;
   static constexpr bool kKeyable = spatial::KeyedIndex<Index>;
   static constexpr std::size_t kKeyAfter = 20000;  ///< witnesses before keying is considered

@@ -282,7 +282,7 @@ class GridIndex {
     // block and the points of the near ones: about the blocks plus a block's points, the latter capped
     // by kMinScanCells. A thin tree (a few points per block; in clutter nearly every sample falls back
     // here) thus goes to the blocks after the query's cell instead of probing 26 mostly empty cells
-    // first (docs/benchmarks.md, "Thin trees and the tree's own time").
+    // first (docs/benchmarks.md, "The trees' own time, thin trees").
     const double per_block =
         static_cast<double>(size()) / static_cast<double>(std::max<std::size_t>(1, blocks_.size()));
     const double budget = std::max(static_cast<double>(blocks_.size()),
