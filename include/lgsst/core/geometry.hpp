@@ -15,6 +15,14 @@ using Vec2 = Eigen::Vector2d;
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
+/// Margin against rounding in a grid's window query whose coordinates, cell size and pad sum to
+/// `scale` (magnitudes): a relative 1e-9, far above the rounding of the window's arithmetic and far
+/// below a cell. The grids' cell functions are monotone and shared with insertion, so this margin
+/// replaces a whole cell per side (ObstacleGrid::visit_segment, OccupancyGrid::scan_window).
+inline double window_margin(double scale) noexcept {
+  return 1e-9 * scale;
+}
+
 /// Wrap an angle to [-pi, pi).
 inline double wrap_angle(double a) noexcept {
   constexpr double two_pi = 2.0 * std::numbers::pi;

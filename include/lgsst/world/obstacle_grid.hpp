@@ -67,7 +67,7 @@ class ObstacleGrid {
   /// where 1 to 4 hold the answer: docs/benchmarks.md, "Cells that follow the density").
   template <class F>
   bool visit_segment(const Vec2& a, const Vec2& b, double pad, F&& f) const {
-    const double eps = 1e-9 * (a.cwiseAbs().maxCoeff() + b.cwiseAbs().maxCoeff() + sx_ + sy_ + pad);
+    const double eps = window_margin(a.cwiseAbs().maxCoeff() + b.cwiseAbs().maxCoeff() + sx_ + sy_ + pad);
     const double ylo = std::min(a.y(), b.y()) - pad;
     const double yhi = std::max(a.y(), b.y()) + pad;
     const int r0 = row(ylo - eps);

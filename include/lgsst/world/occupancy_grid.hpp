@@ -126,7 +126,7 @@ class OccupancyGrid {
   /// in a 2000 x 2000 map ran 1.3x slower: docs/benchmarks.md); stops when f returns false.
   template <class F>
   void scan_window(double x0, double x1, double y0, double y1, double pad, F&& f) const {
-    const double eps = 1e-9 * (std::abs(x0) + std::abs(x1) + std::abs(y0) + std::abs(y1) + s_ + pad);
+    const double eps = window_margin(std::abs(x0) + std::abs(x1) + std::abs(y0) + std::abs(y1) + s_ + pad);
     const int c0 = col(x0 - pad - eps), c1 = col(x1 + pad + eps);
     const int j0 = row(y0 - pad - eps), j1 = row(y1 + pad + eps);
     for (int j = j0; j <= j1; ++j) {
