@@ -139,46 +139,49 @@ TEST_CASE("WitnessSet: nearest witness of the class within the radius", "[kino]"
   REQUIRE(lgsst::kinodynamic::witness_tag(3, 5) == ((std::uint64_t{5} << 32) | 3));
 }
 
-TEST_CASE("WitnessSet: the grid (keyed once large) and the k-d tree give every answer alike", "[kino]") {
+TEST_CASE("WitnessSet: the grid and the k-d tree give every answer alike", "[kino]") {
   // Five coordinates as LayeredSst's witnesses (x, y, the heading's chords, time), gridded along x, y
-  // and time. Past kKeyAfter witnesses a grid whose radius is small against the chords' spread keys
-  // them by the first chord and reads each cell only within the radius along it; the k-d tree always
-  // visits the whole ball: the same witness (ties to the lower index) or none, before and after.
+  // and time. Once its cells are dense the grid answers with its lowest-key query (every witness key
+  // 0), reading cells outward along the first chord and skipping the cells farther than the best;
+  // before, and the k-d tree always, visit the whole ball: the same witness (ties to the lower index)
+  // or none. The first set stays thin, the other two grow dense early.
   using Grid = lgsst::kinodynamic::WitnessSet<lgsst::spatial::GridIndex<5>, 5>;
   using Tree = lgsst::kinodynamic::WitnessSet<lgsst::spatial::TaggedKdTree<5>, 5>;
-  static_assert(Grid::kKeyable && !Tree::kKeyable && Grid::kKeyCoord == 2);
-  for (const double radius : {0.05, 0.1, 0.3}) {
+  static_assert(Grid::kKeyable && !Tree::kKeyable);
+  for (const auto& [radius, extent] : {std::pair{0.05, 3.0}, {0.1, 1.0}, {0.3, 3.0}}) {
     Grid g(2 * radius, std::array<int, 3>{0, 1, 4});
     Tree t(2 * radius, std::array<int, 3>{0, 1, 4});
-    g.set_query_radius(radius);
-    t.set_query_radius(radius);
     lgsst::Rng rng(4400 + static_cast<std::uint64_t>(radius * 100));
     auto point = [&] {
       const double th = rng.uniform(-M_PI, M_PI);
-      std::array<double, 5> p{rng.uniform(0, 3), rng.uniform(0, 3), 0.3 * std::cos(th), 0.3 * std::sin(th),
-                              rng.uniform(0, 1)};
-      if (rng.bernoulli(0.1)) p[2] = 0.3 * std::round(p[2] / 0.3);  // equal keys: chords at 0 and +-0.3
+      std::array<double, 5> p{rng.uniform(0, extent), rng.uniform(0, extent), 0.3 * std::cos(th),
+                              0.3 * std::sin(th), rng.uniform(0, 1)};
+      if (rng.bernoulli(0.1)) p[2] = 0.3 * std::round(p[2] / 0.3);  // equal chords: at 0 and +-0.3
+      if (rng.bernoulli(0.05)) p = {std::round(p[0]), std::round(p[1]), p[2], p[3], 0.5};  // on cell edges
       return p;
     };
-    const int n = static_cast<int>(Grid::kKeyAfter) + 4000;
-    int hits = 0, keyed_queries = 0;
+    const int n = 24000;
+    int hits = 0, ties = 0;
     for (int i = 0; i < n; ++i) {
       const auto p = point();
       const auto tag = lgsst::kinodynamic::witness_tag(static_cast<int>(rng.uniform_int(0, 1)), 0);
       REQUIRE(g.add(p, tag, NodeId{i}) == t.add(p, tag, NodeId{i}));
+      if (rng.bernoulli(0.02)) {  // an exact duplicate: the lower index must win
+        REQUIRE(g.add(p, tag, NodeId{i}) == t.add(p, tag, NodeId{i}));
+        ++ties;
+      }
       if (i % 8 != 0 && i < n - 2000) continue;  // every query near the end, an eighth before
       auto q = rng.bernoulli(0.3) ? p : point();
-      if (rng.bernoulli(0.2)) q[2] += rng.bernoulli(0.5) ? radius : -radius;  // at the key range's edge
+      if (rng.bernoulli(0.2))
+        q[2] += rng.bernoulli(0.5) ? radius : -radius;  // at the ball's edge along the chord
       const auto qtag = lgsst::kinodynamic::witness_tag(static_cast<int>(rng.uniform_int(0, 2)), 0);
       const int a = g.nearest(q, qtag, radius);
       REQUIRE(a == t.nearest(q, qtag, radius));
       hits += a >= 0 ? 1 : 0;
-      keyed_queries += g.keyed() ? 1 : 0;
     }
     CHECK(hits > 300);  // the balls are not all empty
-    // Keyed once past kKeyAfter where 2 r is under half the chords' spread of 0.6, never at 0.3.
-    REQUIRE(g.keyed() == (radius < 0.15));
-    REQUIRE(!t.keyed());
-    if (g.keyed()) REQUIRE(keyed_queries >= 2000);
+    CHECK(ties > 300);
+    const bool dense = g.index().size() > Grid::kDenseCell * g.index().occupied_cells();
+    REQUIRE(dense == (radius > 0.07));
   }
 }

@@ -556,51 +556,6 @@ TEST_CASE("grid nearest on a thin index: a few points per block, by brute force"
   }
 }
 
-TEST_CASE("grid visit_within_keys: the points within the radius whose key is in the range, by brute force",
-          "[spatial]") {
-  for (const double cell : {0.3, 2.0}) {
-    Rng rng(7500 + static_cast<std::uint64_t>(cell * 10));
-    GridIndex<4> index(cell, {0, 1, 3});
-    std::map<std::size_t, std::tuple<std::array<double, 4>, std::uint64_t, double>> pts;
-    for (int step = 0; step < 3000; ++step) {
-      if (rng.uniform01() < 0.6 || pts.empty()) {
-        const std::array<double, 4> p{rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-1, 1),
-                                      rng.uniform(0, 2)};
-        const double key = rng.bernoulli(0.2) ? std::round(rng.uniform(-2, 2)) : rng.uniform(-2, 2);
-        const auto tag = static_cast<std::uint64_t>(rng.uniform_int(0, 1));
-        const auto id = static_cast<std::size_t>(step);
-        index.insert(id, p, tag, key);
-        pts[id] = {p, tag, key};
-      } else if (rng.uniform01() < 0.3) {
-        const auto it = std::next(pts.begin(), rng.uniform_int(0, static_cast<std::int64_t>(pts.size()) - 1));
-        index.remove(it->first);
-        pts.erase(it);
-      }
-      const std::array<double, 4> q{rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(-1, 1),
-                                    rng.uniform(0, 2)};
-      const double r = rng.uniform(0, 2 * cell);
-      const double lo = rng.bernoulli(0.2) ? std::round(rng.uniform(-2, 2)) : rng.uniform(-2.5, 2.5);
-      const double hi = rng.bernoulli(0.2) ? lo : lo + rng.uniform(-0.5, 2);  // sometimes empty (hi < lo)
-      const auto tag = static_cast<std::uint64_t>(rng.uniform_int(0, 2));
-      std::map<std::size_t, double> got, want;
-      index.visit_within_keys(
-          q, r, lo, hi,
-          [&](std::size_t id, double d2) {
-            REQUIRE(got.count(id) == 0);
-            got[id] = d2;
-          },
-          tag);
-      for (const auto& [id, e] : pts) {
-        const auto& [p, t, key] = e;
-        double d2 = 0;
-        for (int d = 0; d < 4; ++d) d2 += (q[d] - p[d]) * (q[d] - p[d]);
-        if (t == tag && key >= lo && key <= hi && d2 <= r * r) want[id] = d2;
-      }
-      REQUIRE(got == want);
-    }
-  }
-}
-
 TEST_CASE("grid lowest_within is the least (key, distance, id) within the radius, by brute force",
           "[spatial]") {
   // Keys as SST's costs: many exact ties (the paper's cost is flat between windows), infinities and
@@ -688,6 +643,68 @@ TEST_CASE("grid lowest_within is the least (key, distance, id) within the radius
   CHECK(checks > 10000);
   CHECK(ties_decided_by_distance > 1000);
   CHECK(refined == 1);
+}
+
+TEST_CASE("grid lowest_within over long runs of equal keys, by brute force", "[spatial]") {
+  // Dense cells where most keys tie (runs of hundreds: the outward search along the first coordinate
+  // the cells do not cut, here 2), with equal and duplicated values of that coordinate, exact
+  // duplicates of points, and removals that cut runs anywhere.
+  Rng rng(5151);
+  GridIndex<4> index(2.0, {0, 1, 3});
+  std::map<std::size_t, std::pair<std::array<double, 4>, double>> brute;
+  std::vector<std::size_t> live;
+  std::size_t checks = 0, far_winners = 0;
+  for (std::size_t id = 0; id < 6000; ++id) {
+    std::array<double, 4> p{rng.uniform(0, 4), rng.uniform(0, 4), rng.uniform(-1, 1), rng.uniform(0, 2)};
+    if (rng.bernoulli(0.15)) p[2] = 0.25 * std::round(4 * p[2]);             // equal sort coordinates
+    if (rng.bernoulli(0.05) && !live.empty()) p = brute[live.back()].first;  // an exact duplicate
+    const double key = rng.bernoulli(0.85) ? 0.0 : static_cast<double>(rng.uniform_int(1, 2));
+    index.insert(id, p, 0, key);
+    brute[id] = {p, key};
+    live.push_back(id);
+    if (rng.bernoulli(0.2)) {
+      const auto j = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(live.size()) - 1));
+      index.remove(live[j]);
+      brute.erase(live[j]);
+      live[j] = live.back();
+      live.pop_back();
+    }
+    if (id % 5 != 0) continue;
+    std::array<double, 4> q{rng.uniform(-0.5, 4.5), rng.uniform(-0.5, 4.5), rng.uniform(-1.2, 1.2),
+                            rng.uniform(0, 2)};
+    if (rng.bernoulli(0.2))
+      q = brute[live[static_cast<std::size_t>(
+                    rng.uniform_int(0, static_cast<std::int64_t>(live.size()) - 1))]]
+              .first;
+    for (const double r : {0.05, 0.3, 1.0, 3.0}) {
+      bool found = false;
+      std::size_t best = 0;
+      double best_key = 0, best_d2 = 0;
+      for (const auto& [i, e] : brute) {
+        double d2 = 0;
+        for (int d = 0; d < 4; ++d) d2 += (q[d] - e.first[d]) * (q[d] - e.first[d]);
+        if (!(d2 <= r * r)) continue;
+        if (!found || e.second < best_key ||
+            (e.second == best_key && (d2 < best_d2 || (d2 == best_d2 && i < best)))) {
+          found = true;
+          best = i;
+          best_key = e.second;
+          best_d2 = d2;
+        }
+      }
+      const auto hit = index.lowest_within(q, r);
+      REQUIRE(hit.has_value() == found);
+      ++checks;
+      if (!found) continue;
+      REQUIRE(hit->id == best);
+      REQUIRE(hit->distance2 == best_d2);
+      const auto& w = brute[best].first;
+      far_winners += std::abs(w[2] - q[2]) > 0.05 ? 1 : 0;  // the search had to go some way along it
+    }
+  }
+  CHECK(index.size() > 4000);  // four cells of about 1,000 points of key 0: runs far above kLongRun
+  CHECK(checks > 4000);
+  CHECK(far_winners > 500);
 }
 
 TEST_CASE("grid cells halve while the points are dense, never below the finest size", "[spatial]") {

@@ -124,7 +124,6 @@ class LayeredSst {
     edge_.resize(static_cast<std::size_t>(opt_.max_steps));
     candidate_.resize(static_cast<std::size_t>(opt_.max_steps));
     record_.resize(nodes_.record_size());
-    witnesses_.set_query_radius(radii_.pruning);
     add_root(s);
   }
 
@@ -446,7 +445,6 @@ class LayeredSst {
       ++stats_.sst_star_phase;
       radii_.selection *= opt_.sst_star_factor;
       radii_.pruning *= opt_.sst_star_factor;
-      witnesses_.set_query_radius(radii_.pruning);
     }
     const double j = stats_.sst_star_phase;
     const double length = (1.0 + std::log(std::max(j, 1.0))) *

@@ -19,7 +19,11 @@
 /// so sorting alone still read most of them (docs/benchmarks.md, "The fair race"). The query reads
 /// the sample's own cell first: the nearest of the tied points is usually there, and another cell
 /// whose box lies farther than it is read only if its first key is lower (docs/benchmarks.md,
-/// "Best-near from the query's own cell"). When the points grow dense the cells halve, down to a
+/// "Best-near from the query's own cell"). Equal keys are kept in the order of the first coordinate
+/// the cells do not cut, and a long run of them is searched outward from the query along it, only
+/// as far as that coordinate alone could still beat the best: with every key equal (WitnessSet) the
+/// query is a nearest-within-radius search (docs/benchmarks.md, "One query for both of SST's
+/// questions"). When the points grow dense the cells halve, down to a
 /// size the caller allows, and every point is re-bucketed: a dense tree then reads fewer points per
 /// query, a thin one keeps the few lookups of coarse cells (docs/benchmarks.md, "Cells that follow
 /// the density").
@@ -95,6 +99,10 @@ class GridIndex {
         if (dims[h] == dims[g])
           throw InvalidArgument("GridIndex: grid coordinate " + std::to_string(dims[g]) + " given twice");
     }
+    // The first coordinate the cells do not cut (all of them cut: the first cut one).
+    sort_dim_ = dims[0];
+    for (int d = Dim - 1; d >= 0; --d)
+      if (std::find(dims.begin(), dims.end(), d) == dims.end()) sort_dim_ = d;
     table_.assign(kInitialTable, kEmpty);
     block_table_.assign(kInitialTable, kEmpty);
   }
@@ -131,6 +139,7 @@ class GridIndex {
     cell.ids.erase(cell.ids.begin() + i);
     cell.pts.erase(cell.pts.begin() + i);
     cell.keys.erase(cell.keys.begin() + i);
+    cell.first = cell.keys.empty() ? kInfKey : cell.keys.front();
     --blocks_[cell.block].points;
     if (cell.ids.empty()) --occupied_;
     // Out of the dense slots: the last slot moves into the hole.
@@ -152,6 +161,8 @@ class GridIndex {
   bool empty() const noexcept { return slot_id_.empty(); }
   /// Number of cells ever occupied since the last re-bucketing (cells are kept when they empty).
   std::size_t cells() const noexcept { return cells_.size(); }
+  /// Cells holding at least one point now.
+  std::size_t occupied_cells() const noexcept { return occupied_; }
   /// The cell edge now: the constructor's, halved each time the points grew dense (never below finest).
   double cell_size() const noexcept { return cell_; }
 
@@ -166,29 +177,6 @@ class GridIndex {
     auto each = [&](const Cell& cell) {
       const std::size_t n = cell.ids.size();
       for (std::size_t i = 0; i < n; ++i) {
-        const double d2 = dist2(q, cell.pts[i]);
-        if (d2 <= r2) visit(cell.ids[i], d2);
-      }
-    };
-    for_cells_within(q, r, tag, each);
-  }
-
-  /// visit_within() restricted to the points whose key lies in [key_lo, key_hi]: each cell is read
-  /// from the first such key (a binary search: the cells keep their points in key order) to the last.
-  /// With the key a coordinate the cells do not cut (WitnessSet: the heading's first chord coordinate)
-  /// and the range q's coordinate +- r, the same points as visit_within(), for fewer points read.
-  template <class Visitor>
-  void visit_within_keys(const Point& q, double r, double key_lo, double key_hi, Visitor&& visit,
-                         std::uint64_t tag = 0) const {
-    if (empty() || !(r >= 0.0) || !(key_lo <= key_hi)) return;
-    for (int d = 0; d < Dim; ++d)
-      if (std::isnan(q[d])) return;
-    const double r2 = r * r;
-    auto each = [&](const Cell& cell) {
-      const std::size_t n = cell.keys.size();
-      std::size_t i = static_cast<std::size_t>(std::lower_bound(cell.keys.begin(), cell.keys.end(), key_lo) -
-                                               cell.keys.begin());
-      for (; i < n && cell.keys[i] <= key_hi; ++i) {
         const double d2 = dist2(q, cell.pts[i]);
         if (d2 <= r2) visit(cell.ids[i], d2);
       }
@@ -216,13 +204,11 @@ class GridIndex {
       const Point* pts = cell.pts.data();
       const std::size_t* ids = cell.ids.data();
       const std::size_t n = cell.ids.size();
+      const int sd = sort_dim_;
       double bk = best.key, bd = best.distance2;
       std::size_t bid = best.id;
       bool changed = false;
-      for (std::size_t i = 0; i < n; ++i) {
-        const double key = keys[i];
-        if (!(key <= bk)) break;
-        const double d2 = dist2(qc, pts[i]);
+      auto consider = [&](std::size_t i, double key, double d2) {
         const std::size_t id = ids[i];
         // Without branches: whether a point is in the ball and nearer is a coin toss per point;
         // perf put the loop's time on those two branches, and dropping them made plain SST-STL's
@@ -232,6 +218,44 @@ class GridIndex {
         bd = better ? d2 : bd;
         bid = better ? id : bid;
         changed |= better;
+      };
+      std::size_t i = 0;
+      while (i < n) {
+        const double key = keys[i];
+        if (!(key <= bk)) break;
+        if (i + kLongRun < n && keys[i + kLongRun] == key) {
+          // A long run of equal keys (with the paper's cost most of a dense cell ties at one value):
+          // it is sorted along sort_dim_, so its nearest point is searched outward from the query's
+          // coordinate, each way only while that one coordinate's square stays within the bound a
+          // winner must meet (r2 while the key is lower than the best, the best distance after). The
+          // square is dist2()'s own term and dist2() adds non-negative terms, so nothing left out
+          // could win: the same answer as reading the run, for the points near the query.
+          const std::size_t end =
+              static_cast<std::size_t>(std::upper_bound(keys + i + kLongRun, keys + n, key) - keys);
+          const double x = qc[sd];
+          const std::size_t m = static_cast<std::size_t>(
+              std::partition_point(pts + i, pts + end, [&](const Point& p) { return p[sd] < x; }) - pts);
+          for (std::size_t j = m; j < end; ++j) {
+            const double diff = x - pts[j][sd];
+            if (diff * diff > (key < bk ? r2 : bd)) break;
+            consider(j, key, dist2(qc, pts[j]));
+          }
+          for (std::size_t j = m; j > i; --j) {
+            const double diff = x - pts[j - 1][sd];
+            if (diff * diff > (key < bk ? r2 : bd)) break;
+            consider(j - 1, key, dist2(qc, pts[j - 1]));
+          }
+          i = end;
+          continue;
+        }
+        // Otherwise the next points one by one, up to the next place where a long run may start.
+        const std::size_t stop = std::min(n, i + kLongRun);
+        for (; i < stop; ++i) {
+          const double k = keys[i];
+          if (!(k <= bk)) break;
+          consider(i, k, dist2(qc, pts[i]));
+        }
+        if (i < stop) break;  // a key above the best: the rest of the cell cannot win
       }
       if (changed) {
         best = {bid, bk, bd};
@@ -241,16 +265,19 @@ class GridIndex {
     // The query's own cell first: with the paper's cost most points tie with the best key, and the
     // nearest of them is usually in this cell, so that another cell whose box lies farther than it
     // can only win with a lower key, which its first key tells (most are then not read at all).
+    // Once the best key is the lowest key in the index (every witness has key 0; with the paper's
+    // cost most nodes tie at the root's), no cell can win with a lower one, so a cell whose box is
+    // farther than the best is passed over by its coordinates alone, without a lookup: each lookup
+    // reads the table, the cell and its first key from memory, three cache misses on a dense tree.
     const Key own = cell_of(q, tag);
     if (const std::uint32_t c = find_cell(own); c != kNil) scan(cells_[c]);
     for_cells_within(
         q, r, tag,
         [&](const Cell& cell) {
-          if (cell.keys.empty()) return;
-          if (found && !(cell.keys.front() < best.key) && box_d2(q, cell.key) > best.distance2) return;
+          if (found && !(cell.first < best.key) && box_d2(q, cell.key) > best.distance2) return;
           scan(cell);
         },
-        &own);
+        &own, [&](const Key& k) { return found && !(best.key > min_key_) && box_d2(q, k) > best.distance2; });
     if (!found) return std::nullopt;
     return best;
   }
@@ -372,6 +399,12 @@ class GridIndex {
   static constexpr std::size_t kMaxSlots = std::size_t{1} << 31;
   static constexpr std::size_t kInitialTable = 64;
   static constexpr std::size_t kMinScanCells = 64;
+  // Runs of equal keys longer than this are searched outward along sort_dim_ (lowest_within); shorter
+  // ones are read point by point, without branches or a binary search. With 16, LG-SST-STL's cells
+  // (a few dozen points, a radius as wide as the headings' spread) lost 4% on experiment 3; with 64
+  // it is level and the dense tree still gains (docs/benchmarks.md, "One query for both of SST's
+  // questions").
+  static constexpr std::size_t kLongRun = 64;
   // Cell coordinates are clamped here: far-out points share the boundary cells, which keeps every
   // answer exact (the clamp is monotone) and the integer arithmetic defined.
   static constexpr double kMaxCoord = 4.0e18;
@@ -389,7 +422,9 @@ class GridIndex {
   static constexpr double kInfKey = std::numeric_limits<double>::infinity();
   struct Cell {
     Key key;
-    std::vector<Point> pts;        // the cell's points, contiguous, by ascending key (NaN last)
+    double first = kInfKey;        // keys.front(), +inf when empty: read without touching the arrays
+    std::vector<Point> pts;        // the cell's points, contiguous, by ascending key (NaN last), equal
+                                   // keys by coordinate sort_dim_
     std::vector<std::size_t> ids;  // their ids, in the same order
     std::vector<double> keys;      // their keys, in the same order
     std::uint32_t block;           // its block
@@ -403,10 +438,14 @@ class GridIndex {
   };
 
   /// Calls each(cell) for every cell with `tag` that the ball of radius r around q may meet, except
-  /// the cell `skip` (when given: the caller has read it already).
-  template <class EachCell>
+  /// the cell `skip` (when given: the caller has read it already) and those whose key `pass` (asked
+  /// before the lookup, as the cells are reached) says the caller does not need.
+  struct PassNone {
+    bool operator()(const Key&) const noexcept { return false; }
+  };
+  template <class EachCell, class Pass = PassNone>
   void for_cells_within(const Point& q, double r, std::uint64_t tag, EachCell&& each,
-                        const Key* skip = nullptr) const {
+                        const Key* skip = nullptr, Pass&& pass = PassNone{}) const {
     const double r2 = r * r;
     // The cell range is computed for a slightly larger radius: a point accepted by the rounded
     // distance test may lie a few ulps outside the exact ball.
@@ -433,7 +472,7 @@ class GridIndex {
     }
     Key k = lo;
     for (;;) {
-      if (skip == nullptr || !(k == *skip))
+      if ((skip == nullptr || !(k == *skip)) && !pass(k))
         if (const std::uint32_t c = find_cell(k); c != kNil) each(cells_[c]);
       int g = 0;  // odometer over the G cell coordinates
       for (; g < G; ++g) {
@@ -598,7 +637,7 @@ class GridIndex {
     const std::uint32_t b = find_or_add_block(block_of(k));
     if (2 * (cells_.size() + 1) > table_.size()) grow_table();
     const auto c = static_cast<std::uint32_t>(cells_.size());
-    cells_.push_back(Cell{k, {}, {}, {}, b});
+    cells_.push_back(Cell{k, kInfKey, {}, {}, {}, b});
     blocks_[b].cells.push_back(c);
     for (int g = 0; g < G; ++g) {
       lo_[g] = std::min(lo_[g], k.c[g]);
@@ -618,14 +657,26 @@ class GridIndex {
     ++blocks_[cell.block].points;
     slot_cell_.push_back(c);
     slot_id_.push_back(id);
-    // After every key <= key (NaN keys last): equal keys keep their order of placement.
-    const auto at = std::isnan(key) ? cell.keys.end()
-                                    : std::partition_point(cell.keys.begin(), cell.keys.end(),
-                                                           [key](double x) { return x <= key; });
-    const auto i = at - cell.keys.begin();
+    // By key (NaN keys last, in their order of placement), equal keys by coordinate sort_dim_ (the
+    // order lowest_within() searches long runs of equal keys in; equal pairs keep their order).
+    std::size_t i = cell.keys.size();
+    if (!std::isnan(key)) {
+      const auto lo =
+          std::partition_point(cell.keys.begin(), cell.keys.end(), [key](double x) { return x < key; });
+      const auto hi = std::partition_point(lo, cell.keys.end(), [key](double x) { return x <= key; });
+      const auto first = cell.pts.begin() + (lo - cell.keys.begin());
+      const auto last = cell.pts.begin() + (hi - cell.keys.begin());
+      const double x = p[sort_dim_];
+      i = static_cast<std::size_t>(
+          std::partition_point(first, last, [&](const Point& o) { return o[sort_dim_] <= x; }) -
+          cell.pts.begin());
+    }
+    const auto at = cell.keys.begin() + static_cast<std::ptrdiff_t>(i);
     cell.keys.insert(at, key);
-    cell.pts.insert(cell.pts.begin() + i, p);
-    cell.ids.insert(cell.ids.begin() + i, id);
+    cell.first = cell.keys.front();
+    if (key < min_key_) min_key_ = key;
+    cell.pts.insert(cell.pts.begin() + static_cast<std::ptrdiff_t>(i), p);
+    cell.ids.insert(cell.ids.begin() + static_cast<std::ptrdiff_t>(i), id);
   }
 
   /// Halves the cells and re-buckets every point: O(n), at most log2(coarsest / finest) times over
@@ -654,6 +705,7 @@ class GridIndex {
     lo_.fill(std::numeric_limits<std::int64_t>::max());
     hi_.fill(std::numeric_limits<std::int64_t>::min());
     occupied_ = 0;
+    min_key_ = kInfKey;
   }
 
   void set_cell(double cell) noexcept {
@@ -671,6 +723,9 @@ class GridIndex {
   double coarsest_;  // the constructor's cell size
   double finest_;    // the smallest cell size refine() may reach
   std::array<int, G> dims_;
+  // The lowest key ever placed since the last clear (NaN never): no point's key is lower.
+  double min_key_ = kInfKey;
+  int sort_dim_ = 0;          // equal keys are kept in the order of this coordinate (see the constructor)
   std::size_t occupied_ = 0;  // cells holding at least one point
   // One dense slot per point (removal moves the last slot into the hole): where it lies.
   std::vector<std::uint32_t> slot_cell_;  // its cell
