@@ -48,7 +48,7 @@ inline double heap_in_use() {
 }
 
 /// The peak of heap_in_use() over a run, sampled at most every `period` seconds and never for more than
-/// about 2% of the run: mallinfo2 walks the allocator's bins, and with the millions of small arrays of
+/// about 0.5% of the run: mallinfo2 walks the allocator's bins, and with the millions of small arrays of
 /// a 10^6-node tree one call took milliseconds (perf: 13.5% of lgsst-bench's time past 10^6 nodes when
 /// taken every 0.05 s, which the per-iteration curve then counted as the tree's cost).
 class HeapPeak {
@@ -60,7 +60,7 @@ class HeapPeak {
     const auto t0 = std::chrono::steady_clock::now();
     peak_ = std::max(peak_, heap_in_use());
     const double cost = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    next_ = now + std::max(period_, 50.0 * cost);
+    next_ = now + std::max(period_, 200.0 * cost);
   }
   /// Samples now, whatever the time (the end of a run).
   void sample() { peak_ = std::max(peak_, heap_in_use()); }

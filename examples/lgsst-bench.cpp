@@ -232,7 +232,7 @@ int run(const D& dynamics, const lgsst::io::Problem& problem, const Args& args) 
       hooks.diagnostics = true;  // the progress samples
       // Memory: the peak growth of the heap in use, sampled from the progress hook (the planner thread
       // calls it, the last time before the trees are freed) about every kProgressPeriod, less often
-      // when a sample costs more than 2% of that (HeapPeak).
+      // when a sample costs more than 0.5% of that (HeapPeak).
       HeapPeak heap(kProgressPeriod);
       hooks.on_progress = [&](const lgsst::ProgressSample& s) { heap.maybe_sample(s.time); };
       lgsst::PlanResult<D> r;

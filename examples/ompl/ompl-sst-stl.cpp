@@ -505,7 +505,7 @@ RunOutput run_once(const D& d, const lgsst::io::Problem& problem, const lgsst::P
   shared.started = Clock::now();
   std::thread sampler([&] {
     // 10x finer than the log's grid (resample_progress then takes the last sample before each grid time);
-    // the heap about every kProgressPeriod, less often when a sample costs more than 2% of that
+    // the heap about every kProgressPeriod, less often when a sample costs more than 0.5% of that
     // (HeapPeak: mallinfo2 walks the allocator's bins, and this thread shares the planner's core when
     // the run is pinned to one).
     for (std::size_t k = 1; !done.load(); ++k) {

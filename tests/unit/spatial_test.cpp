@@ -653,12 +653,15 @@ TEST_CASE("grid lowest_within over long runs of equal keys, by brute force", "[s
   GridIndex<4> index(2.0, {0, 1, 3});
   std::map<std::size_t, std::pair<std::array<double, 4>, double>> brute;
   std::vector<std::size_t> live;
-  std::size_t checks = 0, far_winners = 0;
-  for (std::size_t id = 0; id < 6000; ++id) {
+  std::size_t checks = 0, far_winners = 0, lone_winners = 0;
+  for (std::size_t id = 0; id < 12000; ++id) {
     std::array<double, 4> p{rng.uniform(0, 4), rng.uniform(0, 4), rng.uniform(-1, 1), rng.uniform(0, 2)};
     if (rng.bernoulli(0.15)) p[2] = 0.25 * std::round(4 * p[2]);             // equal sort coordinates
     if (rng.bernoulli(0.05) && !live.empty()) p = brute[live.back()].first;  // an exact duplicate
-    const double key = rng.bernoulli(0.85) ? 0.0 : static_cast<double>(rng.uniform_int(1, 2));
+    // Long runs of every key, and of NaN keys after them (never chosen; a run's end must not be
+    // sought by key < x, which is false for NaN).
+    const double u = rng.uniform(0, 1);
+    const double key = u < 0.6 ? 0.0 : u < 0.7 ? 1.0 : u < 0.8 ? 2.0 : std::nan("");
     index.insert(id, p, 0, key);
     brute[id] = {p, key};
     live.push_back(id);
@@ -669,7 +672,7 @@ TEST_CASE("grid lowest_within over long runs of equal keys, by brute force", "[s
       live[j] = live.back();
       live.pop_back();
     }
-    if (id % 5 != 0) continue;
+    if (id % 10 != 0) continue;
     std::array<double, 4> q{rng.uniform(-0.5, 4.5), rng.uniform(-0.5, 4.5), rng.uniform(-1.2, 1.2),
                             rng.uniform(0, 2)};
     if (rng.bernoulli(0.2))
@@ -683,7 +686,7 @@ TEST_CASE("grid lowest_within over long runs of equal keys, by brute force", "[s
       for (const auto& [i, e] : brute) {
         double d2 = 0;
         for (int d = 0; d < 4; ++d) d2 += (q[d] - e.first[d]) * (q[d] - e.first[d]);
-        if (!(d2 <= r * r)) continue;
+        if (!(d2 <= r * r) || std::isnan(e.second)) continue;
         if (!found || e.second < best_key ||
             (e.second == best_key && (d2 < best_d2 || (d2 == best_d2 && i < best)))) {
           found = true;
@@ -700,11 +703,72 @@ TEST_CASE("grid lowest_within over long runs of equal keys, by brute force", "[s
       REQUIRE(hit->distance2 == best_d2);
       const auto& w = brute[best].first;
       far_winners += std::abs(w[2] - q[2]) > 0.05 ? 1 : 0;  // the search had to go some way along it
+      lone_winners += best_key == 2.0 ? 1 : 0;
     }
   }
-  CHECK(index.size() > 4000);  // four cells of about 1,000 points of key 0: runs far above kLongRun
+  // Four cells of about 2,400 points: runs of each key above kLongRun, of key 0 above kSeekRun.
+  CHECK(index.size() > 9000);
   CHECK(checks > 4000);
   CHECK(far_winners > 500);
+  CHECK(lone_winners > 50);  // a winner past the runs of lower keys (the run's end matters there)
+}
+
+TEST_CASE("grid lowest_within searches a long run whatever the scale of its coordinate", "[spatial]") {
+  // One cell, one key: the run's start is sought by interpolating the coordinate it is sorted by
+  // (then bisected); with values from 1e-300 to 1e307 the interpolation's differences overflow.
+  Rng rng(77);
+  auto value = [&] {
+    const double u = rng.uniform(-1, 1);
+    switch (rng.uniform_int(0, 2)) {
+      case 0:
+        return u;
+      case 1:
+        return 1e307 * u;
+      default:
+        return 1e-300 * u;
+    }
+  };
+  GridIndex<4> index(100.0, {0, 1, 3});
+  std::vector<std::array<double, 4>> pts;
+  for (std::size_t id = 0; id < 3000; ++id) {  // a run longer than kSeekRun
+    pts.push_back({rng.uniform(0, 1), rng.uniform(0, 1), value(), 0.5});
+    index.insert(id, pts.back(), 0, 0.0);
+  }
+  std::size_t within = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const std::array<double, 4> q{rng.uniform(0, 1), rng.uniform(0, 1), value(), 0.5};
+    for (const double r : {1e-3, 0.5, 1e306}) {
+      bool found = false;
+      std::size_t best = 0;
+      double best_d2 = 0;
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        double d2 = 0;
+        for (int d = 0; d < 4; ++d) d2 += (q[d] - pts[i][d]) * (q[d] - pts[i][d]);
+        if (d2 <= r * r && (!found || d2 < best_d2)) {
+          found = true;
+          best = i;
+          best_d2 = d2;
+        }
+      }
+      const auto hit = index.lowest_within(q, r);
+      REQUIRE(hit.has_value() == found);
+      if (!found) continue;
+      ++within;
+      REQUIRE(hit->id == best);
+    }
+  }
+  CHECK(within > 1000);
+  // Evenly spaced values, the other coordinates equal: interpolation probes land on the answer
+  // itself, and a start one place off reads nothing within a radius below the spacing.
+  GridIndex<4> even(100.0, {0, 1, 3});
+  for (std::size_t id = 0; id < 3000; ++id) even.insert(id, {0.5, 0.5, static_cast<double>(id), 0.5}, 0, 0.0);
+  for (int k = -2; k < 3002; ++k)
+    for (const double dx : {-0.25, 0.0, 0.25}) {
+      const double x = k + dx;
+      const auto hit = even.lowest_within({0.5, 0.5, x, 0.5}, 0.3);
+      REQUIRE(hit.has_value() == (k >= 0 && k < 3000));
+      if (hit) CHECK(hit->id == static_cast<std::size_t>(k));
+    }
 }
 
 TEST_CASE("grid cells halve while the points are dense, never below the finest size", "[spatial]") {

@@ -62,20 +62,18 @@ class WitnessSet {
         return hit && std::sqrt(hit->distance2) <= radius ? static_cast<int>(hit->id) : -1;
       }
     }
-    {
-      int best = -1;
-      double best_d2 = kInf;
-      index_.visit_within(
-          q, reach,
-          [&](std::size_t id, double d2) {
-            if (d2 < best_d2 || (d2 == best_d2 && static_cast<int>(id) < best)) {
-              best = static_cast<int>(id);
-              best_d2 = d2;
-            }
-          },
-          tag);
-      return best >= 0 && std::sqrt(best_d2) <= radius ? best : -1;
-    }
+    int best = -1;
+    double best_d2 = kInf;
+    index_.visit_within(
+        q, reach,
+        [&](std::size_t id, double d2) {
+          if (d2 < best_d2 || (d2 == best_d2 && static_cast<int>(id) < best)) {
+            best = static_cast<int>(id);
+            best_d2 = d2;
+          }
+        },
+        tag);
+    return best >= 0 && std::sqrt(best_d2) <= radius ? best : -1;
   }
 
   NodeId representative(std::size_t w) const noexcept { return rep_[w]; }

@@ -23,7 +23,10 @@
 /// the cells do not cut, and a long run of them is searched outward from the query along it, only
 /// as far as that coordinate alone could still beat the best: with every key equal (WitnessSet) the
 /// query is a nearest-within-radius search (docs/benchmarks.md, "One query for both of SST's
-/// questions"). When the points grow dense the cells halve, down to a
+/// questions"). A cell's record holds its lowest key, how many points share it and their first and
+/// last values of that coordinate, so that a dense cell's arrays are first read where the outward
+/// search starts (docs/benchmarks.md, "The tree's cost over ten seeds"). When the points grow dense
+/// the cells halve, down to a
 /// size the caller allows, and every point is re-bucketed: a dense tree then reads fewer points per
 /// query, a thin one keeps the few lookups of coarse cells (docs/benchmarks.md, "Cells that follow
 /// the density").
@@ -139,7 +142,14 @@ class GridIndex {
     cell.ids.erase(cell.ids.begin() + i);
     cell.pts.erase(cell.pts.begin() + i);
     cell.keys.erase(cell.keys.begin() + i);
-    cell.first = cell.keys.empty() ? kInfKey : cell.keys.front();
+    if (static_cast<std::size_t>(i) < cell.run) {
+      if (--cell.run == 0)
+        set_first_run(cell);  // the cell's lowest key is gone: the next one
+      else
+        set_run_ends(cell);
+    } else if (cell.keys.empty()) {
+      set_first_run(cell);
+    }
     --blocks_[cell.block].points;
     if (cell.ids.empty()) --occupied_;
     // Out of the dense slots: the last slot moves into the hole.
@@ -221,20 +231,30 @@ class GridIndex {
       };
       std::size_t i = 0;
       while (i < n) {
-        const double key = keys[i];
+        // The front run's key and length are in the cell record: a dense cell's arrays are first
+        // touched where the outward search starts.
+        const double key = i == 0 ? cell.first : keys[i];
         if (!(key <= bk)) break;
-        if (i + kLongRun < n && keys[i + kLongRun] == key) {
+        if (i == 0 ? cell.run > kLongRun : i + kLongRun < n && keys[i + kLongRun] == key) {
           // A long run of equal keys (with the paper's cost most of a dense cell ties at one value):
           // it is sorted along sort_dim_, so its nearest point is searched outward from the query's
           // coordinate, each way only while that one coordinate's square stays within the bound a
           // winner must meet (r2 while the key is lower than the best, the best distance after). The
           // square is dist2()'s own term and dist2() adds non-negative terms, so nothing left out
           // could win: the same answer as reading the run, for the points near the query.
+          // (Not std::upper_bound: key < x is false for the NaN keys at the end; x <= key is false.)
           const std::size_t end =
-              static_cast<std::size_t>(std::upper_bound(keys + i + kLongRun, keys + n, key) - keys);
+              i == 0 ? cell.run
+                     : static_cast<std::size_t>(std::partition_point(keys + i + kLongRun, keys + n,
+                                                                     [key](double x) { return x <= key; }) -
+                                                keys);
           const double x = qc[sd];
-          const std::size_t m = static_cast<std::size_t>(
-              std::partition_point(pts + i, pts + end, [&](const Point& p) { return p[sd] < x; }) - pts);
+          const std::size_t m =
+              i == 0
+                  ? seek(pts, end, x, cell.run_lo, cell.run_hi)
+                  : static_cast<std::size_t>(
+                        std::partition_point(pts + i, pts + end, [&](const Point& p) { return p[sd] < x; }) -
+                        pts);
           for (std::size_t j = m; j < end; ++j) {
             const double diff = x - pts[j][sd];
             if (diff * diff > (key < bk ? r2 : bd)) break;
@@ -271,13 +291,16 @@ class GridIndex {
     // reads the table, the cell and its first key from memory, three cache misses on a dense tree.
     const Key own = cell_of(q, tag);
     if (const std::uint32_t c = find_cell(own); c != kNil) scan(cells_[c]);
+    // for_cells_within asks `pass` of every cell before `each`, so the box is tested once per cell:
+    // before the lookup when the best key is the lowest, after it (with the first key) otherwise.
+    auto farther = [&](const Key& k) { return box_d2(q, k) > best.distance2; };
     for_cells_within(
         q, r, tag,
         [&](const Cell& cell) {
-          if (found && !(cell.first < best.key) && box_d2(q, cell.key) > best.distance2) return;
+          if (found && best.key > min_key_ && !(cell.first < best.key) && farther(cell.key)) return;
           scan(cell);
         },
-        &own, [&](const Key& k) { return found && !(best.key > min_key_) && box_d2(q, k) > best.distance2; });
+        &own, [&](const Key& k) { return found && !(best.key > min_key_) && farther(k); });
     if (!found) return std::nullopt;
     return best;
   }
@@ -405,6 +428,11 @@ class GridIndex {
   // it is level and the dense tree still gains (docs/benchmarks.md, "One query for both of SST's
   // questions").
   static constexpr std::size_t kLongRun = 64;
+  // seek() interpolates at most kSeekSteps times while more than kSeekRun points are left, then
+  // bisects: in shorter runs, whose points a smaller tree holds in cache, interpolating cost plain
+  // SST-STL 1-2% on experiments 2 and 3 (docs/benchmarks.md, "The tree's cost over ten seeds").
+  static constexpr int kSeekSteps = 3;
+  static constexpr std::size_t kSeekRun = 1024;
   // Cell coordinates are clamped here: far-out points share the boundary cells, which keeps every
   // answer exact (the clamp is monotone) and the integer arithmetic defined.
   static constexpr double kMaxCoord = 4.0e18;
@@ -422,12 +450,14 @@ class GridIndex {
   static constexpr double kInfKey = std::numeric_limits<double>::infinity();
   struct Cell {
     Key key;
-    double first = kInfKey;        // keys.front(), +inf when empty: read without touching the arrays
-    std::vector<Point> pts;        // the cell's points, contiguous, by ascending key (NaN last), equal
-                                   // keys by coordinate sort_dim_
-    std::vector<std::size_t> ids;  // their ids, in the same order
-    std::vector<double> keys;      // their keys, in the same order
-    std::uint32_t block;           // its block
+    double first = kInfKey;         // keys.front(), +inf when empty: read without touching the arrays
+    std::uint32_t run = 0;          // how many keys from the front equal `first` (0 when it is NaN)
+    double run_lo = 0, run_hi = 0;  // coordinate sort_dim_ of the run's first and last points
+    std::vector<Point> pts;         // the cell's points, contiguous, by ascending key (NaN last), equal
+                                    // keys by coordinate sort_dim_
+    std::vector<std::size_t> ids;   // their ids, in the same order
+    std::vector<double> keys;       // their keys, in the same order
+    std::uint32_t block;            // its block
   };
   // kBlockSide^G neighbouring cells of one tag: the coarse level of nearest()'s far search.
   static constexpr std::int64_t kBlockSide = 4;
@@ -438,8 +468,9 @@ class GridIndex {
   };
 
   /// Calls each(cell) for every cell with `tag` that the ball of radius r around q may meet, except
-  /// the cell `skip` (when given: the caller has read it already) and those whose key `pass` (asked
-  /// before the lookup, as the cells are reached) says the caller does not need.
+  /// the cell `skip` (when given: the caller has read it already) and those whose key `pass` says the
+  /// caller does not need (asked of every cell before each() is, before the lookup where cells are
+  /// looked up).
   struct PassNone {
     bool operator()(const Key&) const noexcept { return false; }
   };
@@ -466,7 +497,7 @@ class GridIndex {
       // A ball much larger than the cells: going through the occupied cells is cheaper than the lookups.
       for (const Cell& cell : cells_)
         if (cell.key.tag == tag && !cell.ids.empty() && box_d2(q, cell.key) <= r2 &&
-            !(skip != nullptr && cell.key == *skip))
+            !(skip != nullptr && cell.key == *skip) && !pass(cell.key))
           each(cell);
       return;
     }
@@ -637,7 +668,7 @@ class GridIndex {
     const std::uint32_t b = find_or_add_block(block_of(k));
     if (2 * (cells_.size() + 1) > table_.size()) grow_table();
     const auto c = static_cast<std::uint32_t>(cells_.size());
-    cells_.push_back(Cell{k, kInfKey, {}, {}, {}, b});
+    cells_.push_back(Cell{k, kInfKey, 0, 0.0, 0.0, {}, {}, {}, b});
     blocks_[b].cells.push_back(c);
     for (int g = 0; g < G; ++g) {
       lo_[g] = std::min(lo_[g], k.c[g]);
@@ -661,6 +692,8 @@ class GridIndex {
     // order lowest_within() searches long runs of equal keys in; equal pairs keep their order).
     std::size_t i = cell.keys.size();
     if (!std::isnan(key)) {
+      // Not std::equal_range: its upper bound asks key < x, which is false for the NaN keys at the
+      // end, so the range would run over them; x <= key is false for them.
       const auto lo =
           std::partition_point(cell.keys.begin(), cell.keys.end(), [key](double x) { return x < key; });
       const auto hi = std::partition_point(lo, cell.keys.end(), [key](double x) { return x <= key; });
@@ -671,12 +704,66 @@ class GridIndex {
           std::partition_point(first, last, [&](const Point& o) { return o[sort_dim_] <= x; }) -
           cell.pts.begin());
     }
-    const auto at = cell.keys.begin() + static_cast<std::ptrdiff_t>(i);
-    cell.keys.insert(at, key);
-    cell.first = cell.keys.front();
-    if (key < min_key_) min_key_ = key;
+    cell.keys.insert(cell.keys.begin() + static_cast<std::ptrdiff_t>(i), key);
     cell.pts.insert(cell.pts.begin() + static_cast<std::ptrdiff_t>(i), p);
     cell.ids.insert(cell.ids.begin() + static_cast<std::ptrdiff_t>(i), id);
+    if (key < min_key_) min_key_ = key;
+    if (key == cell.first) {
+      ++cell.run;
+      set_run_ends(cell);
+    } else if (i == 0) {
+      set_first_run(cell);  // a new lowest key (or the first point)
+    }
+  }
+
+  /// The first of pts[0..n) whose coordinate sort_dim_ is not below x (n when there is none), the
+  /// points sorted by it, lo and hi its values at 0 and n - 1: std::partition_point's answer. In a dense
+  /// cell each probe of a binary search is a cache miss (13% of the scan, perf at 10^6 nodes), so the
+  /// first probes interpolate between the values known at the ends of the range, which the record holds
+  /// for the first one; the range left is bisected. Any probe order gives the same, exact, answer: the
+  /// predicate is monotone along the run.
+  std::size_t seek(const Point* pts, std::size_t n, double x, double lo, double hi) const noexcept {
+    if (!(lo < x)) return 0;
+    if (hi < x) return n;
+    // The answer lies in [a, b]: pts[a - 1] is below x (value lo), pts[b] is not (value hi).
+    std::size_t a = 1, b = n - 1;
+    for (int step = 0; step < kSeekSteps && b - a > kSeekRun; ++step) {
+      const double f = (x - lo) / (hi - lo);  // in (0, 1]: lo < x <= hi
+      if (!(f <= 1.0)) break;                 // NaN: the differences overflowed
+      const auto g = std::min(b - 1, a + static_cast<std::size_t>(f * static_cast<double>(b - a)));
+      const double v = pts[g][sort_dim_];
+      if (v < x) {
+        a = g + 1;
+        lo = v;
+      } else {
+        b = g;
+        hi = v;
+      }
+    }
+    const int sd = sort_dim_;
+    return static_cast<std::size_t>(
+        std::partition_point(pts + a, pts + b, [&](const Point& p) { return p[sd] < x; }) - pts);
+  }
+
+  /// Sets the cell's first key and the length of its run from its keys.
+  void set_first_run(Cell& cell) const noexcept {
+    if (cell.keys.empty()) {
+      cell.first = kInfKey;
+      cell.run = 0;
+      return;
+    }
+    const double f = cell.first = cell.keys.front();
+    cell.run = static_cast<std::uint32_t>(
+        std::partition_point(cell.keys.begin(), cell.keys.end(), [f](double x) { return x <= f; }) -
+        cell.keys.begin());  // 0 when f is NaN
+    set_run_ends(cell);
+  }
+
+  /// Sets the cell's run_lo and run_hi from its points (after the run changed).
+  void set_run_ends(Cell& cell) const noexcept {
+    if (cell.run == 0) return;
+    cell.run_lo = cell.pts[0][sort_dim_];
+    cell.run_hi = cell.pts[cell.run - 1][sort_dim_];
   }
 
   /// Halves the cells and re-buckets every point: O(n), at most log2(coarsest / finest) times over
