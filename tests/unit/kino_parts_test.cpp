@@ -150,6 +150,7 @@ TEST_CASE("WitnessSet: the grid and the k-d tree give every answer alike", "[kin
   static_assert(Grid::kKeyable && !Tree::kKeyable);
   for (const auto& [radius, extent] : {std::pair{0.05, 3.0}, {0.1, 1.0}, {0.3, 3.0}}) {
     Grid g(2 * radius, std::array<int, 3>{0, 1, 4});
+    Grid g4(4 * radius, std::array<int, 3>{0, 1, 4});  // the planner's witness cells
     Tree t(2 * radius, std::array<int, 3>{0, 1, 4});
     lgsst::Rng rng(4400 + static_cast<std::uint64_t>(radius * 100));
     auto point = [&] {
@@ -166,8 +167,10 @@ TEST_CASE("WitnessSet: the grid and the k-d tree give every answer alike", "[kin
       const auto p = point();
       const auto tag = lgsst::kinodynamic::witness_tag(static_cast<int>(rng.uniform_int(0, 1)), 0);
       REQUIRE(g.add(p, tag, NodeId{i}) == t.add(p, tag, NodeId{i}));
+      REQUIRE(g4.add(p, tag, NodeId{i}) == g.size() - 1);
       if (rng.bernoulli(0.02)) {  // an exact duplicate: the lower index must win
         REQUIRE(g.add(p, tag, NodeId{i}) == t.add(p, tag, NodeId{i}));
+        REQUIRE(g4.add(p, tag, NodeId{i}) == g.size() - 1);
         ++ties;
       }
       if (i % 8 != 0 && i < n - 2000) continue;  // every query near the end, an eighth before
@@ -177,6 +180,7 @@ TEST_CASE("WitnessSet: the grid and the k-d tree give every answer alike", "[kin
       const auto qtag = lgsst::kinodynamic::witness_tag(static_cast<int>(rng.uniform_int(0, 2)), 0);
       const int a = g.nearest(q, qtag, radius);
       REQUIRE(a == t.nearest(q, qtag, radius));
+      REQUIRE(a == g4.nearest(q, qtag, radius));
       hits += a >= 0 ? 1 : 0;
     }
     CHECK(hits > 300);  // the balls are not all empty

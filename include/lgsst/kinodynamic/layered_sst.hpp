@@ -105,7 +105,7 @@ class LayeredSst {
         nodes_(monitor.record_size()),
         selection_(kCellPerRadius * options.selection_radius, {0, 1, kSelDim - 1},
                    kFinestCellPerRadius * options.selection_radius),
-        witnesses_(kCellPerRadius * options.pruning_radius, std::array<int, 3>{0, 1, kWitDim - 1}),
+        witnesses_(kWitnessCellPerRadius * options.pruning_radius, std::array<int, 3>{0, 1, kWitDim - 1}),
         radii_{options.selection_radius, options.pruning_radius, 0} {
     if (goals.size() > 32)
       throw InvalidArgument("at most 32 goals are supported, got " + std::to_string(goals.size()));
@@ -634,12 +634,20 @@ class LayeredSst {
     std::uint64_t phase_end;  // SST*: iteration at which the current phase ends
   };
 
-  // Cells twice the query radius: every ball meets 2 cells per gridded coordinate (measured best,
-  // docs/benchmarks.md).
+  // The active nodes' cells are twice the selection radius: every ball meets 2 cells per gridded
+  // coordinate (measured best, docs/benchmarks.md).
   static constexpr double kCellPerRadius = 2.0;
   // ... and down to one radius for the active nodes once they grow dense (GridIndex halves its cells
   // then): 1.29x on experiment 3's plain SST-STL (docs/benchmarks.md, "Cells that follow the density").
   static constexpr double kFinestCellPerRadius = 1.0;
+  // The witnesses' cells are four pruning radii wide, not two: at 10^6 nodes the witness query (every
+  // key 0: the nearest within delta_s) was 40% of an iteration, and its cost was the cells it looks up
+  // (5.5 per query, each a table slot, a record and three arrays from memory), not the points it
+  // reads (reading 50 of the 170 instead changed nothing). A ball meets 1.5 cells of 4 radii per
+  // gridded coordinate on average, 2 of 2 radii; their 8x the points are searched outward along one
+  // coordinate once a cell's run is long. 8 radii lost 20%-30%, 3 were level with 4 (docs/benchmarks.md,
+  // "The witnesses' cells").
+  static constexpr double kWitnessCellPerRadius = 4.0;
   // Offline candidate checks (check_candidate) at most once per this many clock checks (256
   // iterations): one check re-integrates and evaluates a whole trajectory, some hundred iterations' work.
   static constexpr std::uint64_t kChecksPerCandidate = 8;

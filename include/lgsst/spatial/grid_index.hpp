@@ -292,7 +292,10 @@ class GridIndex {
     const Key own = cell_of(q, tag);
     if (const std::uint32_t c = find_cell(own); c != kNil) scan(cells_[c]);
     // for_cells_within asks `pass` of every cell before `each`, so the box is tested once per cell:
-    // before the lookup when the best key is the lowest, after it (with the first key) otherwise.
+    // before the lookup when the best key is the lowest, after it (with the first key) otherwise. (Not
+    // for every cell before its lookup, whatever the best: that kept the corners of the ball beyond r
+    // from being looked up, but the extra box distances cost plain SST-STL 7%-12% per iteration at
+    // 10^5 nodes on the small-radii experiment 2, and nothing at 10^6: docs/benchmarks.md.)
     auto farther = [&](const Key& k) { return box_d2(q, k) > best.distance2; };
     for_cells_within(
         q, r, tag,
@@ -300,7 +303,7 @@ class GridIndex {
           if (found && best.key > min_key_ && !(cell.first < best.key) && farther(cell.key)) return;
           scan(cell);
         },
-        &own, [&](const Key& k) { return found && !(best.key > min_key_) && farther(k); });
+        [&](const Key& k) { return k == own || (found && !(best.key > min_key_) && farther(k)); });
     if (!found) return std::nullopt;
     return best;
   }
@@ -468,15 +471,14 @@ class GridIndex {
   };
 
   /// Calls each(cell) for every cell with `tag` that the ball of radius r around q may meet, except
-  /// the cell `skip` (when given: the caller has read it already) and those whose key `pass` says the
-  /// caller does not need (asked of every cell before each() is, before the lookup where cells are
-  /// looked up).
+  /// those whose key `pass` says the caller does not need (asked of every cell before each() is,
+  /// before the lookup where cells are looked up).
   struct PassNone {
     bool operator()(const Key&) const noexcept { return false; }
   };
   template <class EachCell, class Pass = PassNone>
   void for_cells_within(const Point& q, double r, std::uint64_t tag, EachCell&& each,
-                        const Key* skip = nullptr, Pass&& pass = PassNone{}) const {
+                        Pass&& pass = PassNone{}) const {
     const double r2 = r * r;
     // The cell range is computed for a slightly larger radius: a point accepted by the rounded
     // distance test may lie a few ulps outside the exact ball.
@@ -496,14 +498,13 @@ class GridIndex {
     if (cells > static_cast<double>(std::max<std::size_t>(kMinScanCells, cells_.size()))) {
       // A ball much larger than the cells: going through the occupied cells is cheaper than the lookups.
       for (const Cell& cell : cells_)
-        if (cell.key.tag == tag && !cell.ids.empty() && box_d2(q, cell.key) <= r2 &&
-            !(skip != nullptr && cell.key == *skip) && !pass(cell.key))
+        if (cell.key.tag == tag && !cell.ids.empty() && box_d2(q, cell.key) <= r2 && !pass(cell.key))
           each(cell);
       return;
     }
     Key k = lo;
     for (;;) {
-      if ((skip == nullptr || !(k == *skip)) && !pass(k))
+      if (!pass(k))
         if (const std::uint32_t c = find_cell(k); c != kNil) each(cells_[c]);
       int g = 0;  // odometer over the G cell coordinates
       for (; g < G; ++g) {
