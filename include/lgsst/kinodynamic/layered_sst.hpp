@@ -103,8 +103,8 @@ class LayeredSst {
         metric_(dynamics, options.angle_weight),
         rng_(seed),
         nodes_(monitor.record_size()),
-        selection_(kCellPerRadius * options.selection_radius, {0, 1, kSelDim - 1},
-                   kFinestCellPerRadius * options.selection_radius),
+        selection_(kSelectionCellPerRadius * options.selection_radius, {0, 1, kSelDim - 1},
+                   kSelectionFinestCellPerRadius * options.selection_radius),
         witnesses_(kWitnessCellPerRadius * options.pruning_radius, std::array<int, 3>{0, 1, kWitDim - 1}),
         radii_{options.selection_radius, options.pruning_radius, 0} {
     if (goals.size() > 32)
@@ -636,10 +636,10 @@ class LayeredSst {
 
   // The active nodes' cells are twice the selection radius: every ball meets 2 cells per gridded
   // coordinate (measured best, docs/benchmarks.md).
-  static constexpr double kCellPerRadius = 2.0;
+  static constexpr double kSelectionCellPerRadius = 2.0;
   // ... and down to one radius for the active nodes once they grow dense (GridIndex halves its cells
   // then): 1.29x on experiment 3's plain SST-STL (docs/benchmarks.md, "Cells that follow the density").
-  static constexpr double kFinestCellPerRadius = 1.0;
+  static constexpr double kSelectionFinestCellPerRadius = 1.0;
   // The witnesses' cells are four pruning radii wide, not two: at 10^6 nodes the witness query (every
   // key 0: the nearest within delta_s) was 40% of an iteration, and its cost was the cells it looks up
   // (5.5 per query, each a table slot, a record and three arrays from memory), not the points it
