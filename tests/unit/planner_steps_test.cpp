@@ -61,6 +61,43 @@ TEST_CASE("compile_task labels each goal with the template it comes from", "[pla
   }
 }
 
+TEST_CASE("compile_task makes the same task of any spelling of the discs and boxes", "[planner]") {
+  // A user writes the distance as a square root, a squared distance or with the points swapped, and a
+  // box with abs() and min(): the same goals, templates and keep-outs as with dist() and bounds.
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8));
+  const auto plain = lgsst::compile_task(
+      kCar, ws,
+      parse("F[0,20](dist((x,y),(5,4)) <= 0.3) & F[5,25](G[0,3](dist((x,y),(9,2)) <= 0.5)) & "
+            "(!(x >= 7 & x <= 8 & y >= 3 & y <= 5)) U[0,40] (dist((x,y),(2,6)) <= 0.5) & "
+            "G[0,30](F[0,20](dist((x,y),(10,6)) <= 0.5)) & G(!(dist((x,y),(3,2)) <= 0.5))"),
+      Vec2(0.5, 4));
+  const auto spelled = lgsst::compile_task(
+      kCar, ws,
+      parse("F[0,20](sqrt((x - 5)*(x - 5) + (y - 4)*(y - 4)) <= 0.3) & "
+            "F[5,25](G[0,3]((9 - x)*(9 - x) + (2 - y)*(2 - y) <= 0.25)) & "
+            "(!(abs(x - 7.5) <= 0.5 & min(y - 3, 5 - y) >= 0)) U[0,40] (dist((2,6),(x,y)) <= 0.5) & "
+            "G[0,30](F[0,20](dist((y,x),(6,10)) < 0.5)) & G((x - 3)*(x - 3) + (y - 2)*(y - 2) > 0.25)"),
+      Vec2(0.5, 4));
+  CHECK(plain.unguided.empty());
+  CHECK(spelled.unguided.empty());
+  REQUIRE(spelled.goal_labels == plain.goal_labels);
+  REQUIRE(spelled.goals.size() == plain.goals.size());
+  for (std::size_t i = 0; i < plain.goals.size(); ++i) {
+    INFO("goal " << i);
+    CHECK(spelled.goals[i].region.kind == plain.goals[i].region.kind);
+    CHECK(spelled.goals[i].region.center.isApprox(plain.goals[i].region.center, 1e-12));
+    CHECK(spelled.goals[i].region.radius == Approx(plain.goals[i].region.radius));
+    CHECK(spelled.goals[i].a == plain.goals[i].a);
+    CHECK(spelled.goals[i].b == plain.goals[i].b);
+  }
+  REQUIRE(spelled.keep_out.size() == plain.keep_out.size());
+  REQUIRE(spelled.doors.size() == plain.doors.size());
+  for (std::size_t d = 0; d < plain.doors.size(); ++d) {
+    CHECK(spelled.doors[d].region.min.isApprox(plain.doors[d].region.min));
+    CHECK(spelled.doors[d].region.max.isApprox(plain.doors[d].region.max));
+  }
+}
+
 TEST_CASE("compile_task: goals, keep-out regions, and a lead world without the ones that block the task",
           "[planner]") {
   const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8));

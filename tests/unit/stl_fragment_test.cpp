@@ -107,10 +107,110 @@ TEST_CASE("disc spellings, boxes and abs() boxes are goals", "[stl]") {
   require_circle(fr.goals.at(0), 7, 8, 1, 0, lgsst::kInf);
 }
 
+TEST_CASE("a disc written as a distance any other way, and squares written with max", "[stl][fragment]") {
+  // dist with its points or coordinates swapped: exact.
+  require_circle(frag("F(dist((1,2),(x,y)) <= 0.5)").goals.at(0), 1, 2, 0.5, 0, lgsst::kInf);
+  require_circle(frag("F(dist((y,x),(2,1)) <= 0.5)").goals.at(0), 1, 2, 0.5, 0, lgsst::kInf);
+  require_circle(frag("F(0.5 > dist((2,1),(y,x)))").goals.at(0), 1, 2, 0.5, 0, lgsst::kInf);
+  // Squared distances, square roots and mixed points: by completing the square.
+  auto circle = [](const std::string& spec, double cx, double cy, double r) {
+    INFO(spec);
+    const auto fr = frag(spec);
+    REQUIRE(fr.goals.size() == 1);
+    const Region& g = fr.goals[0].region;
+    REQUIRE(g.kind == Region::Kind::Circle);
+    CHECK(g.center.x() == Approx(cx).margin(1e-12));
+    CHECK(g.center.y() == Approx(cy).margin(1e-12));
+    CHECK(g.radius == Approx(r));
+  };
+  circle("F[1,2]((x - 1)*(x - 1) + (y - 2)*(y - 2) <= 0.25)", 1, 2, 0.5);
+  circle("F(sqrt((x - 1)*(x - 1) + (y - 2)*(y - 2)) < 0.5)", 1, 2, 0.5);
+  circle("F(0.5 >= sqrt((1 - x)*(1 - x) + (2 - y)*(2 - y)))", 1, 2, 0.5);
+  circle("F(x*x + y*y <= 4)", 0, 0, 2);
+  circle("F(4 >= (2 - x)*(2 - x) + y*y)", 2, 0, 2);
+  circle("F(2*((x + 1)*(x + 1) + (y - 2)*(y - 2)) <= 0.5)", -1, 2, 0.5);
+  circle("F(x*x - 2*x + y*y <= 3)", 1, 0, 2);
+  circle("F((x - 3)*(x - 3) <= 1 - (y - 4)*(y - 4))", 3, 4, 1);
+  circle("F(dist((x, 3), (1, y)) <= 0.5)", 1, 3, 0.5);
+  circle("F(dist((x - 1, y), (0, 2)) <= 0.5)", 1, 2, 0.5);
+  circle("F((x - sqrt(4))*(x - abs(-2)) + y*y <= min(9, 16))", 2, 0, 3);
+  // Not discs: an ellipse, a product, an empty disc, a root of what goes negative (NaN inside), a
+  // distance over another signal, the outside of a disc.
+  CHECK(frag("F((x - 1)*(x - 1) + 2*(y - 2)*(y - 2) <= 1)").goals.empty());
+  CHECK(frag("F(x*y <= 1)").goals.empty());
+  CHECK(frag("F((x - 1)*(x - 1) + (y - 2)*(y - 2) <= -1)").goals.empty());
+  CHECK(frag("F(sqrt(x*x + y*y - 4) <= 1)").goals.empty());
+  CHECK(frag("F(dist((x, theta), (1, 0)) <= 1)").goals.empty());
+  CHECK(frag("F(x*x + y*y >= 4)").goals.empty());
+  CHECK(frag("F(sqrt(x*x + y*y) <= -1)").goals.empty());
+  // max(...) <= r and min(...) >= r bound both operands: boxes.
+  require_box(frag("F(max(abs(x - 1.5), abs(y - 3.5)) <= 0.5)").goals.at(0), 1, 3, 2, 4);
+  require_box(frag("F(0.5 >= max(abs(y - 3.5), abs(x - 1.5)))").goals.at(0), 1, 3, 2, 4);
+  require_box(frag("F(min(x, y) >= 1 & max(x, y) <= 2)").goals.at(0), 1, 1, 2, 2);
+  require_box(frag("F(max(max(x, -x), abs(y - 1)) <= 1)").goals.at(0), -1, 0, 1, 2);
+  // ... and not the other way round: the outside of a square, a cross.
+  CHECK(frag("F(max(abs(x - 1), abs(y - 2)) >= 0.5)").goals.empty());
+  CHECK(frag("F(min(abs(x), abs(y)) <= 1)").goals.empty());
+  // Keep-outs in the same spellings: the outside of a disc, of a square.
+  const auto f = parse(
+      "G(!((x - 5)*(x - 5) + (y - 5)*(y - 5) <= 1)) & G(max(abs(x - 5), abs(y - 5)) > 1) & "
+      "G(sqrt((x - 5)*(x - 5) + (y - 5)*(y - 5)) >= 1)",
+      kXYT);
+  const auto k = lgsst::stl::keep_outs(lgsst::stl::normalize(f), 0, 1);
+  REQUIRE(k.size() == 3);
+  CHECK(k[0].region.kind == Region::Kind::Circle);
+  CHECK(k[1].region.kind == Region::Kind::Box);
+  CHECK(k[2].region.kind == Region::Kind::Circle);
+  for (const auto& ko : k) {
+    CHECK(ko.region.contains(Vec2(5.5, 5.5)));
+    CHECK(!ko.region.contains(Vec2(6.5, 5)));
+  }
+  CHECK(lgsst::stl::guidance(f, 0, 1).unguided.empty());
+}
+
+TEST_CASE("the regions of random disc and square spellings agree with their formula's robustness",
+          "[stl][fragment]") {
+  // Oracle: the offline robustness of the region's formula at one sample is >= 0 exactly inside.
+  lgsst::Rng rng(23);
+  auto num = [](double v) { return "(" + std::to_string(v) + ")"; };
+  for (int trial = 0; trial < 200; ++trial) {
+    const double cx = rng.uniform(-20, 20), cy = rng.uniform(-20, 20), r = rng.uniform(0.2, 3.0);
+    const std::string dx = "(x - " + num(cx) + ")", dy = "(y - " + num(cy) + ")";
+    const std::string ex = "(" + num(cx) + " - x)", ey = "(" + num(cy) + " - y)";
+    const double s = rng.uniform(0.5, 4.0);
+    const std::vector<std::string> spellings = {
+        dx + "*" + dx + " + " + dy + "*" + dy + " <= " + num(r * r),
+        "sqrt(" + ey + "*" + ey + " + " + dx + "*" + dx + ") < " + num(r),
+        num(s) + " * (" + dx + "*" + ex + " + " + dy + "*" + ey + ") >= " + num(-s * r * r),
+        "x*x + y*y - " + num(2 * cx) + "*x - " + num(2 * cy) + "*y <= " + num(r * r - cx * cx - cy * cy),
+        "dist((y, x), (" + num(cy) + ", " + num(cx) + ")) <= " + num(r),
+        "max(abs(" + dx + "), abs(" + dy + ")) <= " + num(r),
+        num(r) + " >= max(abs(" + ey + "), max(" + dx + ", " + ex + "))",
+        "min(x - " + num(cx - r) + ", " + num(cy + r) + " - y) >= 0 & max(x - " + num(cx) + ", 2 * (y - " +
+            num(cy) + ") - " + num(r) + ") <= " + num(r) + " & 2 * (y - " + num(cy) + ") >= " + num(-2 * r),
+    };
+    const std::string& body = spellings[static_cast<std::size_t>(trial) % spellings.size()];
+    const auto f = parse(body, kXYT);
+    const auto region = lgsst::stl::detail::region_of(f, f.root(), 0, 1);
+    INFO("trial " << trial << ": " << body);
+    REQUIRE(region.has_value());
+    int inside = 0;
+    for (int k = 0; k < 80; ++k) {
+      const Vec2 p(cx + rng.uniform(-1.6 * r, 1.6 * r), cy + rng.uniform(-1.6 * r, 1.6 * r));
+      const std::vector<double> t{0.0}, v{p.x(), p.y(), 0.0};
+      const double rho = lgsst::stl::robustness(f, lgsst::stl::SignalView{t, v, 3});
+      if (std::abs(rho) < 1e-6) continue;  // on the boundary
+      INFO("at (" << p.x() << ", " << p.y() << "), robustness " << rho);
+      CHECK(region->contains(p) == (rho > 0));
+      inside += rho > 0;
+    }
+    CHECK(inside > 0);
+  }
+}
+
 TEST_CASE("conjuncts outside the fragment are reported by node id", "[stl]") {
   const std::vector<std::string> others = {
       "G(!(x >= 2.1 & x <= 2.5 & y >= 0.5 & y <= 2.5))",
-      "F(dist((y,x),(1,2)) <= 0.3)",           // point order (y, x)
       "F(dist((x,y),(1,2)) >= 0.3)",           // outside a disc
       "F(dist((x,y),(1,y)) <= 0.3)",           // non-constant centre
       "F(dist((x,y,theta),(1,2,3)) <= 0.3)",   // 3-D

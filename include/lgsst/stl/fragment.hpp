@@ -85,48 +85,6 @@ inline int axis_of(const Formula& f, int id, std::size_t xi, std::size_t yi) {
   return n.signal == xi ? 0 : n.signal == yi ? 1 : -1;
 }
 
-/// Add one atom of a box (`x >= c`, `c >= x`, `abs(x - c) <= e`, ... ) to `box`; false if it is not one.
-/// `flip`: the atom is read negated (`x > c` as `x <= c`: one side of the outside of a box).
-inline bool add_box_atom(const Formula& f, int id, std::size_t xi, std::size_t yi, BoxBounds& box,
-                         bool flip = false) {
-  const Node& n = f.node(id);
-  if (!is_comparison(n.kind)) return false;
-  const bool le = (n.kind == Kind::Le || n.kind == Kind::Lt) != flip;
-  const int l = f.child(id, 0), r = f.child(id, 1);
-  // Linear: signal on one side, constant on the other.
-  if (const int ax = axis_of(f, l, xi, yi); ax >= 0) {
-    const auto c = constant_value(f, r);
-    if (!c) return false;
-    le ? box.upper(ax, *c) : box.lower(ax, *c);
-    return true;
-  }
-  if (const int ax = axis_of(f, r, xi, yi); ax >= 0) {
-    const auto c = constant_value(f, l);
-    if (!c) return false;
-    le ? box.lower(ax, *c) : box.upper(ax, *c);  // c <= x is a lower bound
-    return true;
-  }
-  // abs(s - c) <= e, abs(s + c) <= e, abs(s) <= e, and the mirrored e >= abs(...).
-  const int absn = le ? l : r, boundn = le ? r : l;
-  if (f.node(absn).kind != Kind::Abs) return false;
-  const auto e = constant_value(f, boundn);
-  if (!e || *e < 0) return false;
-  const int inner = f.child(absn, 0);
-  int ax = axis_of(f, inner, xi, yi);
-  double centre = 0.0;
-  if (ax < 0) {
-    const Kind k = f.node(inner).kind;
-    if (k != Kind::Sub && k != Kind::Add) return false;
-    ax = axis_of(f, f.child(inner, 0), xi, yi);
-    const auto c = constant_value(f, f.child(inner, 1));
-    if (ax < 0 || !c) return false;
-    centre = k == Kind::Sub ? *c : -*c;
-  }
-  box.lower(ax, centre - *e);
-  box.upper(ax, centre + *e);
-  return true;
-}
-
 /// An affine function ax x + ay y + c of the signals x and y.
 struct Affine {
   double ax = 0.0, ay = 0.0, c = 0.0;
@@ -187,6 +145,201 @@ inline std::optional<Affine> affine_of(const Formula& f, int id, std::size_t xi,
       !std::isfinite(st[0].c))
     return std::nullopt;
   return st[0];
+}
+
+/// Add the bound `e <= c` (`upper`) or `e >= c` of one side of a box atom to `box`: e affine in one of
+/// x and y (`x`, `2 * (y - 1)`), the abs() of such a term (`abs(x - 1)`, `abs(3 - y)`; upper bounds
+/// only), or `max(e1, e2) <= c` (both bounded above) and `min(e1, e2) >= c` (both bounded below),
+/// which hold exactly when both operands' bounds do: `max(abs(x - 1), abs(y - 2)) <= 0.5` is a square.
+/// False if e is none of these.
+inline bool add_box_bound(const Formula& f, int e, double c, bool upper, std::size_t xi, std::size_t yi,
+                          BoxBounds& box) {
+  if (const int ax = axis_of(f, e, xi, yi); ax >= 0) {  // the common case, without rounding
+    upper ? box.upper(ax, c) : box.lower(ax, c);
+    return true;
+  }
+  if (const auto a = affine_of(f, e, xi, yi); a && (a->ax == 0.0) != (a->ay == 0.0)) {
+    // k s + m <= c: s <= (c - m) / k for k > 0, s >= (c - m) / k for k < 0.
+    const int ax = a->ax != 0.0 ? 0 : 1;
+    const double slope = ax == 0 ? a->ax : a->ay, v = (c - a->c) / slope;
+    if (!std::isfinite(v)) return false;
+    (upper == (slope > 0)) ? box.upper(ax, v) : box.lower(ax, v);
+    return true;
+  }
+  const Kind k = f.node(e).kind;
+  if ((k == Kind::Max && upper) || (k == Kind::Min && !upper))
+    return add_box_bound(f, f.child(e, 0), c, upper, xi, yi, box) &&
+           add_box_bound(f, f.child(e, 1), c, upper, xi, yi, box);
+  if (k != Kind::Abs || !upper || c < 0) return false;
+  // abs(k s + m) <= c: s within c / |k| of -m / k.
+  const auto a = affine_of(f, f.child(e, 0), xi, yi);
+  if (!a || (a->ax == 0.0) == (a->ay == 0.0)) return false;
+  const int ax = a->ax != 0.0 ? 0 : 1;
+  const double slope = ax == 0 ? a->ax : a->ay, centre = -a->c / slope, half = c / std::abs(slope);
+  if (!std::isfinite(centre) || !std::isfinite(half)) return false;
+  box.lower(ax, centre - half);
+  box.upper(ax, centre + half);
+  return true;
+}
+
+/// Add one atom of a box (`x >= c`, `c >= x`, `abs(x - c) <= e`, `max(abs(x - a), abs(y - b)) <= r`,
+/// ...) to `box`; false if it is not one. `flip`: the atom is read negated (`x > c` as `x <= c`: one
+/// side of the outside of a box).
+inline bool add_box_atom(const Formula& f, int id, std::size_t xi, std::size_t yi, BoxBounds& box,
+                         bool flip = false) {
+  const Node& n = f.node(id);
+  if (!is_comparison(n.kind)) return false;
+  const bool le = (n.kind == Kind::Le || n.kind == Kind::Lt) != flip;
+  const int l = f.child(id, 0), r = f.child(id, 1);
+  // The constant on either side: `e <= c` bounds e above, `c <= e` below.
+  if (const auto c = constant_value(f, r)) return add_box_bound(f, l, *c, le, xi, yi, box);
+  if (const auto c = constant_value(f, l)) return add_box_bound(f, r, *c, !le, xi, yi, box);
+  return false;
+}
+
+/// A polynomial of degree <= 2 in x and y: xx x^2 + yy y^2 + xy x y + x x + y y + c.
+struct Quadratic {
+  double xx = 0.0, yy = 0.0, xy = 0.0, x = 0.0, y = 0.0, c = 0.0;
+  int degree = 0;
+  Quadratic operator+(const Quadratic& o) const {
+    return {xx + o.xx, yy + o.yy, xy + o.xy, x + o.x, y + o.y, c + o.c, std::max(degree, o.degree)};
+  }
+  Quadratic scaled(double s) const { return {s * xx, s * yy, s * xy, s * x, s * y, s * c, degree}; }
+  /// The product; nullopt when its degree would pass 2.
+  std::optional<Quadratic> times(const Quadratic& o) const {
+    if (degree + o.degree > 2) return std::nullopt;
+    if (degree == 0) return o.scaled(c);
+    if (o.degree == 0) return scaled(o.c);
+    // Both linear: (x a + y b + c)(x d + y e + f).
+    return Quadratic{x * o.x, y * o.y, x * o.y + y * o.x, x * o.c + c * o.x, y * o.c + c * o.y, c * o.c, 2};
+  }
+};
+
+/// Expression `id` as a polynomial of degree <= 2 in x and y (constant expressions, x, y, unary -, +,
+/// -, *, and / by a constant); nullopt for anything else (another signal, or abs, sqrt, min, max, dist
+/// of a signal).
+inline std::optional<Quadratic> quadratic_of(const Formula& f, int id, std::size_t xi, std::size_t yi) {
+  if (!is_expression(f.node(id).kind)) return std::nullopt;
+  std::vector<Quadratic> st;
+  bool ok = true;
+  for_each_postorder(
+      f, id,
+      [&](int v) {
+        if (!ok) return;
+        const Node& n = f.node(v);
+        if (n.kind != Kind::Number && n.kind != Kind::Signal) {
+          if (const auto k = constant_value(f, v)) {  // sqrt(2), min(1, 2): a number
+            st.push_back({0, 0, 0, 0, 0, *k, 0});
+            return;
+          }
+        }
+        switch (n.kind) {
+          case Kind::Number:
+            st.push_back({0, 0, 0, 0, 0, n.number, 0});
+            return;
+          case Kind::Signal: {
+            const int ax = axis_of(f, v, xi, yi);
+            ok = ax >= 0;
+            st.push_back({0, 0, 0, ax == 0 ? 1.0 : 0.0, ax == 1 ? 1.0 : 0.0, 0, 1});
+            return;
+          }
+          case Kind::Neg:
+            st.back() = st.back().scaled(-1.0);
+            return;
+          case Kind::Add:
+          case Kind::Sub:
+          case Kind::Mul:
+          case Kind::Div: {
+            const Quadratic r = st.back();
+            st.pop_back();
+            Quadratic& l = st.back();
+            if (n.kind == Kind::Add) {
+              l = l + r;
+            } else if (n.kind == Kind::Sub) {
+              l = l + r.scaled(-1.0);
+            } else if (n.kind == Kind::Mul) {
+              const auto p = l.times(r);
+              ok = p.has_value();
+              if (ok) l = *p;
+            } else if (r.degree == 0 && r.c != 0.0) {
+              l = l.scaled(1.0 / r.c);
+            } else {
+              ok = false;
+            }
+            return;
+          }
+          default:
+            ok = false;
+            return;
+        }
+      },
+      [&](int v) { return ok && !constant_value(f, v); });
+  if (!ok || st.size() != 1) return std::nullopt;
+  const Quadratic& q = st[0];
+  for (double v : {q.xx, q.yy, q.xy, q.x, q.y, q.c})
+    if (!std::isfinite(v)) return std::nullopt;
+  return q;
+}
+
+/// The disc where the comparison `small <= big` holds, for its two sides: `dist((x,y),(a,b)) <= r`
+/// with the points in either order and the coordinates in either order (`dist((b,a),(y,x))`), or any
+/// other spelling of the distance to a point: `sqrt(S) <= r` and `dist(P, Q) <= r` with r >= 0, and
+/// `S <= T`, S and T polynomials of degree 2 in x and y whose difference has equal positive x^2 and
+/// y^2 terms and no x y term (`(x - a)*(x - a) + (y - b)*(y - b) <= r*r`, `x*x + y*y <= 4`). nullopt
+/// when the sides are none of these or the disc is empty. The spellings but the first get their
+/// centre and radius by completing the square: exact up to rounding, and these regions only guide.
+inline std::optional<Region> disc_of(const Formula& f, int small, int big, std::size_t xi, std::size_t yi) {
+  const Kind sk = f.node(small).kind;
+  if (sk == Kind::Dist && f.node(small).child_count == 4) {
+    const auto k = f.children(small);
+    const auto r = constant_value(f, big);
+    for (int first : {0, 2}) {
+      const int other = 2 - first;
+      const int a0 = axis_of(f, k[first], xi, yi), a1 = axis_of(f, k[first + 1], xi, yi);
+      const auto c0 = constant_value(f, k[other]), c1 = constant_value(f, k[other + 1]);
+      if (a0 >= 0 && a1 >= 0 && a0 != a1 && c0 && c1 && r && *r >= 0) {
+        Vec2 c;
+        c[a0] = *c0;
+        c[a1] = *c1;
+        return Region::circle(c, *r);
+      }
+    }
+  }
+  std::optional<Quadratic> p;  // the disc is where p <= 0
+  if (sk == Kind::Dist || sk == Kind::Sqrt) {
+    const auto r = constant_value(f, big);
+    if (!r || *r < 0) return std::nullopt;
+    Quadratic s;
+    if (sk == Kind::Sqrt) {
+      const auto q = quadratic_of(f, f.child(small, 0), xi, yi);
+      if (!q) return std::nullopt;
+      s = *q;
+    } else {
+      const auto k = f.children(small);
+      const std::size_t m = k.size() / 2;
+      for (std::size_t d = 0; d < m; ++d) {
+        const auto a = quadratic_of(f, k[d], xi, yi), b = quadratic_of(f, k[m + d], xi, yi);
+        if (!a || !b) return std::nullopt;
+        const Quadratic diff = *a + b->scaled(-1.0);
+        const auto sq = diff.times(diff);
+        if (!sq) return std::nullopt;
+        s = s + *sq;
+      }
+    }
+    p = s + Quadratic{0, 0, 0, 0, 0, -*r * *r, 0};
+    // Under sqrt the polynomial must not go negative (its least value, at the centre, >= 0): else the
+    // robustness is NaN where it does, and no disc is what the formula means.
+    if (sk == Kind::Sqrt && s.xx > 0 && s.c - (s.x * s.x + s.y * s.y) / (4 * s.xx) < 0) return std::nullopt;
+  } else {
+    const auto a = quadratic_of(f, small, xi, yi), b = quadratic_of(f, big, xi, yi);
+    if (!a || !b) return std::nullopt;
+    p = *a + b->scaled(-1.0);
+  }
+  if (!(p->xx > 0) || p->yy != p->xx || p->xy != 0.0) return std::nullopt;
+  const Vec2 c(-p->x / (2 * p->xx), -p->y / (2 * p->xx));
+  const double r2 = c.squaredNorm() - p->c / p->xx;
+  if (!(r2 >= 0) || !std::isfinite(r2)) return std::nullopt;
+  return Region::circle(c, std::sqrt(r2));
 }
 
 /// The convex polygon that the conjunction (`junction` And) or, with `complement`, the outside of the
@@ -265,13 +418,9 @@ inline std::optional<Region> region_of(const Formula& f, int id, std::size_t xi,
     const bool le = (n.kind == Kind::Le || n.kind == Kind::Lt) != complement;
     const int d = le ? f.child(id, 0) : f.child(id, 1);
     const int rn = le ? f.child(id, 1) : f.child(id, 0);
-    if (f.node(d).kind == Kind::Dist && f.node(d).child_count == 4) {
-      const auto k = f.children(d);
-      const auto cx = constant_value(f, k[2]), cy = constant_value(f, k[3]), r = constant_value(f, rn);
-      if (axis_of(f, k[0], xi, yi) == 0 && axis_of(f, k[1], xi, yi) == 1 && cx && cy && r && *r >= 0)
-        return Region::circle(Vec2(*cx, *cy), *r);
-      return std::nullopt;
-    }
+    if (auto disc = disc_of(f, d, rn, xi, yi)) return disc;
+    const Kind dk = f.node(d).kind;
+    if (dk == Kind::Dist || dk == Kind::Sqrt) return std::nullopt;
   }
   if (!is_comparison(n.kind) && n.kind != junction) return std::nullopt;
   BoxBounds box;
