@@ -156,6 +156,24 @@ TEST_CASE("an impossible deadline ends at the time limit with the best trajector
   REQUIRE(r.notes.find("deadline") != std::string::npos);
 }
 
+TEST_CASE("a result that satisfies only offline still has its first-solution time", "[e2e][planner]") {
+  // The start lies in A: with the windows cut at the last sample (FORMATS.md 2) the start alone
+  // satisfies G[0,30] F[0,30] A, while the trees plan on to the horizon that decides every window and,
+  // within 10 iterations, count nothing as a solution.
+  lgsst::world::Workspace ws(Vec2(0, 0), Vec2(10, 10));
+  const lgsst::dynamics::Ackermann car(0.4, {0.0, 1.5}, {-0.5, 0.5});
+  lgsst::PlannerOptions o;
+  o.max_iterations = 10;
+  o.time_limit = 60;
+  const auto r = lgsst::plan(car, ws, Eigen::Vector3d(5, 5, 0), "G[0,30] F[0,30](dist((x,y),(5,5)) <= 1)", o);
+  REQUIRE(r.satisfied);
+  REQUIRE(r.robustness >= 0);
+  REQUIRE(r.statistics.time_to_first_solution >= 0);
+  REQUIRE(r.statistics.time_to_first_solution <= r.statistics.planning_time);
+  const auto doc = lgsst::io::result_json(car, r, "offline", 1);
+  REQUIRE(doc["time_to_first_solution"].is_number());
+}
+
 TEST_CASE("the cancellation hook stops planning early and keeps the best trajectory", "[e2e][planner]") {
   // Experiment 2 with a 60 s limit. The flag is raised from the progress hook, i.e. at a known
   // iteration, so the check is exact and does not depend on how threads are scheduled (valgrind runs

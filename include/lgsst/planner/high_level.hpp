@@ -241,6 +241,13 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   detail::recheck(dynamics, spec, options, x0, result);
   result.statistics.planning_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // A trajectory no tree counted as a solution can still satisfy the specification offline: the
+  // trees plan to the horizon that decides every window, while the offline value (FORMATS.md 2) cuts
+  // the windows that run past the last sample, so the best partial trajectory of a nested formula
+  // (`G[0,30] F[0,30] A`, the start inside A) may satisfy it as it is. Then the first satisfying
+  // trajectory was known at the end: time_to_first_solution is never missing for a satisfied result.
+  if (result.satisfied && result.statistics.time_to_first_solution < 0)
+    result.statistics.time_to_first_solution = result.statistics.planning_time;
   if (chosen < 0) return result;  // no tree could even start (every lead path failed)
   const ProgressSample final_sample = search.final_sample();
   if (result.diagnostics) {
