@@ -97,6 +97,42 @@ TEST_CASE("LG-SST-STL finds what SST-STL finds, within a bounded multiple of its
   });
 }
 
+TEST_CASE("with many orders the unguided job still gets a quarter of the iterations",
+          "[portfolio][planner]") {
+  // A generated problem (a random sweep's, tests/data): three either-or goals and a box, 117
+  // (alternative, order) pairs whose guided trees do not solve early, while plain SST-STL solves in
+  // some 10^5 iterations. The unguided job, last in each round with one slice, used to wait for all
+  // 117 slices: 18 times SST-STL's iterations. It now runs out of turn whenever its share after its
+  // next slice would stay below a quarter, so LG-SST-STL solves within about 4 (U + slice) iterations,
+  // U <= 2 N: at most 8 N plus two slices.
+  auto problem =
+      lgsst::io::load_problem(std::string(LGSST_SOURCE_DIR) + "/tests/data/portfolio-many-orders.json");
+  lgsst::io::visit_model(problem.robot, [&](const auto& robot) {
+    const auto start = lgsst::io::start_state(robot, problem);
+    const auto formula = lgsst::io::parse_spec(robot, problem);
+    int solved = 0;
+    for (std::uint64_t seed = 3; seed <= 4; ++seed) {
+      lgsst::PlannerOptions o = problem.planner;
+      o.seed = seed;
+      o.time_limit = 600;
+      o.max_iterations = 400000;
+      o.algorithm = lgsst::Algorithm::SstStl;
+      const auto plain = lgsst::plan(robot, problem.workspace, start, formula, o);
+      INFO("seed " << seed << ", SST-STL iterations " << plain.statistics.iterations);
+      if (!plain.satisfied) continue;  // the claim is about the problems SST-STL solves
+      ++solved;
+      o.algorithm = lgsst::Algorithm::LgSstStl;
+      o.max_iterations = 8 * plain.statistics.iterations + 2 * lgsst::detail::kSlice;
+      const auto lg = lgsst::plan(robot, problem.workspace, start, formula, o);
+      INFO("LG-SST-STL iterations " << lg.statistics.iterations << ", notes " << lg.notes);
+      CHECK(lg.statistics.candidates > 100);
+      CHECK(lg.unguided_conjuncts.empty());
+      REQUIRE(lg.satisfied);
+    }
+    REQUIRE(solved == 2);
+  });
+}
+
 TEST_CASE("either-or goals are guided: a job per alternative and order, the winner named",
           "[portfolio][planner]") {
   // The issue's second example as written: F[0,20](A | B) is an either-or goal (task/templates.hpp),

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <deque>
 #include <lgsst/dynamics/dynamics.hpp>
 #include <lgsst/planner.hpp>
 #include <set>
@@ -537,9 +538,63 @@ TEST_CASE("slice_budget: doubling slices, none for a single job, capped by max_i
                                      guided_weight(3), guided_weight(4),  guided_weight(5),
                                      guided_weight(7), guided_weight(100)};
   REQUIRE(w == std::vector<std::uint64_t>{8, 4, 3, 2, 2, 1, 1, 1});
-  // The unguided job: one slice when every conjunct is guided, the guided weights' sum otherwise.
+  // The unguided job: one slice when every conjunct is guided, the guided weights' sum (at most
+  // eight slices) otherwise.
   REQUIRE(lgsst::detail::unguided_weight(8, false) == 8);
+  REQUIRE(lgsst::detail::unguided_weight(117, false) == 8);
+  REQUIRE(lgsst::detail::unguided_weight(50, true) == 64);  // 19 + 45
+  REQUIRE(lgsst::detail::unguided_weight(51, true) == 64);
+  REQUIRE(lgsst::detail::unguided_weight(49, true) == 63);
   REQUIRE(lgsst::detail::unguided_weight(8, true) == 22);
   REQUIRE(lgsst::detail::unguided_weight(1, true) == 8);
   REQUIRE(lgsst::detail::unguided_weight(0, true) == 8);
+}
+
+TEST_CASE("the portfolio's schedule: round-robin for few orders, a floor on the unguided share for many",
+          "[planner]") {
+  // A model of OrderSearch::next over full slices: the queue of (job, round), the unguided job last,
+  // taken out of turn by unguided_out_of_turn. The claims of unguided_weight's comment: with W <=
+  // (share - 1) w the rule never fires (the schedule is the plain round-robin: up to 10 orders of
+  // guided conjuncts, 50 with an unguided one), and with any number of orders the unguided job is never
+  // more than one guided slice behind its share.
+  using lgsst::detail::guided_weight;
+  using lgsst::detail::slice_budget;
+  for (const bool some_unguided : {false, true}) {
+    for (const std::size_t n : {1, 2, 5, 8, 10, 11, 13, 40, 50, 51, 117, 2000}) {
+      const std::uint64_t share = lgsst::detail::unguided_share(some_unguided);
+      std::vector<std::uint64_t> weight;
+      std::uint64_t w_sum = 0;
+      for (std::size_t i = 0; i < n; ++i) w_sum += weight.emplace_back(guided_weight(i));
+      const std::uint64_t wu = weight.emplace_back(lgsst::detail::unguided_weight(n, some_unguided));
+      const std::size_t u = n, jobs = n + 1;
+      std::deque<std::pair<std::size_t, int>> queue;
+      for (std::size_t i = 0; i < jobs; ++i) queue.emplace_back(i, 0);
+      std::uint64_t ran_total = 0, ran_unguided = 0;
+      bool fired = false;
+      INFO(n << " orders, unguided conjunct " << some_unguided << ", W " << w_sum << ", w " << wu);
+      for (int step = 0; step < 6 * static_cast<int>(jobs); ++step) {
+        auto it = std::find_if(queue.begin(), queue.end(), [u](const auto& e) { return e.first == u; });
+        const std::uint64_t next_u = slice_budget(jobs, it->second, 0, wu);
+        std::pair<std::size_t, int> job = queue.front();
+        if (it != queue.begin() &&
+            lgsst::detail::unguided_out_of_turn(share, ran_unguided, ran_total, next_u)) {
+          job = *it;
+          queue.erase(it);
+          fired = true;
+        } else {
+          queue.pop_front();
+        }
+        const std::uint64_t ran = slice_budget(jobs, job.second, 0, weight[job.first]);
+        ran_total += ran;
+        if (job.first == u) ran_unguided += ran;
+        queue.emplace_back(job.first, job.second + 1);
+        // Checked before every guided slice: behind its share by at most that slice.
+        const auto at = std::find_if(queue.begin(), queue.end(), [u](const auto& e) { return e.first == u; });
+        const std::uint64_t largest_guided = slice_budget(jobs, job.second, 0, guided_weight(0));
+        REQUIRE(ran_total <= share * (ran_unguided + slice_budget(jobs, at->second, 0, wu)) + largest_guided);
+      }
+      if (w_sum <= (share - 1) * wu) CHECK_FALSE(fired);  // the round-robin gives the share by itself
+      if (w_sum >= share * wu) CHECK(fired);              // it does not: the floor is needed
+    }
+  }
 }

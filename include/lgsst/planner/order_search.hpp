@@ -73,6 +73,16 @@ inline constexpr std::uint64_t kSlice = 20000;
 /// Weights of jobs are counted in eighths of a slice.
 inline constexpr std::uint64_t kWeightUnit = 8;
 
+/// The unguided job's largest weight (eight slices): with more orders one big slice at the end of a
+/// round would leave it waiting for all of them; the share below keeps it at half instead.
+inline constexpr std::uint64_t kMaxUnguidedWeight = 64;
+
+/// The least share of all iterations the unguided job gets, as 1 / unguided_share(): a quarter when
+/// every top-level conjunct is guided, half when one is not (unguided_weight).
+inline constexpr std::uint64_t unguided_share(bool some_conjunct_unguided) {
+  return some_conjunct_unguided ? 2 : 4;
+}
+
 /// Budget of a job's run in round `round`: `weight` eighths of kSlice iterations, doubling each round
 /// (0 = no slice, a single job runs until it stops), capped by what is left of max_iterations (`left`,
 /// 0 = no cap).
@@ -95,19 +105,30 @@ inline std::uint64_t guided_weight(std::size_t rank) {
   return std::max<std::uint64_t>(w, 1);
 }
 
+/// Whether the unguided job runs out of turn (OrderSearch::next): when after its next slice it would
+/// still have run less than 1 / share of all iterations.
+inline constexpr bool unguided_out_of_turn(std::uint64_t share, std::uint64_t ran_unguided,
+                                           std::uint64_t ran_total, std::uint64_t next_slice) {
+  return share * (ran_unguided + next_slice) < ran_total;
+}
+
 /// Guidance never hurts (beyond the paper): LG-SST-STL is a portfolio. Besides one job per candidate
 /// order it runs one unguided SST-STL job, the very tree plain SST-STL grows for the same seed, last in
 /// every round of the interleaving. Its weight is the best order's (one slice) when every top-level
-/// conjunct is guided, and the guided orders' sum (half of all iterations) when some conjunct is not:
-/// then every lead path ignores that conjunct and may contradict it. So, per iteration budget,
-/// LG-SST-STL finds what SST-STL finds with at most (W + w) / w times its iterations, W the guided
-/// weights' sum (about H_n slices for n orders, an eighth of a slice per order beyond the 16th) and w
-/// the unguided one: for 8 orders of guided conjuncts, 3.75 times (it was 9 with equal weights).
+/// conjunct is guided, and the guided orders' sum (half of all iterations), at most kMaxUnguidedWeight,
+/// when some conjunct is not: then every lead path ignores that conjunct and may contradict it. So, per
+/// iteration budget, LG-SST-STL finds what SST-STL finds with at most (W + w) / w times its
+/// iterations, W the guided weights' sum (about H_n slices for n orders, an eighth of a slice per order
+/// beyond the 16th) and w the unguided one: for 8 orders of guided conjuncts, 3.75 times (it was 9
+/// with equal weights). Beyond that the unguided job also runs out of turn whenever its share would
+/// fall below 1 / unguided_share() (OrderSearch::next), which bounds the multiple by 4 (2 with an unguided
+/// conjunct) plus a slice for any number of orders; with up to 10 orders of guided conjuncts (50 with
+/// an unguided one) that never happens, so the round-robin above is the whole schedule.
 inline std::uint64_t unguided_weight(std::size_t guided_orders, bool some_conjunct_unguided) {
   if (!some_conjunct_unguided) return kWeightUnit;
   std::uint64_t sum = 0;
   for (std::size_t i = 0; i < guided_orders; ++i) sum += guided_weight(i);
-  return std::max(sum, kWeightUnit);
+  return std::clamp(sum, kWeightUnit, kMaxUnguidedWeight);
 }
 
 /// The time weight (m/s) of the metrics of a tree whose schedule waits (OrderSearch::job_options).
@@ -168,8 +189,11 @@ class OrderSearch {
       if (i < in.orders.size()) jobs_[i].weight = guided_weight(i);
       queue_.emplace_back(i, 0);
     }
-    if (!in.orders.empty() && in.options.unguided_job)
+    if (!in.orders.empty() && in.options.unguided_job) {
       jobs_.back().weight = unguided_weight(in.orders.size(), in.some_unguided);
+      portfolio_ = true;
+      share_ = unguided_share(in.some_unguided);
+    }
   }
 
   /// Runs the jobs in `options.threads` threads (at most one per job) until one satisfies (and then,
@@ -332,9 +356,27 @@ class OrderSearch {
   }
 
   /// Takes the next (job, round) off the queue; false when the queue is empty or a job has solved.
+  /// The portfolio's unguided job is taken out of turn when, after its next slice, it would still have
+  /// run less than 1 / unguided_share() of all iterations: with many orders a round is long, and the
+  /// job last in it would wait for all of them. The round-robin gives it that share at every point
+  /// while W <= (share - 1) w (unguided_weight), so the rule then never fires and the schedule is the
+  /// round-robin's.
   bool next(std::size_t& ji, int& round) {
     std::lock_guard<std::mutex> lock(queue_mutex_);
     if (queue_.empty() || solved_flag_.load()) return false;
+    if (portfolio_) {
+      const std::size_t u = jobs_.size() - 1;
+      const auto it = std::find_if(queue_.begin(), queue_.end(), [u](const auto& e) { return e.first == u; });
+      if (it != queue_.end() && it != queue_.begin()) {
+        const std::uint64_t slice = slice_budget(jobs_.size(), it->second, 0, jobs_[u].weight);
+        if (unguided_out_of_turn(share_, ran_unguided_, ran_total_, slice)) {
+          ji = u;
+          round = it->second;
+          queue_.erase(it);
+          return true;
+        }
+      }
+    }
     ji = queue_.front().first;
     round = queue_.front().second;
     queue_.pop_front();
@@ -368,11 +410,15 @@ class OrderSearch {
       // (solved_flag), or - with stop_at_first - at its own first solution.
       const auto progress = progress_of(ji);
       if (job.started_at < 0) job.started_at = elapsed();
+      const std::uint64_t before = job.planner->stats().iterations;
       job.planner->run(deadline_, &solved_flag_, progress, progress_period_,
                        slice_budget(jobs_.size(), round, left, job.weight));
       if (job.planner->solved()) return on_solved(ji, progress);
       if (stopped()) return;
       std::lock_guard<std::mutex> lock(queue_mutex_);
+      const std::uint64_t ran = job.planner->stats().iterations - before;
+      ran_total_ += ran;
+      if (job.order < 0) ran_unguided_ += ran;
       queue_.emplace_back(ji, round + 1);
     }
   }
@@ -388,6 +434,10 @@ class OrderSearch {
   std::mutex mutex_;
   std::deque<std::pair<std::size_t, int>> queue_;  // (job, round), guarded by queue_mutex_
   std::mutex queue_mutex_;
+  bool portfolio_ = false;          // guided jobs and, last, the unguided one
+  std::uint64_t share_ = 4;         // unguided_share()
+  std::uint64_t ran_total_ = 0;     // iterations of the slices run, guarded by queue_mutex_
+  std::uint64_t ran_unguided_ = 0;  // of them the unguided job's, guarded by queue_mutex_
   std::atomic<bool> solved_flag_{false};
   std::atomic<int> winner_{-1};
   std::atomic<double> first_time_{-1.0};
