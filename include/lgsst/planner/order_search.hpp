@@ -195,6 +195,10 @@ class OrderSearch {
       jobs_.back().weight = unguided_weight(in.orders.size(), in.some_unguided);
       portfolio_ = true;
       share_ = unguided_share(in.some_unguided);
+      // The unguided job waits outside the queue, behind the guided entries now in it (next()).
+      queue_.pop_back();
+      unguided_waiting_ = true;
+      guided_ahead_ = queue_.size();
     }
   }
 
@@ -357,31 +361,36 @@ class OrderSearch {
     return true;
   }
 
-  /// Takes the next (job, round) off the queue; false when the queue is empty or a job has solved.
-  /// The portfolio's unguided job is taken out of turn when, after its next slice, it would still have
-  /// run less than 1 / unguided_share() of all iterations: with many orders a round is long, and the
-  /// job last in it would wait for all of them. The round-robin gives it that share at every point
-  /// while W <= (share - 1) w (unguided_weight), so the rule then never fires and the schedule is the
+  /// Takes the next (job, round) off the queue; false when no job waits or a job has solved.
+  /// The portfolio's unguided job waits beside the queue with the number of guided entries ahead of
+  /// it, so that finding it costs nothing however many orders there are; in turn it runs when none is
+  /// left ahead. It is taken out of turn when, after its next slice, it would still have run less
+  /// than 1 / unguided_share() of all iterations: with many orders a round is long, and the job last
+  /// in it would wait for all of them. The round-robin gives it that share at every point while
+  /// W <= (share - 1) w (unguided_weight), so the rule then never fires and the schedule is the
   /// round-robin's.
   bool next(std::size_t& ji, int& round) {
     std::lock_guard<std::mutex> lock(queue_mutex_);
-    if (queue_.empty() || solved_flag_.load()) return false;
-    if (portfolio_) {
+    if (solved_flag_.load()) return false;
+    if (unguided_waiting_) {
       const std::size_t u = jobs_.size() - 1;
-      const auto it = std::find_if(queue_.begin(), queue_.end(), [u](const auto& e) { return e.first == u; });
-      if (it != queue_.end() && it != queue_.begin()) {
-        const std::uint64_t slice = slice_budget(jobs_.size(), it->second, 0, jobs_[u].weight);
-        if (unguided_out_of_turn(share_, ran_unguided_, ran_total_, slice)) {
-          ji = u;
-          round = it->second;
-          queue_.erase(it);
-          return true;
-        }
+      bool take = guided_ahead_ == 0;
+      if (!take) {
+        const std::uint64_t slice = slice_budget(jobs_.size(), unguided_round_, 0, jobs_[u].weight);
+        take = unguided_out_of_turn(share_, ran_unguided_, ran_total_, slice);
+      }
+      if (take) {
+        ji = u;
+        round = unguided_round_;
+        unguided_waiting_ = false;
+        return true;
       }
     }
+    if (queue_.empty()) return false;
     ji = queue_.front().first;
     round = queue_.front().second;
     queue_.pop_front();
+    if (unguided_waiting_) --guided_ahead_;  // > 0 here, else the unguided job was taken above
     return true;
   }
 
@@ -421,7 +430,13 @@ class OrderSearch {
       const std::uint64_t ran = job.planner->stats().iterations - before;
       ran_total_ += ran;
       if (job.order < 0) ran_unguided_ += ran;
-      queue_.emplace_back(ji, round + 1);
+      if (portfolio_ && ji + 1 == jobs_.size()) {
+        unguided_waiting_ = true;  // behind every guided entry now queued
+        unguided_round_ = round + 1;
+        guided_ahead_ = queue_.size();
+      } else {
+        queue_.emplace_back(ji, round + 1);
+      }
     }
   }
 
@@ -440,6 +455,11 @@ class OrderSearch {
   std::uint64_t share_ = 4;         // unguided_share()
   std::uint64_t ran_total_ = 0;     // iterations of the slices run, guarded by queue_mutex_
   std::uint64_t ran_unguided_ = 0;  // of them the unguided job's, guarded by queue_mutex_
+  // The portfolio's unguided job, when it waits for a slice: its round and how many queue entries
+  // are ahead of it (next()); guarded by queue_mutex_.
+  bool unguided_waiting_ = false;
+  int unguided_round_ = 0;
+  std::size_t guided_ahead_ = 0;
   std::atomic<bool> solved_flag_{false};
   std::atomic<int> winner_{-1};
   std::atomic<double> first_time_{-1.0};
