@@ -218,3 +218,17 @@ TEST_CASE("double integrator: pacing accelerates towards the scheduled velocity 
     }
   }
 }
+
+TEST_CASE("double integrator: turn_room is the braking distance, scaled by the turn's half-angle sine",
+          "[dynamics][double-integrator]") {
+  const DoubleIntegrator d({-1.0, 1.0}, {-2.0, 3.0});
+  CHECK(d.turn_room(State(4, 5, 0, 0), 1.0) == 0.0);  // at rest it can move any way
+  // Moving along +x at 1 m/s, to move along -x it first brakes: |v|^2 / (2 a), a = 2 the smaller
+  // deceleration; and along +x already, no room.
+  CHECK(d.turn_room(State(4, 5, 1, 0), std::numbers::pi) == Approx(0.25));
+  CHECK(d.turn_room(State(4, 5, 1, 0), 0.0) == 0.0);
+  CHECK(d.turn_room(State(4, 5, 0, -1), std::numbers::pi / 2) == Approx(0.25));  // reverse, too
+  CHECK(d.turn_room(State(4, 5, 0, -1), 0.0) == Approx(0.25 * std::sqrt(0.5)));  // a quarter turn
+  // It cannot decelerate one way: no room helps.
+  CHECK(DoubleIntegrator({-1.0, 1.0}, {0.0, 1.0}).turn_room(State(0, 0, 1, 0), std::numbers::pi) == 0.0);
+}

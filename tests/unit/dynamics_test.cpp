@@ -356,3 +356,93 @@ TEST_CASE("Ackermann's own RK4 step equals the generic RK4 step", "[dynamics]") 
     REQUIRE((fast - ref).cwiseAbs().maxCoeff() <= 1e-12);
   }
 }
+
+namespace {
+
+// Brute force for turn_room: drives the car on either steering bound, forwards and (if it can)
+// backwards, and returns the farthest it gets from its start before it moves along `bearing` (its
+// heading, or against it when backwards), the least over the drives that get there; infinity if none.
+double simulated_turn_room(double L, std::array<double, 2> steering, bool reverse, double heading,
+                           double bearing) {
+  const Ackermann car(L, {reverse ? -1.0 : 0.0, 1.0}, steering);
+  double best = std::numeric_limits<double>::infinity();
+  for (double v : {1.0, -1.0}) {
+    if (v < 0 && !reverse) continue;
+    const double motion = v > 0 ? 0.0 : kPi;  // the motion's direction, from the heading
+    for (double steer : {steering[0], steering[1]}) {
+      if (steer == 0.0) continue;
+      // Steps of 1/2000 rad of heading, the last one cut to end on the bearing; at most a full circle.
+      const double rate = v * std::tan(steer) / L;  // heading rate, rad/s
+      const double h = 1.0 / 2000 / std::abs(rate);
+      Ackermann::State x(0.0, 0.0, heading);
+      // What is left to turn, the way the heading turns: in [0, 2 pi).
+      auto left = [&] {
+        const double d = std::fmod((bearing - motion - x[2]) * (rate > 0 ? 1 : -1), 2 * kPi);
+        return d < 0 ? d + 2 * kPi : d;
+      };
+      double farthest = 0.0;
+      for (int i = 0; i < 13000 && left() > 1e-12 && left() < 2 * kPi - 1e-12; ++i) {
+        const double step = std::min(h, left() / std::abs(rate));
+        x = lgsst::integrate_step(car, IntegrationMethod::Rk4, x, Ackermann::Control(v, steer), step);
+        farthest = std::max(farthest, x.head<2>().norm());
+      }
+      if (std::abs(lgsst::wrap_angle(bearing - x[2] - motion)) <= 1e-6) best = std::min(best, farthest);
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("turn_room: the room a car needs to head along a bearing", "[dynamics]") {
+  const Ackermann car(0.4, {0.0, 1.5}, {-0.5, 0.5});
+  const double R = 0.4 / std::tan(0.5);
+  CHECK(car.turn_room(Ackermann::State(1, 2, 0.3), 0.3) == 0.0);            // already heading there
+  CHECK(car.turn_room(Ackermann::State(1, 2, 0.0), kPi) == Approx(2 * R));  // the U-turn's diameter
+  CHECK(car.turn_room(Ackermann::State(1, 2, 0.0), -kPi / 2) == Approx(std::sqrt(2.0) * R));
+  CHECK(car.turn_room(Ackermann::State(1, 2, 0.0), kPi / 4) == Approx(2 * R * std::sin(kPi / 8)));
+  CHECK(car.turn_room(Ackermann::State(1, 2, 3.0), 3.0 - 2 * kPi) == Approx(0.0).margin(1e-12));
+  // Steering only to the left: a right turn is a left turn of nearly a full circle, 2 R.
+  const Ackermann left_only(0.4, {0.0, 1.5}, {0.0, 0.5});
+  CHECK(left_only.turn_room(Ackermann::State(0, 0, 0), -0.1) == Approx(2 * R));
+  // Backwards the motion points against the heading: no room to go that way; a quarter turn either
+  // way is still a quarter turn.
+  const Ackermann reversing(0.4, {-0.5, 1.5}, {-0.5, 0.5});
+  CHECK(reversing.turn_room(Ackermann::State(0, 0, 0), kPi) == 0.0);
+  CHECK(reversing.turn_room(Ackermann::State(0, 0, 0), kPi / 2) == Approx(std::sqrt(2.0) * R));
+  CHECK(Ackermann(0.4, {-1.0, 0.0}, {-0.5, 0.5}).turn_room(Ackermann::State(0, 0, 0), 0.0) == Approx(2 * R));
+  // Cannot turn: no room helps, 0.
+  CHECK(Ackermann(0.4, {0.0, 1.5}, {0.0, 0.0}).turn_room(Ackermann::State(0, 0, 0), 2.0) == 0.0);
+  // The second-order car turns on the same circles; a unicycle that can stop turns on the spot.
+  const SecondOrderCar soc(0.4, {0.0, 1.5}, {-0.5, 0.5}, {-1, 1}, {-1, 1});
+  CHECK(soc.turn_room(SecondOrderCar::State(0, 0, 0, 0, 0), kPi) == Approx(2 * R));
+  CHECK(Unicycle({0.0, 1.0}, {-1, 1}).turn_room(Unicycle::State(0, 0, 0), kPi) == 0.0);
+  CHECK(Unicycle({0.2, 1.0}, {-1, 1}).turn_room(Unicycle::State(0, 0, 0), kPi) == Approx(0.4));
+
+  // Against the car driven round its circles, over random headings, bearings and steering bounds
+  // (either side possibly unable to turn), forwards only or both ways: the farthest the nearest-keeping
+  // drive gets, and never more than 2 R of the tighter side.
+  Rng rng(17);
+  for (int k = 0; k < 300; ++k) {
+    const double L = rng.uniform(0.2, 1.0);
+    std::array<double, 2> steering{rng.uniform(-0.7, 0.2), rng.uniform(-0.2, 0.7)};
+    if (steering[0] > steering[1]) std::swap(steering[0], steering[1]);
+    const bool reverse = k % 3 == 0;
+    const double heading = rng.uniform(-kPi, kPi), bearing = rng.uniform(-kPi, kPi);
+    const Ackermann c(L, {reverse ? -1.0 : 0.0, 1.0}, steering);
+    const double room = c.turn_room(Ackermann::State(0, 0, heading), bearing);
+    const double driven = simulated_turn_room(L, steering, reverse, heading, bearing);
+    INFO("L " << L << " steering [" << steering[0] << ", " << steering[1] << "] reverse " << reverse
+              << " heading " << heading << " bearing " << bearing << " room " << room << " driven "
+              << driven);
+    if (std::isinf(driven)) {
+      CHECK(room == 0.0);  // neither way turns
+      continue;
+    }
+    CHECK(room == Approx(driven).margin(1e-6 * (1 + driven)));
+    double tight = std::numeric_limits<double>::infinity();
+    for (double s : steering)
+      if (s != 0.0) tight = std::min(tight, L / std::tan(std::abs(s)));
+    CHECK(room <= 2 * tight + 1e-12);
+  }
+}

@@ -74,7 +74,8 @@ TEST_CASE("Guidance: propagation is cut at the horizon and rejected with its rea
   const lgsst::geometric::LeadPath lead({{Vec2(0.5, 1), Vec2(2.5, 1)}},
                                         {lgsst::Region::circle(Vec2(2.5, 1), 0.3)});
   const std::vector<lgsst::TimedGoal> goals;
-  const lgsst::kinodynamic::Guidance<Car> guide(kCar, ws, goals, &lead, nullptr, o);
+  const lgsst::kinodynamic::Guidance<Car> guide(kCar, ws, Eigen::Vector3d(0.5, 1, 0), goals, &lead, nullptr,
+                                                o);
   std::vector<Car::State> out(60);
   const Eigen::Vector3d x0(0.5, 1, 0);
   const Eigen::Vector2d straight(1.0, 0.0);
@@ -89,16 +90,47 @@ TEST_CASE("Guidance: propagation is cut at the horizon and rejected with its rea
   // Straight on at 1.5 m/s for 2 s: the wall at x = 3 comes before x = 3.3, where the edge would be
   // farther than r_prop = 0.8 from the lead path's end (2.5, 1).
   o.horizon = 60;
-  const lgsst::kinodynamic::Guidance<Car> far(kCar, ws, goals, &lead, nullptr, o);
+  const lgsst::kinodynamic::Guidance<Car> far(kCar, ws, Eigen::Vector3d(0.5, 1, 0), goals, &lead, nullptr, o);
   REQUIRE(far.propagate(x0, 0, Eigen::Vector2d(1.5, 0), 40, out).rejected == Rejection::Collision);
   // Upwards (theta = pi/2) from (0.5, 1): farther than 0.8 from the lead path before any obstacle.
   REQUIRE(far.propagate(Eigen::Vector3d(0.5, 1, M_PI / 2), 0, straight, 40, out).rejected ==
           Rejection::Propagation);
   // Without the propagation check the same edge passes.
   o.propagation_check = false;
-  const lgsst::kinodynamic::Guidance<Car> unchecked(kCar, ws, goals, &lead, nullptr, o);
+  const lgsst::kinodynamic::Guidance<Car> unchecked(kCar, ws, Eigen::Vector3d(0.5, 1, 0), goals, &lead,
+                                                    nullptr, o);
   REQUIRE(unchecked.propagate(Eigen::Vector3d(0.5, 1, M_PI / 2), 0, straight, 40, out).rejected ==
           Rejection::None);
+}
+
+TEST_CASE("Guidance: a car that starts facing away from its lead path has room to turn onto it", "[kino]") {
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8));
+  const lgsst::kinodynamic::SstOptions o;  // r_prop = 0.8
+  REQUIRE(o.propagation_radius == 0.8);
+  const lgsst::geometric::LeadPath lead({{Vec2(4, 4), Vec2(10, 4)}},
+                                        {lgsst::Region::circle(Vec2(10, 4), 0.3)});
+  const std::vector<lgsst::TimedGoal> goals;
+  const double R = 0.4 / std::tan(0.5);  // the car's tightest circle; its diameter 1.46 m > r_prop
+  const Eigen::Vector3d facing_away(4, 4, M_PI), along(4, 4, 0);
+  const lgsst::kinodynamic::Guidance<Car> away(kCar, ws, facing_away, goals, &lead, nullptr, o);
+  const lgsst::kinodynamic::Guidance<Car> aligned(kCar, ws, along, goals, &lead, nullptr, o);
+  REQUIRE(away.start_room() == Approx(std::sqrt(2.0) * 2 * R));  // sqrt(2) times the U-turn's 2 R
+  REQUIRE(aligned.start_room() == 0.0);                          // the paper's test
+  // The U-turn on the tightest left circle (pi / (1.5 tan(0.5) / 0.4) = 1.53 s: 31 steps) ends 2 R
+  // = 1.46 m off the lead path, beyond r_prop: kept with the room, rejected by the paper's test.
+  std::vector<Car::State> out(60);
+  const Eigen::Vector2d u_turn(1.5, 0.5);
+  const auto kept = away.propagate(facing_away, 0, u_turn, 31, out);
+  REQUIRE(kept.rejected == Rejection::None);
+  REQUIRE(kept.steps == 31);
+  CHECK(std::abs(lgsst::wrap_angle(out[30][2])) < 0.05);  // heading along the lead path
+  CHECK((out[30].head<2>() - Vec2(4, 4)).norm() > 1.4);   // and off it by about 2 R
+  CHECK(aligned.propagate(facing_away, 0, u_turn, 31, out).rejected == Rejection::Propagation);
+  // The room is a disc of r_prop + 2 sqrt(2) R = 2.87 m around the start, not a licence to drive
+  // away: straight on, 1.5 m away is kept, 3 m away is not.
+  CHECK(away.propagate(facing_away, 0, Eigen::Vector2d(1.5, 0.0), 20, out).rejected == Rejection::None);
+  CHECK(away.propagate(facing_away, 0, Eigen::Vector2d(1.5, 0.0), 40, out).rejected ==
+        Rejection::Propagation);
 }
 
 TEST_CASE("Guidance: uniform samples lie in the workspace, goal-biased ones in a goal", "[kino]") {
@@ -107,9 +139,11 @@ TEST_CASE("Guidance: uniform samples lie in the workspace, goal-biased ones in a
   o.goal_bias = 1.0;
   std::vector<lgsst::TimedGoal> goals(1);
   goals[0].region = lgsst::Region::circle(Vec2(5, 4), 0.3);
-  const lgsst::kinodynamic::Guidance<Car> biased(kCar, ws, goals, nullptr, nullptr, o);
+  const lgsst::kinodynamic::Guidance<Car> biased(kCar, ws, Eigen::Vector3d(5, 4, 0), goals, nullptr, nullptr,
+                                                 o);
   o.goal_bias = 0.0;
-  const lgsst::kinodynamic::Guidance<Car> uniform(kCar, ws, goals, nullptr, nullptr, o);
+  const lgsst::kinodynamic::Guidance<Car> uniform(kCar, ws, Eigen::Vector3d(5, 4, 0), goals, nullptr, nullptr,
+                                                  o);
   lgsst::Rng rng(5);
   for (int i = 0; i < 1000; ++i) {
     const auto s = biased.sample(rng);

@@ -174,6 +174,47 @@ TEST_CASE("a result that satisfies only offline still has its first-solution tim
   REQUIRE(doc["time_to_first_solution"].is_number());
 }
 
+TEST_CASE("a guided tree turns onto its lead path when the car starts facing away from it",
+          "[e2e][planner]") {
+  // The generated problem sweep-5100 (docs/benchmarks.md, "Room to turn at the start"): a 25 x 9 m
+  // hall, a car whose tightest circle has a radius of 1.17 m (its diameter 2.34 m > r_prop = 0.8 m)
+  // starting northwards, its goal 17.5 m to the west. With the paper's r_prop test alone the guided
+  // tree stays at about 9 states whatever the budget, and without the portfolio's unguided job
+  // nothing else could solve it.
+  lgsst::world::Workspace ws(Vec2(0, 0), Vec2(24.8, 8.78));
+  ws.add(lgsst::world::Box{Vec2(12.62, 4.84), Vec2(13.36, 5.48)});
+  const lgsst::dynamics::Ackermann car(0.8, {0.0, 1.5}, {-0.3, 0.6});
+  const Eigen::Vector3d start(19.03, 5.92, 1.764);
+  const auto formula =
+      lgsst::stl::parse("F[2.75,35.8](dist((x,y),(1.49,7.36)) <= 0.358)", {"x", "y", "theta"});
+  lgsst::PlannerOptions o;
+  o.unguided_job = false;
+  o.max_iterations = 20000;
+  o.time_limit = 60 * kSlowdown;
+  o.stop_at_first = true;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    o.seed = seed;
+    const auto r = lgsst::plan(car, ws, start, formula, o);
+    INFO("seed " << seed << ": robustness " << r.robustness << ", " << r.statistics.iterations
+                 << " iterations, " << r.statistics.tree_states << " states, notes " << r.notes);
+    REQUIRE(r.satisfied);
+    REQUIRE(r.chosen == std::vector<int>{0});  // the guided tree's trajectory
+    // Re-integrated here, every sample in the hall and clear of the box, and satisfying offline.
+    std::vector<Eigen::Vector2d> controls;
+    for (const auto& u : r.trajectory.controls) controls.emplace_back(u[0], u[1]);
+    const auto xs = reintegrate(start, controls, r.trajectory.durations, o.step, 0.8);
+    std::vector<double> t, flat;
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      REQUIRE(ws.valid(xs[k].head<2>()));
+      t.push_back(static_cast<double>(k) * o.step);
+      flat.insert(flat.end(), xs[k].data(), xs[k].data() + 3);
+    }
+    const double offline = lgsst::stl::robustness(formula, lgsst::stl::SignalView{t, flat, 3});
+    REQUIRE(offline >= 0);
+    REQUIRE(r.robustness == Approx(offline).margin(1e-9));
+  }
+}
+
 TEST_CASE("the cancellation hook stops planning early and keeps the best trajectory", "[e2e][planner]") {
   // Experiment 2 with a 60 s limit. The flag is raised from the progress hook, i.e. at a known
   // iteration, so the check is exact and does not depend on how threads are scheduled (valgrind runs

@@ -100,11 +100,13 @@ TEST_CASE("LG-SST-STL finds what SST-STL finds, within a bounded multiple of its
 TEST_CASE("with many orders the unguided job still gets a quarter of the iterations",
           "[portfolio][planner]") {
   // A generated problem (a random sweep's, tests/data): three either-or goals and a box, 117
-  // (alternative, order) pairs whose guided trees do not solve early, while plain SST-STL solves in
-  // some 10^5 iterations. The unguided job, last in each round with one slice, used to wait for all
-  // 117 slices: 18 times SST-STL's iterations. It now runs out of turn whenever its share after its
-  // next slice would stay below a quarter, so LG-SST-STL solves within about 4 (U + slice) iterations,
-  // U <= 2 N: at most 8 N plus two slices.
+  // (alternative, order) pairs, while plain SST-STL solves in some 10^5 iterations. Its guided trees
+  // solve within 10^4 since they have room to turn at the start (guidance.hpp), so here they are kept
+  // from solving on purpose: r_prop = 5 cm, in which no car follows a lead path's corners. The
+  // unguided job, last in each round with one slice, used to wait for all 117 slices: 18 times
+  // SST-STL's iterations. It now runs out of turn whenever its share after its next slice would stay
+  // below a quarter, so LG-SST-STL solves within about 4 (U + slice) iterations, U <= 2 N: at most
+  // 8 N plus two slices.
   auto problem =
       lgsst::io::load_problem(std::string(LGSST_SOURCE_DIR) + "/tests/data/portfolio-many-orders.json");
   lgsst::io::visit_model(problem.robot, [&](const auto& robot) {
@@ -123,11 +125,13 @@ TEST_CASE("with many orders the unguided job still gets a quarter of the iterati
       ++solved;
       o.algorithm = lgsst::Algorithm::LgSstStl;
       o.max_iterations = 8 * plain.statistics.iterations + 2 * lgsst::detail::kSlice;
+      o.propagation_radius = 0.05;
       const auto lg = lgsst::plan(robot, problem.workspace, start, formula, o);
       INFO("LG-SST-STL iterations " << lg.statistics.iterations << ", notes " << lg.notes);
       CHECK(lg.statistics.candidates > 100);
       CHECK(lg.unguided_conjuncts.empty());
       REQUIRE(lg.satisfied);
+      CHECK(lg.chosen.empty());  // the unguided job's trajectory
     }
     REQUIRE(solved == 2);
   });

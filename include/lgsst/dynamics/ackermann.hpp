@@ -6,6 +6,7 @@
 #include <lgsst/dynamics/detail/checks.hpp>
 #include <lgsst/dynamics/detail/constant_turn_rk4.hpp>
 #include <lgsst/dynamics/detail/planar_pose.hpp>
+#include <lgsst/dynamics/detail/turn_room.hpp>
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -50,6 +51,13 @@ class Ackermann : public detail::PlanarPose {
 
   /// Wheelbase L (m).
   double wheelbase() const noexcept { return wheelbase_; }
+  /// How far from x's position the car gets while it turns to move along `bearing`, on its tightest
+  /// circles (detail/turn_room.hpp): driving forwards (left on the upper steering bound, right on the
+  /// lower) or, if vmin < 0, backwards (its motion then points against the heading and turns the
+  /// other way), whichever keeps nearer.
+  double turn_room(const State& x, double bearing) const noexcept {
+    return detail::car_turn_room(x[2], bearing, wheelbase_, speed_, steering_);
+  }
   /// Steering angle bounds [smin, smax] (rad).
   const std::array<double, 2>& steering() const noexcept { return steering_; }
 

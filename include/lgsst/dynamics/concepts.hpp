@@ -79,6 +79,10 @@ concept Dynamics = detail::HasStaticDims<D> && requires {
 // - HasAngleCount (`static constexpr int kAngleCount`: how many coordinates are angles): the SST
 //   metric embeds states in kStateDim + kAngleCount dimensions instead of 2 kStateDim
 //   (kinodynamic/state_metric.hpp; smaller points, faster neighbour queries).
+// - HasTurnRoom (`turn_room(x, bearing)`: how far from x's position the model gets while it turns
+//   to move along `bearing`, in radians): LG-SST-STL keeps room around the start inside its r_prop
+//   test when that is more than r_prop, so that a car that starts facing away from its lead path can
+//   turn onto it (kinodynamic/guidance.hpp). Without it the test is the paper's.
 
 template <class D>
 concept HasSpeedControl = requires {
@@ -100,6 +104,11 @@ concept HasRk4Stepper = requires(const D& d, const typename D::State& x, const t
 template <class D>
 concept HasAngleCount = requires {
   { D::kAngleCount } -> std::convertible_to<int>;
+};
+
+template <class D>
+concept HasTurnRoom = requires(const D& d, const typename D::State& x, double bearing) {
+  { d.turn_room(x, bearing) } -> std::convertible_to<double>;
 };
 
 namespace dynamics {

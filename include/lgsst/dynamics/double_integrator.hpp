@@ -11,6 +11,7 @@
 
 #include <lgsst/core/geometry.hpp>
 #include <lgsst/dynamics/detail/checks.hpp>
+#include <lgsst/dynamics/detail/turn_room.hpp>
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -125,6 +126,17 @@ class DoubleIntegrator {
   const std::array<double, 2>& velocity() const noexcept { return velocity_; }
   /// Acceleration control bounds [amin, amax] (each of ax, ay; m/s^2).
   const std::array<double, 2>& acceleration() const noexcept { return acceleration_; }
+  /// How far from x's position the point may get before it moves along `bearing`: an estimate, the
+  /// braking distance |v|^2 / (2 a) of its velocity v (a the smaller deceleration the acceleration
+  /// bounds allow) times sin(phi / 2), phi the angle between v and the bearing: all of it to reverse,
+  /// none to go on; 0 at rest, and 0 if it cannot decelerate both ways.
+  double turn_room(const State& x, double bearing) const noexcept {
+    const double v2 = x[2] * x[2] + x[3] * x[3];
+    const double a = std::min(-acceleration_[0], acceleration_[1]);
+    if (!(v2 > 0) || !(a > 0)) return 0.0;
+    const double turn = wrap_angle(bearing - std::atan2(x[3], x[2]));
+    return detail::turn_room_on_circles(v2 / (4.0 * a), turn);  // 2 R sin(phi / 2), R = |v|^2 / (4 a)
+  }
   /// Metres per (m/s) of vx, vy in SST's metric.
   double velocity_weight() const noexcept { return velocity_weight_; }
 

@@ -9,6 +9,7 @@
 
 #include <lgsst/core/geometry.hpp>
 #include <lgsst/dynamics/detail/checks.hpp>
+#include <lgsst/dynamics/detail/turn_room.hpp>
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -89,6 +90,11 @@ class SecondOrderCar {
 
   /// Wheelbase L (m).
   double wheelbase() const noexcept { return wheelbase_; }
+  /// As Ackermann::turn_room: how far it gets while it turns on the tightest circles the steering
+  /// bounds allow, forwards or (vmin < 0) backwards.
+  double turn_room(const State& x, double bearing) const noexcept {
+    return detail::car_turn_room(x[2], bearing, wheelbase_, speed_, steering_);
+  }
   /// Speed state bounds [vmin, vmax].
   const std::array<double, 2>& speed() const noexcept { return speed_; }
   /// Steering-angle state bounds [smin, smax] (rad).

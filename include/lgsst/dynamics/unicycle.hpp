@@ -6,11 +6,13 @@
 #include <lgsst/dynamics/detail/checks.hpp>
 #include <lgsst/dynamics/detail/constant_turn_rk4.hpp>
 #include <lgsst/dynamics/detail/planar_pose.hpp>
+#include <lgsst/dynamics/detail/turn_room.hpp>
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <span>
 #include <string_view>
 
@@ -46,6 +48,16 @@ class Unicycle : public detail::PlanarPose {
 
   /// Turn-rate bounds [wmin, wmax] (rad/s).
   const std::array<double, 2>& turn_rate() const noexcept { return turn_rate_; }
+  /// How far from x's position the unicycle gets while it turns to head along `bearing`: 0 if it can
+  /// stop (vmin <= 0) and so turn on the spot, else the turn on circles of radius vmin / |omega| at
+  /// the turn-rate bounds (detail/turn_room.hpp).
+  double turn_room(const State& x, double bearing) const noexcept {
+    if (!(speed_[0] > 0)) return 0.0;
+    const double inf = std::numeric_limits<double>::infinity();
+    const double left = turn_rate_[1] > 0 ? speed_[0] / turn_rate_[1] : inf;
+    const double right = turn_rate_[0] < 0 ? speed_[0] / -turn_rate_[0] : inf;
+    return detail::turn_room_two_sides(x[2], bearing, left, right);
+  }
 
  private:
   static constexpr std::array<std::string_view, kControlDim> kControlNames{"v", "omega"};

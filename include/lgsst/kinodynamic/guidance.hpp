@@ -2,8 +2,8 @@
 /// \file How the lead path guides LG-SST-STL (Alg. 4 lines 3 and 5-9): the state sampler (Alg. 5
 /// near the lead path, with goal bias and a scheduled time), the control sampler (uniform, or the
 /// speed paced along the lead path's schedule), and propagation with its culling tests (workspace
-/// validity, distance r_prop to the lead path, the horizon). Without a lead path the same class is
-/// SST-STL's uniform sampler.
+/// validity, distance r_prop to the lead path - and, beyond the paper, the room to turn onto it at the
+/// start - the horizon). Without a lead path the same class is SST-STL's uniform sampler.
 
 #include <algorithm>
 #include <cmath>
@@ -46,19 +46,27 @@ class Guidance {
     Rejection rejected;
   };
 
-  /// `lead` and `schedule` may be null; all references must outlive the guidance.
-  Guidance(const D& dynamics, const world::Workspace& workspace, std::span<const TimedGoal> goals,
-           const geometric::LeadPath* lead, const geometric::TimedLead* schedule, const SstOptions& options)
+  /// `lead` and `schedule` may be null; all references must outlive the guidance. `start` is the
+  /// tree's root (its position and heading decide start_room()).
+  Guidance(const D& dynamics, const world::Workspace& workspace, const State& start,
+           std::span<const TimedGoal> goals, const geometric::LeadPath* lead,
+           const geometric::TimedLead* schedule, const SstOptions& options)
       : dyn_(dynamics),
         ws_(workspace),
         goals_(goals.begin(), goals.end()),
         lead_(lead),
         schedule_(lead != nullptr ? schedule : nullptr),
-        opt_(options) {}
+        opt_(options),
+        start_(dynamics.position(start)),
+        start_room_(lead != nullptr ? start_turn_room(dynamics, start, *lead, options.propagation_radius)
+                                    : 0.0) {}
 
   const std::vector<TimedGoal>& goals() const noexcept { return goals_; }
   const geometric::LeadPath* lead() const noexcept { return lead_; }
   const geometric::TimedLead* schedule() const noexcept { return schedule_; }
+  /// Beyond the paper: how far beyond r_prop from the start the propagation test keeps states that
+  /// are farther than r_prop from the lead path (0: the paper's test). See start_turn_room().
+  double start_room() const noexcept { return start_room_; }
 
   /// Alg. 4 line 3: a position (Alg. 5 near the lead path, else uniform; goal-biased), its layer and
   /// scheduled time, and the other state components drawn over their ranges.
@@ -131,7 +139,10 @@ class Guidance {
           free_steps = safe_steps(c, reach);
         }
         if (test_near) {
-          const double slack = opt_.propagation_radius - lead_->distance(p);
+          double slack = opt_.propagation_radius - lead_->distance(p);
+          // Or within r_prop + start_room of the start: still 1-Lipschitz in p, so safe_steps holds.
+          if (start_room_ > 0)
+            slack = std::max(slack, opt_.propagation_radius + start_room_ - (p - start_).norm());
           if (slack < 0) return {0, Rejection::Propagation};  // Alg. 4 line 9: farther than r_prop from GP
           near_steps = safe_steps(slack, reach);
         }
@@ -146,6 +157,42 @@ class Guidance {
     if (!(reach > 0)) return std::numeric_limits<int>::max();
     const double n = std::floor(slack / reach);
     return n >= 1e6 ? 1000000 : static_cast<int>(n);
+  }
+
+  /// Beyond the paper. Alg. 4 line 9 rejects every state farther than r_prop from the lead path, and
+  /// the lead path leaves the start position whatever the start heading. A car facing away from it
+  /// must turn first, and a turn on circles of radius R takes it up to 2 R off its start: with 2 R >
+  /// r_prop no guided tree can ever turn onto its lead path, and only the portfolio's unguided job
+  /// solves (docs/benchmarks.md, "Room to turn at the start"). The model says how far it gets while
+  /// it turns to move along the lead path's first r_prop metres (HasTurnRoom; the chord of the turn
+  /// for a car). A turn that keeps within r_prop stays inside the band already, which holds the disc
+  /// of radius r_prop around the start: then the room is 0 and the test is the paper's, as for a
+  /// start that heads along its lead path (the paper's experiments). Else the test also keeps the
+  /// states within r_prop + sqrt(2) turn of the start: the way back onto the lead path after the turn
+  /// takes about as much again (2 R after a quarter turn, whose chord is sqrt(2) R).
+  static double start_turn_room(const D& dyn, const State& start, const geometric::LeadPath& lead,
+                                double r_prop) {
+    if constexpr (HasTurnRoom<D>) {
+      const Vec2 from = dyn.position(start);
+      const Vec2 ahead = point_along(lead.polyline(), r_prop);
+      const Vec2 d = ahead - from;
+      if (!(d.norm() > 0)) return 0.0;
+      const double turn = dyn.turn_room(start, std::atan2(d.y(), d.x()));
+      return std::isfinite(turn) && turn > r_prop ? std::numbers::sqrt2 * turn : 0.0;
+    } else {
+      return 0.0;
+    }
+  }
+
+  /// The point at arc length `s` along `poly` (its last point if it is shorter; (0, 0) if empty).
+  static Vec2 point_along(const std::vector<Vec2>& poly, double s) {
+    if (poly.empty()) return Vec2::Zero();
+    for (std::size_t i = 1; i < poly.size(); ++i) {
+      const double len = (poly[i] - poly[i - 1]).norm();
+      if (len >= s) return poly[i - 1] + (s / len) * (poly[i] - poly[i - 1]);
+      s -= len;
+    }
+    return poly.back();
   }
 
  private:
@@ -207,6 +254,8 @@ class Guidance {
   const geometric::LeadPath* lead_;
   const geometric::TimedLead* schedule_;
   SstOptions opt_;
+  Vec2 start_;
+  double start_room_;
 };
 
 }  // namespace lgsst::kinodynamic

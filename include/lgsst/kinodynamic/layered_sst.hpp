@@ -99,7 +99,7 @@ class LayeredSst {
         mon_(monitor),
         offline_(monitor.exact() ? nullptr : spec),
         opt_(checked(options, lead != nullptr)),
-        guide_(dynamics, workspace, goals, lead, schedule, options),
+        guide_(dynamics, workspace, start, goals, lead, schedule, options),
         metric_(dynamics, options.angle_weight),
         rng_(seed),
         nodes_(monitor.record_size()),

@@ -1,0 +1,52 @@
+#pragma once
+/// \file The room a steered model needs to turn onto a bearing (the models' turn_room(); used by
+/// LG-SST-STL's r_prop test near the start, kinodynamic/guidance.hpp).
+
+#include <lgsst/core/geometry.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace lgsst::dynamics::detail {
+
+/// How far from where it starts a vehicle that turns on circles of radius `radius` gets while it
+/// turns by `turn` radians (|turn| <= pi) the short way: the chord 2 R sin(|turn| / 2), the farthest
+/// point of the arc. 0 for no turn; an infinite radius (no turn that way) gives infinity otherwise.
+inline double turn_room_on_circles(double radius, double turn) noexcept {
+  const double s = std::sin(std::min(std::abs(turn), std::numbers::pi) / 2);
+  return s > 0 ? 2.0 * radius * s : 0.0;
+}
+
+/// turn_room for a vehicle heading `heading` that turns left on circles of radius `left` and right on
+/// circles of radius `right` (infinite where it cannot turn that way): the turn towards `bearing`
+/// the short way round, or the long way round the other way (more than half a circle: its diameter),
+/// whichever keeps nearer; 0 when the vehicle cannot turn at all (no room helps it).
+inline double turn_room_two_sides(double heading, double bearing, double left, double right) noexcept {
+  const double phi = wrap_angle(bearing - heading);  // > 0: a left (counter-clockwise) turn
+  const double near_side = phi >= 0 ? left : right, far_side = phi >= 0 ? right : left;
+  const double room = std::min(turn_room_on_circles(near_side, phi), 2.0 * far_side);
+  return std::isfinite(room) ? room : 0.0;
+}
+
+/// L / tan(steer) for a steering bound (infinite unless steer turns that way, i.e. steer * sign > 0).
+inline double steering_radius(double wheelbase, double steer, double sign) noexcept {
+  return steer * sign > 0 ? wheelbase / std::tan(std::abs(steer)) : std::numeric_limits<double>::infinity();
+}
+
+/// turn_room of a car with wheelbase L: forwards (vmax > 0) its motion is its heading, turning left
+/// on the upper steering bound; backwards (vmin < 0) its motion points against the heading and turns
+/// left on the lower bound. The smaller room of the directions it can drive; 0 if it cannot turn.
+inline double car_turn_room(double heading, double bearing, double wheelbase, const std::array<double, 2>& speed,
+                            const std::array<double, 2>& steering) noexcept {
+  const double upper = steering_radius(wheelbase, steering[1], 1.0);  // forwards: left
+  const double lower = steering_radius(wheelbase, steering[0], -1.0);
+  double room = std::numeric_limits<double>::infinity();
+  if (speed[1] > 0) room = turn_room_two_sides(heading, bearing, upper, lower);
+  if (speed[0] < 0) room = std::min(room, turn_room_two_sides(heading + std::numbers::pi, bearing, lower, upper));
+  return std::isfinite(room) ? room : 0.0;
+}
+
+}  // namespace lgsst::dynamics::detail
