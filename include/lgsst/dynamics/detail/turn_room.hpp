@@ -39,13 +39,15 @@ inline double steering_radius(double wheelbase, double steer, double sign) noexc
 /// turn_room of a car with wheelbase L: forwards (vmax > 0) its motion is its heading, turning left
 /// on the upper steering bound; backwards (vmin < 0) its motion points against the heading and turns
 /// left on the lower bound. The smaller room of the directions it can drive; 0 if it cannot turn.
-inline double car_turn_room(double heading, double bearing, double wheelbase, const std::array<double, 2>& speed,
+inline double car_turn_room(double heading, double bearing, double wheelbase,
+                            const std::array<double, 2>& speed,
                             const std::array<double, 2>& steering) noexcept {
   const double upper = steering_radius(wheelbase, steering[1], 1.0);  // forwards: left
   const double lower = steering_radius(wheelbase, steering[0], -1.0);
   double room = std::numeric_limits<double>::infinity();
   if (speed[1] > 0) room = turn_room_two_sides(heading, bearing, upper, lower);
-  if (speed[0] < 0) room = std::min(room, turn_room_two_sides(heading + std::numbers::pi, bearing, lower, upper));
+  if (speed[0] < 0)
+    room = std::min(room, turn_room_two_sides(heading + std::numbers::pi, bearing, lower, upper));
   return std::isfinite(room) ? room : 0.0;
 }
 
