@@ -130,3 +130,21 @@ endif()
 
 # --- Bad input to the programs: one `cmake -P` test per row of tests/bad_inputs/cases.json ----------------
 include("${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/tests.cmake")
+
+# --- Generated problems (tests/tools/sweep.py check --det) -------------------------------------------------
+# 40 problems of the sweep generator (workspaces, PGM maps, all four robots, ten specification shapes), each
+# with max_iterations, planned twice: no crash, no bad-input refusal of a valid problem, an exit status that
+# agrees with "satisfied", the same result for the same seed, and a robustness that lgsst-stl-eval reproduces
+# from the result's own samples. The longer sweeps of docs/benchmarks.md use the same tool.
+if(LGSST_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/lgsst-plan.cpp" AND
+   (NOT LGSST_EXAMPLE_FILTER OR ("${PROJECT_SOURCE_DIR}/examples/lgsst-plan.cpp" MATCHES "${LGSST_EXAMPLE_FILTER}" AND
+                                 "${PROJECT_SOURCE_DIR}/examples/lgsst-stl-eval.cpp" MATCHES "${LGSST_EXAMPLE_FILTER}")))
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME "sweep:generated"
+             COMMAND Python3::Interpreter "${PROJECT_SOURCE_DIR}/tests/tools/sweep.py" check
+                     "$<TARGET_FILE:lgsst-plan>" "${CMAKE_CURRENT_BINARY_DIR}/sweep" 6000 40 --det
+                     --stl-eval "$<TARGET_FILE:lgsst-stl-eval>")
+    set_tests_properties("sweep:generated" PROPERTIES TIMEOUT 600 LABELS sweep)
+  endif()
+endif()
