@@ -133,6 +133,65 @@ TEST_CASE("Guidance: a car that starts facing away from its lead path has room t
         Rejection::Propagation);
 }
 
+TEST_CASE("Guidance: a car that must double back at a goal has room to turn there", "[kino]") {
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(16, 10));
+  const lgsst::kinodynamic::SstOptions o;        // r_prop = 0.8
+  const Car wide(0.8, {0.0, 1.5}, {-0.5, 0.5});  // tightest circle R = 0.8 / tan(0.5) = 1.46 m > r_prop
+  const double R = 0.8 / std::tan(0.5);
+  const std::vector<lgsst::TimedGoal> goals;
+  const auto disc = [](Vec2 c) { return lgsst::Region::circle(c, 0.3); };
+  // Start (2, 5) heading east, to goal A (12, 5), then back west to goal B (4, 5): a U-turn at A.
+  const lgsst::geometric::LeadPath back({{Vec2(2, 5), Vec2(12, 5)}, {Vec2(12, 5), Vec2(4, 5)}},
+                                        {disc(Vec2(12, 5)), disc(Vec2(4, 5))});
+  // The same goals for a car that turns tightly (R = 0.73 m < r_prop): it swings out within the band.
+  const lgsst::kinodynamic::Guidance<Car> tight(kCar, ws, Eigen::Vector3d(2, 5, 0), goals, &back, nullptr, o);
+  CHECK(tight.rooms().empty());
+  const lgsst::kinodynamic::Guidance<Car> guide(wide, ws, Eigen::Vector3d(2, 5, 0), goals, &back, nullptr, o);
+  REQUIRE(guide.start_room() == 0.0);  // the start heads along its lead path
+  REQUIRE(guide.rooms().size() == 1);
+  CHECK(guide.rooms()[0].centre.isApprox(Vec2(12, 5)));
+  CHECK(guide.rooms()[0].radius == Approx(0.8 + std::sqrt(2.0) * 2 * R));  // the U-turn's chord is 2 R
+  // The U-turn on the tightest left circle from A (pi R / 1.5 m/s = 3.06 s: 61 steps) reaches 2 R =
+  // 2.92 m off the lead path: kept with the room, rejected by the paper's test.
+  const lgsst::geometric::LeadPath one_way({{Vec2(2, 5), Vec2(12, 5)}}, {disc(Vec2(12, 5))});
+  const lgsst::kinodynamic::Guidance<Car> no_turn(wide, ws, Eigen::Vector3d(2, 5, 0), goals, &one_way,
+                                                  nullptr, o);
+  CHECK(no_turn.rooms().empty());  // no goal to turn at
+  std::vector<Car::State> out(80);
+  const Eigen::Vector3d at_a(12, 5, 0);
+  const Eigen::Vector2d u_turn(1.5, 0.5);
+  const auto kept = guide.propagate(at_a, 0, u_turn, 61, out);
+  REQUIRE(kept.rejected == Rejection::None);
+  CHECK(std::abs(lgsst::wrap_angle(out[60][2] - M_PI)) < 0.05);  // heading back west
+  CHECK(out[60][1] - 5 > 2.8);                                   // 2 R to the north of the lead path
+  CHECK(no_turn.propagate(at_a, 0, u_turn, 61, out).rejected == Rejection::Propagation);
+  // The samples reach the room: Alg. 5 draws within s_r = 0.5 m of the lead path, and half of the
+  // samples of A's layer (a third of all) fall in the room instead; the tight car draws none there.
+  lgsst::Rng rng(11);
+  int in_room = 0, in_tight = 0, outside = 0;
+  const auto off_lead = [&](const Vec2& p) { return back.distance(p) > o.sampler_radius + 0.3 + 1e-9; };
+  for (int i = 0; i < 30000; ++i) {
+    const Vec2 p = guide.sample(rng).state.head<2>();
+    if (off_lead(p)) ++((p - Vec2(12, 5)).norm() <= guide.rooms()[0].radius + 1e-9 ? in_room : outside);
+    if (off_lead(tight.sample(rng).state.head<2>())) ++in_tight;
+  }
+  CHECK(outside == 0);
+  CHECK(in_tight == 0);
+  CHECK(in_room > 30000 / 6 * 0.6);  // a third of them in a disc of r = 4.93 m, most of it off the band
+  // A quarter turn at a goal fits the band (it cuts the corner by R (1 - cos 45 deg) = 0.43 m): no room.
+  const lgsst::geometric::LeadPath corner({{Vec2(2, 5), Vec2(12, 5)}, {Vec2(12, 5), Vec2(12, 1)}},
+                                          {disc(Vec2(12, 5)), disc(Vec2(12, 1))});
+  const lgsst::kinodynamic::Guidance<Car> quarter(wide, ws, Eigen::Vector3d(2, 5, 0), goals, &corner, nullptr,
+                                                  o);
+  CHECK(quarter.rooms().empty());
+  // Directly: arriving at (12, 5) from the west and leaving back west is the U-turn above.
+  CHECK(lgsst::kinodynamic::Guidance<Car>::goal_turn_room(wide, Vec2(11, 5), Vec2(12, 5), Vec2(11, 5), 0.8) ==
+        Approx(std::sqrt(2.0) * 2 * R));
+  // Leaving at 120 degrees cuts the corner by (c / 2) tan(30 deg) = R (1 - cos 60 deg) = 0.73 m: it fits.
+  CHECK(lgsst::kinodynamic::Guidance<Car>::goal_turn_room(wide, Vec2(11, 5), Vec2(12, 5),
+                                                          Vec2(12 - 0.5, 5 + std::sqrt(0.75)), 0.8) == 0.0);
+}
+
 TEST_CASE("Guidance: uniform samples lie in the workspace, goal-biased ones in a goal", "[kino]") {
   const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8));
   lgsst::kinodynamic::SstOptions o;

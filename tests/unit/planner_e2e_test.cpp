@@ -215,6 +215,44 @@ TEST_CASE("a guided tree turns onto its lead path when the car starts facing awa
   }
 }
 
+TEST_CASE("a guided tree turns back at a goal when its car cannot turn inside the band", "[e2e][planner]") {
+  // A car whose tightest circle has a radius of 1.46 m (> r_prop = 0.8 m) must drive 11 m east to A
+  // and come back west to B, whose window opens after A's closes: its lead path doubles back at A.
+  // The paper's band holds no U-turn there; without the room at A (Guidance::goal_turn_room) and
+  // the samples drawn in it, 5 seeds x 100,000 iterations never left A (docs/benchmarks.md, "Room
+  // to turn at a goal").
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(16, 8));
+  const lgsst::dynamics::Ackermann car(0.8, {0.0, 1.5}, {-0.5, 0.5});
+  const Eigen::Vector3d start(2, 2, 0);
+  const auto formula = lgsst::stl::parse(
+      "F[0,15](dist((x,y),(13,2)) <= 0.4) & F[18,50](dist((x,y),(3,4)) <= 0.4)", {"x", "y", "theta"});
+  lgsst::PlannerOptions o;
+  o.unguided_job = false;
+  o.max_iterations = 30000;
+  o.time_limit = 60 * kSlowdown;
+  o.stop_at_first = true;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    o.seed = seed;
+    const auto r = lgsst::plan(car, ws, start, formula, o);
+    INFO("seed " << seed << ": robustness " << r.robustness << ", " << r.statistics.iterations
+                 << " iterations, " << r.statistics.tree_states << " states, notes " << r.notes);
+    REQUIRE(r.satisfied);
+    REQUIRE(r.chosen == std::vector<int>{0, 1});  // the guided tree of the only order
+    std::vector<Eigen::Vector2d> controls;
+    for (const auto& u : r.trajectory.controls) controls.emplace_back(u[0], u[1]);
+    const auto xs = reintegrate(start, controls, r.trajectory.durations, o.step, 0.8);
+    std::vector<double> t, flat;
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      REQUIRE(ws.valid(xs[k].head<2>()));
+      t.push_back(static_cast<double>(k) * o.step);
+      flat.insert(flat.end(), xs[k].data(), xs[k].data() + 3);
+    }
+    const double offline = lgsst::stl::robustness(formula, lgsst::stl::SignalView{t, flat, 3});
+    REQUIRE(offline >= 0);
+    REQUIRE(r.robustness == Approx(offline).margin(1e-9));
+  }
+}
+
 TEST_CASE("the cancellation hook stops planning early and keeps the best trajectory", "[e2e][planner]") {
   // Experiment 2 with a 60 s limit. The flag is raised from the progress hook, i.e. at a known
   // iteration, so the check is exact and does not depend on how threads are scheduled (valgrind runs

@@ -3,7 +3,8 @@
 /// near the lead path, with goal bias and a scheduled time), the control sampler (uniform, or the
 /// speed paced along the lead path's schedule), and propagation with its culling tests (workspace
 /// validity, distance r_prop to the lead path - and, beyond the paper, the room to turn onto it at the
-/// start - the horizon). Without a lead path the same class is SST-STL's uniform sampler.
+/// start and at its sharp turns at goals - the horizon). Without a lead path the same class is SST-STL's
+/// uniform sampler.
 
 #include <algorithm>
 #include <cmath>
@@ -57,9 +58,24 @@ class Guidance {
         lead_(lead),
         schedule_(lead != nullptr ? schedule : nullptr),
         opt_(options),
-        start_(dynamics.position(start)),
         start_room_(lead != nullptr ? start_turn_room(dynamics, start, *lead, options.propagation_radius)
-                                    : 0.0) {}
+                                    : 0.0) {
+    if (lead_ == nullptr) return;
+    const double r = opt_.propagation_radius;
+    if (start_room_ > 0) rooms_.push_back({dynamics.position(start), r + start_room_});
+    const auto& sub = lead_->subpaths();
+    for (std::size_t i = 0; i + 1 < sub.size(); ++i) {
+      const Vec2 v = sub[i].back();
+      std::vector<Vec2> back(sub[i].rbegin(), sub[i].rend()), ahead{v};
+      ahead.insert(ahead.end(), sub[i + 1].begin(), sub[i + 1].end());
+      const double room = goal_turn_room(dynamics, point_along(back, r), v, point_along(ahead, r), r);
+      if (room > 0) {
+        if (room_of_layer_.empty()) room_of_layer_.assign(static_cast<std::size_t>(lead_->num_layers()), -1);
+        room_of_layer_[2 * i + 1] = static_cast<int>(rooms_.size());
+        rooms_.push_back({v, r + room});
+      }
+    }
+  }
 
   const std::vector<TimedGoal>& goals() const noexcept { return goals_; }
   const geometric::LeadPath* lead() const noexcept { return lead_; }
@@ -67,6 +83,14 @@ class Guidance {
   /// Beyond the paper: how far beyond r_prop from the start the propagation test keeps states that
   /// are farther than r_prop from the lead path (0: the paper's test). See start_turn_room().
   double start_room() const noexcept { return start_room_; }
+  /// A disc the r_prop test keeps besides the band around the lead path.
+  struct Room {
+    Vec2 centre;
+    double radius;
+  };
+  /// The start's room (if any), then those of the goals where the lead path turns too sharply for the
+  /// band (goal_turn_room()); fixed at construction.
+  const std::vector<Room>& rooms() const noexcept { return rooms_; }
 
   /// Alg. 4 line 3: a position (Alg. 5 near the lead path, else uniform; goal-biased), its layer and
   /// scheduled time, and the other state components drawn over their ranges.
@@ -140,9 +164,8 @@ class Guidance {
         }
         if (test_near) {
           double slack = opt_.propagation_radius - lead_->distance(p);
-          // Or within r_prop + start_room of the start: still 1-Lipschitz in p, so safe_steps holds.
-          if (start_room_ > 0)
-            slack = std::max(slack, opt_.propagation_radius + start_room_ - (p - start_).norm());
+          // Or inside a room (a disc): still 1-Lipschitz in p, so safe_steps holds for the maximum.
+          for (const Room& room : rooms_) slack = std::max(slack, room.radius - (p - room.centre).norm());
           if (slack < 0) return {0, Rejection::Propagation};  // Alg. 4 line 9: farther than r_prop from GP
           near_steps = safe_steps(slack, reach);
         }
@@ -184,6 +207,36 @@ class Guidance {
     }
   }
 
+  /// Beyond the paper, the same limit where the lead path turns at a goal: a car that arrives at the
+  /// goal's vertex `v` from `from` and leaves it towards `to` turns by phi there. Turning early on its
+  /// tightest circle (radius R) it cuts the corner by R (1 - cos(phi / 2)) from the lead path, which
+  /// is (c / 2) tan(phi / 4) for the turn's chord c = 2 R sin(phi / 2) that the model reports
+  /// (HasTurnRoom, for a state at v heading from `from`); for a U-turn that is R, the swing out to
+  /// one side of the band and across to the other. When that is more than r_prop (a car with R >
+  /// r_prop that must double back, as algorithm.md section 2 warns), no state of the turn passes line
+  /// 9: then, as at the start, the states within r_prop + sqrt(2) c of v are kept too and this returns
+  /// sqrt(2) c; else 0. 0 also for a model without a heading (a double integrator stops and turns).
+  static double goal_turn_room(const D& dyn, const Vec2& from, const Vec2& v, const Vec2& to, double r_prop) {
+    if constexpr (HasTurnRoom<D>) {
+      const Vec2 in = v - from, out = to - v;
+      int heading = -1;  // the first angle after the position (the models' heading)
+      for (int i = D::kStateDim - 1; i >= 2; --i)
+        if (dyn.is_angle(i)) heading = i;
+      if (heading < 0 || !(in.norm() > 0) || !(out.norm() > 0)) return 0.0;
+      State x = State::Zero();
+      x[0] = v.x();
+      x[1] = v.y();
+      x[heading] = std::atan2(in.y(), in.x());
+      const double bearing = std::atan2(out.y(), out.x());
+      const double phi = std::abs(wrap_angle(bearing - x[heading]));
+      const double chord = dyn.turn_room(x, bearing);
+      const double cut = chord / 2 * std::tan(phi / 4);
+      return std::isfinite(chord) && cut > r_prop ? std::numbers::sqrt2 * chord : 0.0;
+    } else {
+      return 0.0;
+    }
+  }
+
   /// The point at arc length `s` along `poly` (its last point if it is shorter; (0, 0) if empty).
   static Vec2 point_along(const std::vector<Vec2>& poly, double s) {
     if (poly.empty()) return Vec2::Zero();
@@ -202,6 +255,17 @@ class Guidance {
     Vec2 p;
     if (lead_ != nullptr && opt_.spatial_bias) {
       layer = lead_->sample(rng, opt_.sampler_radius, p);
+      // A goal with a room (goal_turn_room): half of its layer's samples are drawn in the room, where
+      // the turn is, which the band of s_r around the lead path does not reach. (The start needs none:
+      // the root is there.) No draw at all without such a room, so the paper's sampler is unchanged.
+      if (!room_of_layer_.empty()) {
+        const int k = room_of_layer_[static_cast<std::size_t>(layer)];
+        if (k >= 0 && rng.bernoulli(0.5)) {
+          const Room& room = rooms_[static_cast<std::size_t>(k)];
+          p = sample_in_disc(rng, room.centre, room.radius);
+          layer = -1;  // its layer is Alg. 6's, as for any point off the band
+        }
+      }
     } else {
       p = Vec2(rng.uniform(ws_.lo().x(), ws_.hi().x()), rng.uniform(ws_.lo().y(), ws_.hi().y()));
     }
@@ -243,9 +307,13 @@ class Guidance {
       }
       return r.center;
     }
-    const double rad = r.radius * std::sqrt(rng.uniform01());
+    return sample_in_disc(rng, r.center, r.radius);
+  }
+
+  static Vec2 sample_in_disc(Rng& rng, const Vec2& centre, double radius) {
+    const double rad = radius * std::sqrt(rng.uniform01());
     const double ang = rng.uniform(-std::numbers::pi, std::numbers::pi);
-    return r.center + rad * Vec2(std::cos(ang), std::sin(ang));
+    return centre + rad * Vec2(std::cos(ang), std::sin(ang));
   }
 
   const D& dyn_;
@@ -254,8 +322,9 @@ class Guidance {
   const geometric::LeadPath* lead_;
   const geometric::TimedLead* schedule_;
   SstOptions opt_;
-  Vec2 start_;
   double start_room_;
+  std::vector<Room> rooms_;
+  std::vector<int> room_of_layer_;  ///< per layer, its goal's room in rooms_ or -1; empty without goal rooms
 };
 
 }  // namespace lgsst::kinodynamic
