@@ -99,6 +99,28 @@ Checked plan_and_check(const std::string& name, std::uint64_t seed, lgsst::Algor
   return {r.satisfied, r.robustness};
 }
 
+// A car's plan checked here, apart from the planner's bookkeeping: re-integrated from its controls
+// onto its own samples, every sample valid in `ws`, the robustness recomputed offline, >= 0 and the
+// one reported.
+void require_satisfying_car_plan(const auto& r, const Eigen::Vector3d& start,
+                                 const lgsst::world::Workspace& ws, const auto& formula, double step,
+                                 double wheelbase) {
+  std::vector<Eigen::Vector2d> controls;
+  for (const auto& u : r.trajectory.controls) controls.emplace_back(u[0], u[1]);
+  const auto xs = reintegrate(start, controls, r.trajectory.durations, step, wheelbase);
+  REQUIRE(xs.size() == r.trajectory.states.size());
+  std::vector<double> t, flat;
+  for (std::size_t k = 0; k < xs.size(); ++k) {
+    REQUIRE((xs[k].template head<2>() - r.trajectory.states[k].template head<2>()).norm() < 1e-9);
+    REQUIRE(ws.valid(xs[k].template head<2>()));
+    t.push_back(static_cast<double>(k) * step);
+    flat.insert(flat.end(), xs[k].data(), xs[k].data() + 3);
+  }
+  const double offline = lgsst::stl::robustness(formula, lgsst::stl::SignalView{t, flat, 3});
+  REQUIRE(offline >= 0);
+  REQUIRE(r.robustness == Approx(offline).margin(1e-9));
+}
+
 }  // namespace
 
 TEST_CASE("LG-SST-STL solves the paper's experiments and every trajectory re-checks", "[e2e][planner]") {
@@ -200,18 +222,7 @@ TEST_CASE("a guided tree turns onto its lead path when the car starts facing awa
     REQUIRE(r.satisfied);
     REQUIRE(r.chosen == std::vector<int>{0});  // the guided tree's trajectory
     // Re-integrated here, every sample in the hall and clear of the box, and satisfying offline.
-    std::vector<Eigen::Vector2d> controls;
-    for (const auto& u : r.trajectory.controls) controls.emplace_back(u[0], u[1]);
-    const auto xs = reintegrate(start, controls, r.trajectory.durations, o.step, 0.8);
-    std::vector<double> t, flat;
-    for (std::size_t k = 0; k < xs.size(); ++k) {
-      REQUIRE(ws.valid(xs[k].head<2>()));
-      t.push_back(static_cast<double>(k) * o.step);
-      flat.insert(flat.end(), xs[k].data(), xs[k].data() + 3);
-    }
-    const double offline = lgsst::stl::robustness(formula, lgsst::stl::SignalView{t, flat, 3});
-    REQUIRE(offline >= 0);
-    REQUIRE(r.robustness == Approx(offline).margin(1e-9));
+    require_satisfying_car_plan(r, start, ws, formula, o.step, 0.8);
   }
 }
 
@@ -238,18 +249,7 @@ TEST_CASE("a guided tree turns back at a goal when its car cannot turn inside th
                  << " iterations, " << r.statistics.tree_states << " states, notes " << r.notes);
     REQUIRE(r.satisfied);
     REQUIRE(r.chosen == std::vector<int>{0, 1});  // the guided tree of the only order
-    std::vector<Eigen::Vector2d> controls;
-    for (const auto& u : r.trajectory.controls) controls.emplace_back(u[0], u[1]);
-    const auto xs = reintegrate(start, controls, r.trajectory.durations, o.step, 0.8);
-    std::vector<double> t, flat;
-    for (std::size_t k = 0; k < xs.size(); ++k) {
-      REQUIRE(ws.valid(xs[k].head<2>()));
-      t.push_back(static_cast<double>(k) * o.step);
-      flat.insert(flat.end(), xs[k].data(), xs[k].data() + 3);
-    }
-    const double offline = lgsst::stl::robustness(formula, lgsst::stl::SignalView{t, flat, 3});
-    REQUIRE(offline >= 0);
-    REQUIRE(r.robustness == Approx(offline).margin(1e-9));
+    require_satisfying_car_plan(r, start, ws, formula, o.step, 0.8);
   }
 }
 
