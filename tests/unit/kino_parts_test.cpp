@@ -131,6 +131,19 @@ TEST_CASE("Guidance: a car that starts facing away from its lead path has room t
   CHECK(away.propagate(facing_away, 0, Eigen::Vector2d(1.5, 0.0), 20, out).rejected == Rejection::None);
   CHECK(away.propagate(facing_away, 0, Eigen::Vector2d(1.5, 0.0), 40, out).rejected ==
         Rejection::Propagation);
+  // Half of the samples (the lead path's only layer) fall in the room, most of them off the band
+  // of s_r = 0.5 m where Alg. 5 alone draws; the aligned start draws none there.
+  lgsst::Rng rng(3);
+  int in_room = 0, aligned_off = 0, outside = 0;
+  const auto off_lead = [&](const Vec2& p) { return lead.distance(p) > o.sampler_radius + 0.3 + 1e-9; };
+  for (int i = 0; i < 20000; ++i) {
+    const Vec2 p = away.sample(rng).state.head<2>();
+    if (off_lead(p)) ++((p - Vec2(4, 4)).norm() <= away.rooms()[0].radius + 1e-9 ? in_room : outside);
+    if (off_lead(aligned.sample(rng).state.head<2>())) ++aligned_off;
+  }
+  CHECK(outside == 0);
+  CHECK(aligned_off == 0);
+  CHECK(in_room > 20000 / 2 * 0.5);
 }
 
 TEST_CASE("Guidance: a car that must double back at a goal has room to turn there", "[kino]") {

@@ -62,7 +62,11 @@ class Guidance {
                                     : 0.0) {
     if (lead_ == nullptr) return;
     const double r = opt_.propagation_radius;
-    if (start_room_ > 0) rooms_.push_back({dynamics.position(start), r + start_room_});
+    if (start_room_ > 0) {
+      room_of_layer_.assign(static_cast<std::size_t>(lead_->num_layers()), -1);
+      room_of_layer_[0] = 0;  // the first sub-path's layer, which leaves the start
+      rooms_.push_back({dynamics.position(start), r + start_room_});
+    }
     const auto& sub = lead_->subpaths();
     for (std::size_t i = 0; i + 1 < sub.size(); ++i) {
       const Vec2 v = sub[i].back();
@@ -255,9 +259,10 @@ class Guidance {
     Vec2 p;
     if (lead_ != nullptr && opt_.spatial_bias) {
       layer = lead_->sample(rng, opt_.sampler_radius, p);
-      // A goal with a room (goal_turn_room): half of its layer's samples are drawn in the room, where
-      // the turn is, which the band of s_r around the lead path does not reach. (The start needs none:
-      // the root is there.) No draw at all without such a room, so the paper's sampler is unchanged.
+      // A layer with a room (the first sub-path's for the start's, a goal's for goal_turn_room): half
+      // of its samples are drawn in the room, where the turn is, up to 2R off the lead path, which the
+      // band of s_r around it does not reach. No draw at all without a room, so the paper's sampler
+      // and results are unchanged.
       if (!room_of_layer_.empty()) {
         const int k = room_of_layer_[static_cast<std::size_t>(layer)];
         if (k >= 0 && rng.bernoulli(0.5)) {
