@@ -62,22 +62,14 @@ class Guidance {
                                     : 0.0) {
     if (lead_ == nullptr) return;
     const double r = opt_.propagation_radius;
-    if (start_room_ > 0) {
-      room_of_layer_.assign(static_cast<std::size_t>(lead_->num_layers()), -1);
-      room_of_layer_[0] = 0;  // the first sub-path's layer, which leaves the start
-      rooms_.push_back({dynamics.position(start), r + start_room_});
-    }
+    if (start_room_ > 0) add_room(0, dynamics.position(start), r + start_room_);  // layer 0 leaves the start
     const auto& sub = lead_->subpaths();
     for (std::size_t i = 0; i + 1 < sub.size(); ++i) {
       const Vec2 v = sub[i].back();
       std::vector<Vec2> back(sub[i].rbegin(), sub[i].rend()), ahead{v};
       ahead.insert(ahead.end(), sub[i + 1].begin(), sub[i + 1].end());
       const double room = goal_turn_room(dynamics, point_along(back, r), v, point_along(ahead, r), r);
-      if (room > 0) {
-        if (room_of_layer_.empty()) room_of_layer_.assign(static_cast<std::size_t>(lead_->num_layers()), -1);
-        room_of_layer_[2 * i + 1] = static_cast<int>(rooms_.size());
-        rooms_.push_back({v, r + room});
-      }
+      if (room > 0) add_room(2 * i + 1, v, r + room);  // goal i's layer
     }
   }
 
@@ -315,6 +307,13 @@ class Guidance {
     return sample_in_disc(rng, r.center, r.radius);
   }
 
+  /// A room, and the layer whose samples are half drawn in it (sample_position()).
+  void add_room(std::size_t layer, const Vec2& centre, double radius) {
+    if (room_of_layer_.empty()) room_of_layer_.assign(static_cast<std::size_t>(lead_->num_layers()), -1);
+    room_of_layer_[layer] = static_cast<int>(rooms_.size());
+    rooms_.push_back({centre, radius});
+  }
+
   static Vec2 sample_in_disc(Rng& rng, const Vec2& centre, double radius) {
     const double rad = radius * std::sqrt(rng.uniform01());
     const double ang = rng.uniform(-std::numbers::pi, std::numbers::pi);
@@ -329,7 +328,7 @@ class Guidance {
   SstOptions opt_;
   double start_room_;
   std::vector<Room> rooms_;
-  std::vector<int> room_of_layer_;  ///< per layer, its goal's room in rooms_ or -1; empty without goal rooms
+  std::vector<int> room_of_layer_;  ///< per layer, its room's index in rooms_ or -1; empty without rooms
 };
 
 }  // namespace lgsst::kinodynamic
