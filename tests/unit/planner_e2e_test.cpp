@@ -121,6 +121,28 @@ void require_satisfying_car_plan(const auto& r, const Eigen::Vector3d& start,
   REQUIRE(r.robustness == Approx(offline).margin(1e-9));
 }
 
+// The guided trees alone (the portfolio's unguided job off) solve a car problem on seeds 1-3 within
+// `iterations`, the trajectory is the guided tree `chosen`'s, and every plan re-checks offline.
+void require_guided_car_plans(const lgsst::dynamics::Ackermann& car, const lgsst::world::Workspace& ws,
+                              const Eigen::Vector3d& start, const std::string& spec, std::uint64_t iterations,
+                              const std::vector<int>& chosen) {
+  const auto formula = lgsst::stl::parse(spec, {"x", "y", "theta"});
+  lgsst::PlannerOptions o;
+  o.unguided_job = false;
+  o.max_iterations = iterations;
+  o.time_limit = 60 * kSlowdown;
+  o.stop_at_first = true;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    o.seed = seed;
+    const auto r = lgsst::plan(car, ws, start, formula, o);
+    INFO("seed " << seed << ": robustness " << r.robustness << ", " << r.statistics.iterations
+                 << " iterations, " << r.statistics.tree_states << " states, notes " << r.notes);
+    REQUIRE(r.satisfied);
+    REQUIRE(r.chosen == chosen);
+    require_satisfying_car_plan(r, start, ws, formula, o.step, car.wheelbase());
+  }
+}
+
 }  // namespace
 
 TEST_CASE("LG-SST-STL solves the paper's experiments and every trajectory re-checks", "[e2e][planner]") {
@@ -206,24 +228,9 @@ TEST_CASE("a guided tree turns onto its lead path when the car starts facing awa
   lgsst::world::Workspace ws(Vec2(0, 0), Vec2(24.8, 8.78));
   ws.add(lgsst::world::Box{Vec2(12.62, 4.84), Vec2(13.36, 5.48)});
   const lgsst::dynamics::Ackermann car(0.8, {0.0, 1.5}, {-0.3, 0.6});
-  const Eigen::Vector3d start(19.03, 5.92, 1.764);
-  const auto formula =
-      lgsst::stl::parse("F[2.75,35.8](dist((x,y),(1.49,7.36)) <= 0.358)", {"x", "y", "theta"});
-  lgsst::PlannerOptions o;
-  o.unguided_job = false;
-  o.max_iterations = 20000;
-  o.time_limit = 60 * kSlowdown;
-  o.stop_at_first = true;
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    o.seed = seed;
-    const auto r = lgsst::plan(car, ws, start, formula, o);
-    INFO("seed " << seed << ": robustness " << r.robustness << ", " << r.statistics.iterations
-                 << " iterations, " << r.statistics.tree_states << " states, notes " << r.notes);
-    REQUIRE(r.satisfied);
-    REQUIRE(r.chosen == std::vector<int>{0});  // the guided tree's trajectory
-    // Re-integrated here, every sample in the hall and clear of the box, and satisfying offline.
-    require_satisfying_car_plan(r, start, ws, formula, o.step, 0.8);
-  }
+  // Re-integrated, every sample in the hall and clear of the box, and satisfying offline.
+  require_guided_car_plans(car, ws, Eigen::Vector3d(19.03, 5.92, 1.764),
+                           "F[2.75,35.8](dist((x,y),(1.49,7.36)) <= 0.358)", 20000, {0});
 }
 
 TEST_CASE("a guided tree turns back at a goal when its car cannot turn inside the band", "[e2e][planner]") {
@@ -234,23 +241,10 @@ TEST_CASE("a guided tree turns back at a goal when its car cannot turn inside th
   // to turn at a goal").
   const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(16, 8));
   const lgsst::dynamics::Ackermann car(0.8, {0.0, 1.5}, {-0.5, 0.5});
-  const Eigen::Vector3d start(2, 2, 0);
-  const auto formula = lgsst::stl::parse(
-      "F[0,15](dist((x,y),(13,2)) <= 0.4) & F[18,50](dist((x,y),(3,4)) <= 0.4)", {"x", "y", "theta"});
-  lgsst::PlannerOptions o;
-  o.unguided_job = false;
-  o.max_iterations = 30000;
-  o.time_limit = 60 * kSlowdown;
-  o.stop_at_first = true;
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    o.seed = seed;
-    const auto r = lgsst::plan(car, ws, start, formula, o);
-    INFO("seed " << seed << ": robustness " << r.robustness << ", " << r.statistics.iterations
-                 << " iterations, " << r.statistics.tree_states << " states, notes " << r.notes);
-    REQUIRE(r.satisfied);
-    REQUIRE(r.chosen == std::vector<int>{0, 1});  // the guided tree of the only order
-    require_satisfying_car_plan(r, start, ws, formula, o.step, 0.8);
-  }
+  // The trajectory is the guided tree of the only order (A then B).
+  require_guided_car_plans(car, ws, Eigen::Vector3d(2, 2, 0),
+                           "F[0,15](dist((x,y),(13,2)) <= 0.4) & F[18,50](dist((x,y),(3,4)) <= 0.4)", 30000,
+                           {0, 1});
 }
 
 TEST_CASE("the cancellation hook stops planning early and keeps the best trajectory", "[e2e][planner]") {
