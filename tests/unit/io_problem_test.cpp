@@ -291,6 +291,11 @@ TEST_CASE("io: bad problem documents name the offending value", "[io]") {
        "/name: ", "expected a string, got array [7,7,7,"},
       {"model with invalid UTF-8", [](json& j) { j["robot"]["model"] = std::string("tank\xff"); },
        "/robot/model: ", "unknown robot model \"tank"},
+      // Control characters in a key are written escaped: a raw NUL ended what() at "/ro".
+      {"key with a NUL", [](json& j) { j["robot"][std::string("ro\0bo", 5)] = 1; },
+       "/robot/ro\\u0000bo: ", "unknown key"},
+      {"key with control characters", [](json& j) { j["planner"]["ti\x01\x1f\x7fme"] = 3; },
+       "/planner/ti\\u0001\\u001f\\u007fme: ", "unknown key"},
   };
   REQUIRE(cases.size() >= 30);
   for (const auto& c : cases) {
@@ -371,6 +376,14 @@ TEST_CASE("io: unreadable files", "[io]") {
   const std::string empty = std::string(LGSST_BINARY_DIR) + "/io_problem_test_empty.json";
   { std::ofstream(empty).flush(); }
   REQUIRE_THROWS_WITH(lgsst::io::load_problem(empty), Catch::Contains("empty file"));
+  // A NUL ends the name the system would open: "<paper-exp1>\0x" must not read paper-exp1.
+  REQUIRE_THROWS_WITH(lgsst::io::load_problem(problem_path("paper-exp1") + std::string("\0x", 2)),
+                      Catch::EndsWith("paper-exp1.json\\u0000x: a file name cannot hold a NUL character"));
+  json j = base();
+  j["workspace"] = {{"map", std::string("../../examples/problems/warehouse.yaml\0x", 40)}};
+  REQUIRE_THROWS_WITH(lgsst::io::parse_problem(j, std::string(LGSST_SOURCE_DIR) + "/tests/unit"),
+                      Catch::StartsWith("/workspace/map: cannot read map file ") &&
+                          Catch::EndsWith("warehouse.yaml\\u0000x: a file name cannot hold a NUL character"));
   std::remove(empty.c_str());
 }
 

@@ -220,6 +220,15 @@ TEST_CASE("map files: YAML fields, PGM P5 and P2, PNG, and their errors", "[io][
   fails(yaml + "mode: raw\n", "mode: \"raw\" not supported");
   fails(yaml + "  nested: 1\n", "expected a flat `key: value` line");
   REQUIRE_THROWS_WITH(lgsst::io::load_map(dir + "/none.yaml"), Catch::Contains("cannot read map file"));
+  // Control characters: refused in the YAML text (a message quotes its lines), escaped in file names,
+  // and a NUL in a file name never opens the shorter name before it ("m.yaml\0x" is not "m.yaml").
+  fails(with("image: m.pgm", std::string("image: m\0.pgm", 13)), "line 1: control character \\u0000");
+  fails(with("negate: 0", "negate: \x01"),
+        "line 4: control character \\u0001 (a YAML file holds none but tab)");
+  fails(with("image: m.pgm", "image: m\x7f.pgm"), "control character \\u007f");
+  REQUIRE_THROWS_WITH(lgsst::io::load_map(dir + std::string("/m.yaml\0x", 9)),
+                      Catch::Contains("m.yaml\\u0000x: a file name cannot hold a NUL character"));
+  REQUIRE_THROWS_WITH(lgsst::io::load_map(dir + "/no\x01ne.yaml"), Catch::Contains("no\\u0001ne.yaml: "));
   auto image_fails = [&](const std::string& data, const std::string& expect) {
     write(dir + "/bad.pgm", data);
     write(dir + "/bad.yaml", with("image: m.pgm", "image: bad.pgm"));

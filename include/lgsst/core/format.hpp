@@ -2,12 +2,13 @@
 /// \file Numbers in messages and files, the library's two formatters: format_number (the shortest
 /// text that reads back to the same double: messages, problem and result files, benchmark logs) and
 /// format_significant (a few significant digits, for people: explanations, picture labels, progress
-/// lines).
+/// lines); and printable(), for user text (a key, a file name) quoted in a message.
 
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <string_view>
 
 namespace lgsst {
 
@@ -27,6 +28,25 @@ inline std::string format_significant(double v, int digits = 4) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
+}
+
+/// `text` with every control character (U+0000-U+001F, U+007F) written as JSON writes it, `\u0000`:
+/// a message is a C string to what() and a line on a terminal, and a raw NUL would end it there.
+inline std::string printable(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto b = static_cast<unsigned char>(c);
+    if (b < 0x20 || b == 0x7f) {
+      constexpr char hex[] = "0123456789abcdef";
+      out += "\\u00";
+      out += hex[b >> 4];
+      out += hex[b & 15];
+    } else {
+      out += c;
+    }
+  }
+  return out;
 }
 
 }  // namespace lgsst

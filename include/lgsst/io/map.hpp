@@ -12,6 +12,7 @@
 /// file's folder. Every error is an lgsst::Error whose message names the file and the key or byte at fault.
 
 #include <lgsst/core/error.hpp>
+#include <lgsst/core/format.hpp>
 #include <lgsst/core/geometry.hpp>
 #include <lgsst/world/occupancy_grid.hpp>
 
@@ -27,6 +28,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #if defined(__has_include)
@@ -67,15 +69,17 @@ inline constexpr std::size_t kMaxMapCells = std::size_t{16384} * 16384;
 namespace detail {
 
 inline std::string read_bytes(const std::string& path, const std::string& what) {
+  const std::string named = "cannot read " + what + " " + printable(path) + ": ";
+  // A NUL would end the name the system opens there ("a\0b.yaml" opens "a").
+  if (path.find('\0') != std::string::npos) throw Error(named + "a file name cannot hold a NUL character");
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw Error("cannot read " + what + " " + path + ": Is a directory");
+  if (std::filesystem::is_directory(path, ec)) throw Error(named + "Is a directory");
   errno = 0;
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error("cannot read " + what + " " + path + ": " + std::strerror(errno != 0 ? errno : ENOENT));
+  if (!f) throw Error(named + std::strerror(errno != 0 ? errno : ENOENT));
   std::ostringstream ss;
   ss << f.rdbuf();
-  if (f.bad()) throw Error("cannot read " + what + " " + path + ": read error");
+  if (f.bad()) throw Error(named + "read error");
   return ss.str();
 }
 
@@ -108,6 +112,14 @@ inline MapMeta parse_map_yaml(const std::string& text) {
   std::istringstream in(text);
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
+    // YAML allows no control character but tab (and the line ends); refused here, none reaches a
+    // message below, which quotes the line's text (a NUL would end it).
+    for (const char c : line) {
+      const auto b = static_cast<unsigned char>(c);
+      if ((b < 0x20 && c != '\t' && c != '\r') || b == 0x7f)
+        throw Error("line " + std::to_string(n) + ": control character " +
+                    printable(std::string_view(&c, 1)) + " (a YAML file holds none but tab)");
+    }
     for (std::size_t i = 0; i < line.size(); ++i)
       if (line[i] == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
         line.resize(i);
@@ -316,7 +328,7 @@ inline LoadedMap load_map(const std::string& path) {
   try {
     meta = parse_map_yaml(text);
   } catch (const Error& e) {
-    throw Error("map file " + path + ": " + e.what());
+    throw Error("map file " + printable(path) + ": " + e.what());
   }
   const std::filesystem::path img_rel(meta.image);
   const std::string image_path =
@@ -325,7 +337,7 @@ inline LoadedMap load_map(const std::string& path) {
   try {
     data = detail::read_bytes(image_path, "image");
   } catch (const Error& e) {
-    throw Error("map file " + path + ": " + e.what());
+    throw Error("map file " + printable(path) + ": " + e.what());
   }
   GrayImage img;
   try {
@@ -336,7 +348,7 @@ inline LoadedMap load_map(const std::string& path) {
     else
       throw Error("not a PGM (P5, P2) or PNG image");
   } catch (const Error& e) {
-    throw Error("map image " + image_path + ": " + e.what());
+    throw Error("map image " + printable(image_path) + ": " + e.what());
   }
   // Occupancy of every pixel value, then rows flipped so that row 0 is the bottom one (at the origin).
   std::uint8_t table[256];
@@ -352,7 +364,7 @@ inline LoadedMap load_map(const std::string& path) {
   const Vec2 hi(meta.origin.x() + static_cast<double>(w) * meta.resolution,
                 meta.origin.y() + static_cast<double>(h) * meta.resolution);
   if (!std::isfinite(hi.x()) || !std::isfinite(hi.y()))
-    throw Error("map file " + path + ": resolution " + std::to_string(meta.resolution) +
+    throw Error("map file " + printable(path) + ": resolution " + std::to_string(meta.resolution) +
                 " times the image size overflows");
   world::OccupancyGrid grid(img.width, img.height, meta.resolution, meta.origin, std::move(blocked));
   return LoadedMap{path, image_path, std::move(meta), std::move(grid)};

@@ -91,7 +91,9 @@ namespace detail {
 
 using nlohmann::json;
 
-/// RFC 6901 escaping of one reference token.
+/// RFC 6901 escaping of one reference token; control characters (a key may hold any, "\u0000"
+/// included) escaped by printable(): a raw NUL cut the message short (fuzz_problem_loader found
+/// "/robo" and nothing else).
 inline std::string pointer_token(std::string_view key) {
   std::string out;
   for (char c : key) {
@@ -102,7 +104,7 @@ inline std::string pointer_token(std::string_view key) {
     else
       out += c;
   }
-  return out;
+  return printable(out);
 }
 
 inline std::string child(const std::string& path, std::string_view key) {
@@ -632,15 +634,20 @@ inline Problem parse_problem_text(std::string_view text, const std::string& base
 
 /// Reads and parses a problem file; `name` defaults to the file name without its extension.
 inline Problem load_problem(const std::string& path) {
+  // A NUL would end the name the system opens there ("a\0b.json" opens "a").
+  if (path.find('\0') != std::string::npos)
+    throw ProblemError("", "cannot read " + printable(path) + ": a file name cannot hold a NUL character");
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
-    throw ProblemError("", "cannot read " + path + ": " + std::strerror(EISDIR));
+    throw ProblemError("", "cannot read " + printable(path) + ": " + std::strerror(EISDIR));
   errno = 0;
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw ProblemError("", "cannot read " + path + ": " + std::strerror(errno != 0 ? errno : ENOENT));
+  if (!f)
+    throw ProblemError("",
+                       "cannot read " + printable(path) + ": " + std::strerror(errno != 0 ? errno : ENOENT));
   std::ostringstream ss;
   ss << f.rdbuf();
-  if (f.bad()) throw ProblemError("", "cannot read " + path + ": " + std::strerror(errno));
+  if (f.bad()) throw ProblemError("", "cannot read " + printable(path) + ": " + std::strerror(errno));
   Problem p = parse_problem_text(ss.str(), std::filesystem::path(path).parent_path().string());
   if (p.name.empty()) {
     std::string stem =
