@@ -106,21 +106,22 @@ int guarded_main(const char* program, const char* usage, Parse&& parse, Run&& ru
   decltype(parse()) args;
   try {
     args = parse();
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "%s: %s\n%s", program, e.message.c_str(), usage);
+  } catch (const UsageError& e) {  // it quotes arguments: control characters escaped (printable())
+    std::fprintf(stderr, "%s: %s\n%s", program, lgsst::printable(e.message).c_str(), usage);
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", program, e.what());
     return 2;
   }
+  const std::string problem = lgsst::printable(args.problem);
   try {
     return run(args);
   } catch (const lgsst::Error& e) {
-    std::fprintf(stderr, "%s: %s: %s\n", program, args.problem.c_str(), e.what());
+    std::fprintf(stderr, "%s: %s: %s\n", program, problem.c_str(), e.what());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: %s: internal error: %s\n", program, args.problem.c_str(), e.what());
+    std::fprintf(stderr, "%s: %s: internal error: %s\n", program, problem.c_str(), e.what());
   } catch (...) {
-    std::fprintf(stderr, "%s: %s: internal error\n", program, args.problem.c_str());
+    std::fprintf(stderr, "%s: %s: internal error\n", program, problem.c_str());
   }
   return 2;
 }

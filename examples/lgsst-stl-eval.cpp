@@ -20,6 +20,7 @@
 #include <vector>
 
 #include <lgsst/core/error.hpp>
+#include <lgsst/core/format.hpp>
 #include <lgsst/stl/parser.hpp>
 #include <lgsst/stl/robustness.hpp>
 
@@ -84,20 +85,23 @@ struct Csv {
 };
 
 Csv read_csv(const std::string& path) {
+  // The file's name and text are quoted in messages with control characters escaped or refused: a
+  // raw NUL would end a message, and others do not show on a terminal.
+  const std::string named = "cannot read '" + lgsst::printable(path) + "'";
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError("cannot read '" + path + "': is a directory");
+  if (std::filesystem::is_directory(path, ec)) throw InputError(named + ": is a directory");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot read '" + path + "': " + std::strerror(errno));
+  if (!in) throw InputError(named + ": " + std::strerror(errno));
   std::stringstream buf;
   buf << in.rdbuf();
-  if (in.bad()) throw InputError("cannot read '" + path + "'");
+  if (in.bad()) throw InputError(named);
   const std::string text = buf.str();
 
   Csv csv;
   std::vector<std::string_view> header;
   std::size_t line_no = 0, pos = 0;
   bool have_header = false;
-  const std::string where = path + ":";
+  const std::string where = lgsst::printable(path) + ":";
   while (pos < text.size()) {
     const std::size_t nl = text.find('\n', pos);
     const std::string_view line =
@@ -105,8 +109,14 @@ Csv read_csv(const std::string& path) {
     pos = nl == std::string::npos ? text.size() : nl + 1;
     ++line_no;
     if (line.empty()) continue;  // blank lines are skipped
-    const auto fields = split(line);
     const std::string at = where + std::to_string(line_no) + ": ";
+    for (const char c : line) {
+      const auto b = static_cast<unsigned char>(c);
+      if ((b < 0x20 && c != '\t') || b == 0x7f)
+        throw InputError(at + "control character " + lgsst::printable(std::string_view(&c, 1)) +
+                         " (a signal file holds text: names and numbers)");
+    }
+    const auto fields = split(line);
     if (!have_header) {
       double dummy = 0.0;
       if (parse_number(fields[0], dummy))
@@ -210,8 +220,8 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   try {
     return run(argc, argv);
-  } catch (const UsageError& e) {
-    std::cerr << "lgsst-stl-eval: " << e.what() << "\n" << kUsage;
+  } catch (const UsageError& e) {  // it quotes an argument: control characters escaped
+    std::cerr << "lgsst-stl-eval: " << lgsst::printable(e.what()) << "\n" << kUsage;
     return 2;
   } catch (const InputError& e) {
     std::cerr << "lgsst-stl-eval: " << e.what() << "\n";

@@ -233,6 +233,9 @@ TEST_CASE("errors name position, expectation and finding", "[stl]") {
     REQUIRE(e.column() == 7);
   }
   REQUIRE_THROWS_AS(parse("x >= 1", {"x", "x"}), lgsst::InvalidArgument);
+  // A caller's signal name with control characters is listed escaped: a raw NUL ended the message.
+  REQUIRE_THROWS_WITH(parse("z >= 1", {"x", std::string("a\0b", 3), "c\x1f"}),
+                      Catch::EndsWith("(signals: x, a\\u0000b, c\\u001f)"));
 }
 
 TEST_CASE("deep nesting gives an error, never a stack overflow", "[stl]") {

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "lgsst/core/error.hpp"
+#include "lgsst/core/format.hpp"
 #include "lgsst/stl/ast.hpp"
 #include "lgsst/stl/lexer.hpp"
 
@@ -314,7 +315,7 @@ class Parser {
         }
       }
       std::string known;
-      for (const auto& nm : names_) known += (known.empty() ? "" : ", ") + nm;
+      for (const auto& nm : names_) known += (known.empty() ? "" : ", ") + printable(nm);
       fail(t, "unknown signal " + describe(t) + " (signals: " + (known.empty() ? "none" : known) + ")");
     }
     fail(t, "expected a number, a signal, a function or '(' but found " + describe(t));
