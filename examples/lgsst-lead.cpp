@@ -212,8 +212,8 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
   const auto& popt = problem.planner;
   const std::uint64_t seed = args.seed ? *args.seed : popt.seed;
 
-  std::printf("%s: %zu goal%s (compiled tasks), max speed %g m/s\n", problem.name.c_str(), goals.size(),
-              goals.size() == 1 ? "" : "s", model.max_speed());
+  std::printf("%s: %zu goal%s (compiled tasks), max speed %g m/s\n", lgsst::printable(problem.name).c_str(),
+              goals.size(), goals.size() == 1 ? "" : "s", model.max_speed());
   for (std::size_t k = 0; k < task.branches.size(); ++k) {
     // A task-level disjunction: each branch (one conjunction) with its own goals and keep-outs.
     const lgsst::TaskWorld& b = task.branches[k];

@@ -161,9 +161,9 @@ int report(const D& dynamics, const typename D::State& start, const lgsst::PlanR
   std::printf(
       "%s %s seed %llu: %s, robustness %s, cost %s, first solution %s s, %.3f s, %llu iterations, "
       "%zu states, order %s of %zu candidates (%zu tried)\n",
-      problem.name.c_str(), lgsst::to_string(result.algorithm), static_cast<unsigned long long>(options.seed),
-      result.satisfied ? "satisfied" : "NOT satisfied", fmt(result.robustness, 6).c_str(),
-      fmt(result.cost, 6).c_str(),
+      lgsst::printable(problem.name).c_str(), lgsst::to_string(result.algorithm),
+      static_cast<unsigned long long>(options.seed), result.satisfied ? "satisfied" : "NOT satisfied",
+      fmt(result.robustness, 6).c_str(), fmt(result.cost, 6).c_str(),
       result.statistics.time_to_first_solution >= 0 ? fmt(result.statistics.time_to_first_solution, 3).c_str()
                                                     : "-",
       result.statistics.planning_time, static_cast<unsigned long long>(result.statistics.iterations),
