@@ -18,14 +18,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include <lgsst/core/format.hpp>
 #include <lgsst/core/random.hpp>
+#include <lgsst/io/file.hpp>
 #include <lgsst/stl/monitor.hpp>
 #include <lgsst/stl/parser.hpp>
 #include <lgsst/stl/robustness.hpp>
@@ -204,9 +205,10 @@ int main(int argc, char** argv) {
       };
       if (a == "--problem") {
         const std::string path = next();
-        std::ifstream in(path);
-        if (!in) throw std::runtime_error("cannot read '" + path + "'");
-        spec = nlohmann::json::parse(in).at("spec").get<std::string>();
+        const lgsst::io::FileText in = lgsst::io::read_file(path);
+        if (!in.error.empty())
+          throw std::runtime_error("cannot read '" + lgsst::printable(path) + "': " + in.error);
+        spec = nlohmann::json::parse(in.text).at("spec").get<std::string>();
         label = path;
       } else if (a == "--spec") {
         spec = next();

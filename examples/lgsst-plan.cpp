@@ -98,9 +98,9 @@ Args parse_args(int argc, char** argv) {
 void check_writable(const std::string& flag, const std::string& path) {
   std::error_code ec;
   if (path.empty()) throw lgsst::Error(flag + ": empty file name");
+  const std::string named = flag + ": cannot write " + lgsst::printable(path) + ": ";
   const auto st = std::filesystem::status(path, ec);
-  if (std::filesystem::is_directory(st))
-    throw lgsst::Error(flag + ": cannot write " + path + ": Is a directory");
+  if (std::filesystem::is_directory(st)) throw lgsst::Error(named + std::strerror(EISDIR));
   // /dev/null, a FIFO, ...: written in place (write_file_atomic); opening a FIFO here would block.
   if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) return;
   const std::string probe = path + ".tmp";  // the name write_file_atomic / SvgScene::write use
@@ -108,8 +108,7 @@ void check_writable(const std::string& flag, const std::string& path) {
   errno = 0;
   {
     std::ofstream f(probe, std::ios::binary | std::ios::app);
-    if (!f)
-      throw lgsst::Error(flag + ": cannot write " + path + ": " + std::strerror(errno != 0 ? errno : EACCES));
+    if (!f) throw lgsst::Error(named + std::strerror(errno != 0 ? errno : EACCES));
   }
   if (!existed) std::remove(probe.c_str());
 }

@@ -5,22 +5,18 @@
 // `--trace` prints a `t,rho` header, then rho at every sample. Exit 0 ok, 2 bad input (docs/formats.md
 // section 5).
 
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <string_view>
-#include <system_error>
+#include <utility>
 #include <vector>
 
 #include <lgsst/core/error.hpp>
 #include <lgsst/core/format.hpp>
+#include <lgsst/io/file.hpp>
 #include <lgsst/stl/parser.hpp>
 #include <lgsst/stl/robustness.hpp>
 
@@ -87,15 +83,9 @@ struct Csv {
 Csv read_csv(const std::string& path) {
   // The file's name and text are quoted in messages with control characters escaped or refused: a
   // raw NUL would end a message, and others do not show on a terminal.
-  const std::string named = "cannot read '" + lgsst::printable(path) + "'";
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(named + ": is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(named + ": " + std::strerror(errno));
-  std::stringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw InputError(named);
-  const std::string text = buf.str();
+  lgsst::io::FileText file = lgsst::io::read_file(path);
+  if (!file.error.empty()) throw InputError("cannot read '" + lgsst::printable(path) + "': " + file.error);
+  const std::string text = std::move(file.text);
 
   Csv csv;
   std::vector<std::string_view> header;
@@ -110,12 +100,9 @@ Csv read_csv(const std::string& path) {
     ++line_no;
     if (line.empty()) continue;  // blank lines are skipped
     const std::string at = where + std::to_string(line_no) + ": ";
-    for (const char c : line) {
-      const auto b = static_cast<unsigned char>(c);
-      if ((b < 0x20 && c != '\t') || b == 0x7f)
-        throw InputError(at + "control character " + lgsst::printable(std::string_view(&c, 1)) +
-                         " (a signal file holds text: names and numbers)");
-    }
+    if (const char* c = lgsst::first_control_character(line, "\t"))
+      throw InputError(at + "control character " + lgsst::printable(std::string_view(c, 1)) +
+                       " (a signal file holds text: names and numbers)");
     const auto fields = split(line);
     if (!have_header) {
       double dummy = 0.0;

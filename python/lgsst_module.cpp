@@ -20,9 +20,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <exception>
-#include <fstream>
 #include <initializer_list>
 #include <lgsst/core/error.hpp>
+#include <lgsst/core/format.hpp>
+#include <lgsst/io/file.hpp>
 #include <lgsst/io/plan_problem.hpp>
 #include <lgsst/io/problem.hpp>
 #include <lgsst/io/result.hpp>
@@ -162,11 +163,11 @@ void merge_overrides(json& doc, const py::kwargs& overrides) {
 
 /// The JSON document of a problem file, as load_problem reads it (duplicate keys rejected).
 json read_problem_json(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  if (!f) throw lgsst::ProblemError("", "cannot read " + path);
-  const std::string text = ss.str();
+  // load_problem read it a moment before; this can fail only if the file changed in between.
+  const lgsst::io::FileText f = lgsst::io::read_file(path);
+  if (!f.error.empty())
+    throw lgsst::ProblemError("", "cannot read " + lgsst::printable(path) + ": " + f.error);
+  const std::string& text = f.text;
   try {
     return json::parse(text.begin(), text.end(), lgsst::io::detail::DuplicateKeyCheck{});
   } catch (const json::exception& e) {

@@ -1,3 +1,4 @@
+#include <lgsst/io/file.hpp>
 #include <lgsst/io/problem.hpp>
 
 #include <cmath>
@@ -385,6 +386,22 @@ TEST_CASE("io: unreadable files", "[io]") {
                       Catch::StartsWith("/workspace/map: cannot read map file ") &&
                           Catch::EndsWith("warehouse.yaml\\u0000x: a file name cannot hold a NUL character"));
   std::remove(empty.c_str());
+}
+
+TEST_CASE("io: read_file gives a file's bytes or the reason, never throwing for a bad name", "[io]") {
+  const std::string path = std::string(LGSST_BINARY_DIR) + "/io_problem_test_bytes.bin";
+  const std::string bytes("a\0b\r\n\xff", 6);  // binary: no translation, a NUL kept
+  { std::ofstream(path, std::ios::binary) << bytes; }
+  const lgsst::io::FileText ok = lgsst::io::read_file(path);
+  REQUIRE(ok.error.empty());
+  REQUIRE(ok.text == bytes);
+  REQUIRE(lgsst::io::read_file(path + std::string("\0", 1)).error ==
+          "a file name cannot hold a NUL character");
+  REQUIRE(lgsst::io::read_file(std::string(LGSST_BINARY_DIR)).error == "Is a directory");
+  REQUIRE(lgsst::io::read_file(path + ".missing").error == "No such file or directory");
+  const lgsst::io::FileText none = lgsst::io::read_file(path + ".missing");
+  REQUIRE(none.text.empty());
+  std::remove(path.c_str());
 }
 
 TEST_CASE("io: the paper's problems load", "[io]") {

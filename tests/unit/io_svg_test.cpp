@@ -1,3 +1,4 @@
+#include <lgsst/io/file.hpp>
 #include <lgsst/io/svg.hpp>
 
 #include <cstdio>
@@ -118,6 +119,24 @@ TEST_CASE("io: SVG write is atomic", "[io]") {
   REQUIRE_THROWS_WITH(scene.write(bad), Catch::Contains("cannot write /nonexistent-dir/x.svg"));
   REQUIRE_FALSE(exists(bad));
   REQUIRE_THROWS_AS(lgsst::io::SvgScene(Vec2(0, 0), Vec2(0, 1)), lgsst::InvalidArgument);
+}
+
+TEST_CASE("io: a file name with control characters is written escaped, and one with a NUL is refused",
+          "[io]") {
+  const std::string dir = std::string(LGSST_BINARY_DIR);
+  // "x\0y.json" would open "x": nothing is written, under either name.
+  const std::string nul = dir + "/io_svg_test_x" + std::string("\0y.json", 7);
+  REQUIRE_THROWS_WITH(lgsst::io::write_file_atomic(nul, "text"),
+                      Catch::StartsWith("cannot write " + dir + "/io_svg_test_x\\u0000y.json: ") &&
+                          Catch::EndsWith("a file name cannot hold a NUL character"));
+  REQUIRE_FALSE(exists(dir + "/io_svg_test_x"));
+  REQUIRE_FALSE(exists(dir + "/io_svg_test_x.tmp"));
+  // \x01 in a folder that does not exist: the message holds it escaped, as JSON writes it.
+  REQUIRE_THROWS_WITH(
+      lgsst::io::write_file_atomic(dir + "/no\x01such/x.svg", "text"),
+      Catch::Equals("cannot write " + dir + "/no\\u0001such/x.svg: No such file or directory"));
+  REQUIRE_THROWS_WITH(lgsst::io::write_file_atomic(dir, "text"),
+                      Catch::Equals("cannot write " + dir + ": Is a directory"));
 }
 
 TEST_CASE("io: SVG tree thinning draws a bounded, deterministic, evenly spread set of whole edges",

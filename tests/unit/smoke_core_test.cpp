@@ -1,6 +1,9 @@
 #include <lgsst/core/error.hpp>
+#include <lgsst/core/format.hpp>
 #include <lgsst/core/geometry.hpp>
 #include <lgsst/core/random.hpp>
+
+#include <string>
 
 #include "catch.hpp"
 
@@ -43,4 +46,25 @@ TEST_CASE("errors carry their position", "[core]") {
   REQUIRE(std::string(e.what()) == "spec:2:7: expected ')'");
   const lgsst::ProblemError p("/robot/wheelbase", "must be > 0, got -1");
   REQUIRE(std::string(p.what()) == "/robot/wheelbase: must be > 0, got -1");
+}
+
+TEST_CASE("printable escapes control characters and first_control_character finds them", "[core]") {
+  using lgsst::first_control_character;
+  using lgsst::printable;
+  REQUIRE(printable("plain ASCII, UTF-8 \xc3\xa9 and tab-free") ==
+          "plain ASCII, UTF-8 \xc3\xa9 and tab-free");
+  REQUIRE(printable(std::string("a\0b", 3)) == "a\\u0000b");
+  REQUIRE(printable("\x01\x1f\x7f\t\n") == "\\u0001\\u001f\\u007f\\u0009\\u000a");
+  REQUIRE(printable(" ~") == " ~");  // 0x20 and 0x7e are printable: the range ends are right
+  REQUIRE(first_control_character("no control") == nullptr);
+  const std::string line(
+      "a\tb\x01"
+      "c",
+      5);
+  REQUIRE(first_control_character(line) == line.data() + 1);  // the tab, when none is allowed
+  REQUIRE(first_control_character(line, "\t") == line.data() + 3);
+  REQUIRE(first_control_character(line, "\t\x01") == nullptr);
+  const std::string nul("x\0", 2);
+  REQUIRE(first_control_character(nul, "\t\r") == nul.data() + 1);  // a NUL is never in a C-string list
+  REQUIRE(first_control_character("\x7f") != nullptr);
 }

@@ -49,4 +49,15 @@ inline std::string printable(std::string_view text) {
   return out;
 }
 
+/// The first control character of `line` (as printable() counts them) that is not in `allowed`, or
+/// nullptr. The readers that quote a line's text in their messages (map YAML, signal CSV) refuse such
+/// a line, so that none of those messages can be cut short.
+inline const char* first_control_character(std::string_view line, std::string_view allowed = {}) {
+  for (const char& c : line) {
+    const auto b = static_cast<unsigned char>(c);
+    if ((b < 0x20 || b == 0x7f) && allowed.find(c) == std::string_view::npos) return &c;
+  }
+  return nullptr;
+}
+
 }  // namespace lgsst

@@ -14,6 +14,7 @@
 #include <lgsst/core/error.hpp>
 #include <lgsst/core/format.hpp>
 #include <lgsst/core/geometry.hpp>
+#include <lgsst/io/file.hpp>
 #include <lgsst/world/occupancy_grid.hpp>
 
 #include <cerrno>
@@ -21,9 +22,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -69,18 +68,9 @@ inline constexpr std::size_t kMaxMapCells = std::size_t{16384} * 16384;
 namespace detail {
 
 inline std::string read_bytes(const std::string& path, const std::string& what) {
-  const std::string named = "cannot read " + what + " " + printable(path) + ": ";
-  // A NUL would end the name the system opens there ("a\0b.yaml" opens "a").
-  if (path.find('\0') != std::string::npos) throw Error(named + "a file name cannot hold a NUL character");
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw Error(named + "Is a directory");
-  errno = 0;
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error(named + std::strerror(errno != 0 ? errno : ENOENT));
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  if (f.bad()) throw Error(named + "read error");
-  return ss.str();
+  FileText f = read_file(path);
+  if (!f.error.empty()) throw Error("cannot read " + what + " " + printable(path) + ": " + f.error);
+  return std::move(f.text);
 }
 
 inline std::string trim(const std::string& s) {
@@ -114,12 +104,9 @@ inline MapMeta parse_map_yaml(const std::string& text) {
   for (int n = 1; std::getline(in, line); ++n) {
     // YAML allows no control character but tab (and the line ends); refused here, none reaches a
     // message below, which quotes the line's text (a NUL would end it).
-    for (const char c : line) {
-      const auto b = static_cast<unsigned char>(c);
-      if ((b < 0x20 && c != '\t' && c != '\r') || b == 0x7f)
-        throw Error("line " + std::to_string(n) + ": control character " +
-                    printable(std::string_view(&c, 1)) + " (a YAML file holds none but tab)");
-    }
+    if (const char* c = first_control_character(line, "\t\r"))
+      throw Error("line " + std::to_string(n) + ": control character " + printable(std::string_view(c, 1)) +
+                  " (a YAML file holds none but tab)");
     for (std::size_t i = 0; i < line.size(); ++i)
       if (line[i] == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
         line.resize(i);

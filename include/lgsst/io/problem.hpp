@@ -11,6 +11,7 @@
 #include <lgsst/core/error.hpp>
 #include <lgsst/core/format.hpp>
 #include <lgsst/core/geometry.hpp>
+#include <lgsst/io/file.hpp>
 #include <lgsst/io/map.hpp>
 #include <lgsst/planner/options.hpp>
 #include <lgsst/world/shapes.hpp>
@@ -18,14 +19,11 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <limits>
 #include <memory>
@@ -34,7 +32,6 @@
 #include <optional>
 #include <set>
 #include <span>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -634,21 +631,9 @@ inline Problem parse_problem_text(std::string_view text, const std::string& base
 
 /// Reads and parses a problem file; `name` defaults to the file name without its extension.
 inline Problem load_problem(const std::string& path) {
-  // A NUL would end the name the system opens there ("a\0b.json" opens "a").
-  if (path.find('\0') != std::string::npos)
-    throw ProblemError("", "cannot read " + printable(path) + ": a file name cannot hold a NUL character");
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw ProblemError("", "cannot read " + printable(path) + ": " + std::strerror(EISDIR));
-  errno = 0;
-  std::ifstream f(path, std::ios::binary);
-  if (!f)
-    throw ProblemError("",
-                       "cannot read " + printable(path) + ": " + std::strerror(errno != 0 ? errno : ENOENT));
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  if (f.bad()) throw ProblemError("", "cannot read " + printable(path) + ": " + std::strerror(errno));
-  Problem p = parse_problem_text(ss.str(), std::filesystem::path(path).parent_path().string());
+  const FileText f = read_file(path);
+  if (!f.error.empty()) throw ProblemError("", "cannot read " + printable(path) + ": " + f.error);
+  Problem p = parse_problem_text(f.text, std::filesystem::path(path).parent_path().string());
   if (p.name.empty()) {
     std::string stem =
         path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
