@@ -13,6 +13,7 @@
 #include "catch.hpp"
 
 using lgsst::IntegrationMethod;
+using lgsst::kInf;
 using lgsst::Rng;
 using lgsst::dynamics::Ackermann;
 using lgsst::dynamics::SecondOrderCar;
@@ -407,15 +408,34 @@ TEST_CASE("turn_room: the room a car needs to head along a bearing", "[dynamics]
   CHECK(left_only.turn_room(Ackermann::State(0, 0, 0), -0.1) == Approx(2 * R));
   // Backwards the motion points against the heading: no room to go that way; a quarter turn either
   // way is still a quarter turn.
-  const Ackermann reversing(0.4, {-0.5, 1.5}, {-0.5, 0.5});
+  const Ackermann reversing(0.4, {-0.75, 1.5}, {-0.5, 0.5});
   CHECK(reversing.turn_room(Ackermann::State(0, 0, 0), kPi) == 0.0);
   CHECK(reversing.turn_room(Ackermann::State(0, 0, 0), kPi / 2) == Approx(std::sqrt(2.0) * R));
+  // Backing at less than half the forward speed does not count: the car turns round forwards. It
+  // counts again where the speeds allowed (a cap on forwards) make it half as fast or more.
+  const Ackermann slow_back(0.4, {-0.5, 1.5}, {-0.5, 0.5});
+  CHECK(slow_back.turn_room(Ackermann::State(0, 0, 0), kPi) == Approx(2 * R));
+  CHECK(slow_back.turn_room(Ackermann::State(0, 0, 0), kPi, {-kInf, kInf}) == Approx(2 * R));
+  CHECK(slow_back.turn_room(Ackermann::State(0, 0, 0), kPi, {-kInf, 1.0}) == 0.0);
+  CHECK(slow_back.turn_room(Ackermann::State(0, 0, 0), kPi, {-kInf, 0.9}) == 0.0);
+  CHECK(slow_back.turn_room(Ackermann::State(0, 0, 0), kPi, {-0.2, kInf}) == Approx(2 * R));
+  CHECK(slow_back.turn_room(Ackermann::State(0, 0, 0), 0.0, {-kInf, 0.0}) == Approx(2 * R));  // backing only
+  CHECK(slow_back.turn_room(Ackermann::State(0, 0, 0), 0.0, {0.0, 0.0}) ==
+        0.0);  // cannot move: no room helps
+  CHECK(slow_back.turn_room(Ackermann::State(0, 0, 0), kPi, {3.0, 4.0}) == 0.0);  // none of its speeds
+  // Forwards at less than half the backing speed does not count either.
+  const Ackermann slow_ahead(0.4, {-1.5, 0.5}, {-0.5, 0.5});
+  CHECK(slow_ahead.turn_room(Ackermann::State(0, 0, 0), 0.0) == Approx(2 * R));
+  CHECK(slow_ahead.turn_room(Ackermann::State(0, 0, 0), kPi) == 0.0);
   CHECK(Ackermann(0.4, {-1.0, 0.0}, {-0.5, 0.5}).turn_room(Ackermann::State(0, 0, 0), 0.0) == Approx(2 * R));
   // Cannot turn: no room helps, 0.
   CHECK(Ackermann(0.4, {0.0, 1.5}, {0.0, 0.0}).turn_room(Ackermann::State(0, 0, 0), 2.0) == 0.0);
   // The second-order car turns on the same circles; a unicycle that can stop turns on the spot.
   const SecondOrderCar soc(0.4, {0.0, 1.5}, {-0.5, 0.5}, {-1, 1}, {-1, 1});
   CHECK(soc.turn_room(SecondOrderCar::State(0, 0, 0, 0, 0), kPi) == Approx(2 * R));
+  const SecondOrderCar soc_back(0.4, {-0.5, 2.0}, {-0.5, 0.5}, {-1, 1}, {-1, 1});
+  CHECK(soc_back.turn_room(SecondOrderCar::State(0, 0, 0, 0, 0), kPi) == Approx(2 * R));
+  CHECK(soc_back.turn_room(SecondOrderCar::State(0, 0, 0, 0, 0), kPi, {-kInf, 0.88}) == 0.0);
   CHECK(Unicycle({0.0, 1.0}, {-1, 1}).turn_room(Unicycle::State(0, 0, 0), kPi) == 0.0);
   CHECK(Unicycle({0.2, 1.0}, {-1, 1}).turn_room(Unicycle::State(0, 0, 0), kPi) == Approx(0.4));
 

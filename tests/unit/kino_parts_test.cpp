@@ -205,6 +205,41 @@ TEST_CASE("Guidance: a car that must double back at a goal has room to turn ther
                                                           Vec2(12 - 0.5, 5 + std::sqrt(0.75)), 0.8) == 0.0);
 }
 
+TEST_CASE("Guidance: a car that backs slowly gets a room to turn round, unless its allowed speeds say back",
+          "[kino]") {
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(16, 10));
+  const std::vector<lgsst::TimedGoal> goals;
+  const lgsst::geometric::LeadPath lead({{Vec2(8, 5), Vec2(2, 5)}}, {lgsst::Region::circle(Vec2(2, 5), 0.3)});
+  const Eigen::Vector3d facing_away(8, 5, 0);  // heading east, the lead path goes west
+  const double R = 0.8 / std::tan(0.5);        // 1.46 m > r_prop
+  lgsst::kinodynamic::SstOptions o;
+  // Backing at a quarter of the forward speed: it turns round (a U-turn, chord 2 R), as the unguided
+  // tree does, instead of backing the whole way.
+  const Car slow_back(0.8, {-0.5, 2.0}, {-0.5, 0.5});
+  const lgsst::kinodynamic::Guidance<Car> turn(slow_back, ws, facing_away, goals, &lead, nullptr, o);
+  CHECK(turn.start_room() == Approx(std::sqrt(2.0) * 2 * R));
+  REQUIRE(turn.rooms().size() == 1);
+  CHECK(turn.rooms()[0].centre.isApprox(Vec2(8, 5)));
+  // A cap of 0.9 m/s on forwards (the specification's G(v <= 0.9)): backing at 0.5 m/s is more than
+  // half of that, needs no turn, and so no room.
+  o.allowed_speed = {-lgsst::kInf, 0.9};
+  const lgsst::kinodynamic::Guidance<Car> back(slow_back, ws, facing_away, goals, &lead, nullptr, o);
+  CHECK(back.start_room() == 0.0);
+  CHECK(back.rooms().empty());
+  // A car that backs at half its forward speed backs, whatever is allowed forwards.
+  o.allowed_speed = {-lgsst::kInf, lgsst::kInf};
+  const Car half_back(0.8, {-1.0, 2.0}, {-0.5, 0.5});
+  CHECK(lgsst::kinodynamic::Guidance<Car>(half_back, ws, facing_away, goals, &lead, nullptr, o)
+            .rooms()
+            .empty());
+  // Bad allowed speeds are refused, naming the option.
+  o.allowed_speed = {1.0, 0.5};
+  CHECK_THROWS_WITH(lgsst::kinodynamic::validate(o, true),
+                    Catch::Contains("allowed_speed must be an interval [lo, hi], got [1, 0.5]"));
+  o.allowed_speed = {std::nan(""), 1.0};
+  CHECK_THROWS_AS(lgsst::kinodynamic::validate(o, true), lgsst::InvalidArgument);
+}
+
 TEST_CASE("Guidance: uniform samples lie in the workspace, goal-biased ones in a goal", "[kino]") {
   const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8));
   lgsst::kinodynamic::SstOptions o;

@@ -233,6 +233,53 @@ TEST_CASE("a guided tree turns onto its lead path when the car starts facing awa
                            "F[2.75,35.8](dist((x,y),(1.49,7.36)) <= 0.358)", 20000, {0});
 }
 
+TEST_CASE("a guided tree turns round at its start when its car backs slowly", "[e2e][planner]") {
+  // sweep-7071 without its obstacles: a car that backs at a quarter of its forward speed ([-0.5, 2]
+  // m/s), facing away from a goal 14.5 m behind it. Counting backing in turn_room gave no room: the
+  // guided tree backed the whole way, in 6,000-27,000 iterations on seeds 1-3 (docs/benchmarks.md,
+  // "Backing slowly"); turning round needs 700-3,000.
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(14, 22));
+  const lgsst::dynamics::Ackermann car(0.8, {-0.5, 2.0}, {-0.3, 0.6});
+  require_guided_car_plans(car, ws, Eigen::Vector3d(7.1, 15.7, 1.31),
+                           "F[1.93,30.2](dist((x,y),(8.15,1.22)) <= 0.608)", 6000, {0});
+}
+
+TEST_CASE("a speed cap of the specification decides which way a car turns round", "[e2e][planner]") {
+  // A second-order car that backs at 0.5 m/s, facing away from its goal. G(v <= 0.88) caps its
+  // forward speed: backing is more than half as fast, needs no turn and so no room (Guidance);
+  // without the cap it turns round. The same cap written as G(!(v > 0.88)), which allowed_speed
+  // does not read, has the same robustness: that plan differs, and equals the capped one exactly
+  // when the caller passes the cap as PlannerOptions::allowed_speed. So plan() reads the
+  // specification's caps, and the caller's.
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(14, 22));
+  const lgsst::dynamics::SecondOrderCar car(0.3, {-0.5, 2.0}, {-0.5, 0.5}, {-1.0, 1.0}, {-1.0, 1.0});
+  const std::vector<std::string> names{"x", "y", "theta", "v", "steer"};
+  const std::string goal = "F[0,40](dist((x,y),(7,10)) <= 0.6)";
+  const auto read = lgsst::stl::parse(goal + " & G(v <= 0.88)", names);
+  const auto unread = lgsst::stl::parse(goal + " & G(!(v > 0.88))", names);
+  lgsst::dynamics::SecondOrderCar::State start;
+  start << 7.0, 15.0, 1.5707963, 0.0, 0.0;  // facing north, the goal 5 m south
+  lgsst::PlannerOptions o;
+  o.unguided_job = false;
+  o.max_iterations = 3000;
+  o.time_limit = 60 * kSlowdown;
+  const auto capped = lgsst::plan(car, ws, start, read, o);
+  const auto plain = lgsst::plan(car, ws, start, unread, o);
+  o.allowed_speed = {-lgsst::kInf, 0.88};
+  const auto passed = lgsst::plan(car, ws, start, unread, o);
+  INFO("capped " << capped.robustness << ", plain " << plain.robustness << ", passed " << passed.robustness);
+  REQUIRE(capped.trajectory.controls.size() > 1);
+  CHECK(passed.trajectory.controls == capped.trajectory.controls);
+  CHECK(passed.trajectory.durations == capped.trajectory.durations);
+  CHECK(passed.robustness == capped.robustness);
+  CHECK_FALSE((plain.trajectory.controls == capped.trajectory.controls &&
+               plain.trajectory.durations == capped.trajectory.durations));
+  // A bad allowed_speed is refused before planning, naming the option.
+  o.allowed_speed = {1.0, -1.0};
+  REQUIRE_THROWS_WITH(lgsst::plan(car, ws, start, read, o),
+                      Catch::Contains("allowed_speed must be an interval [lo, hi], got [1, -1]"));
+}
+
 TEST_CASE("a guided tree turns back at a goal when its car cannot turn inside the band", "[e2e][planner]") {
   // A car whose tightest circle has a radius of 1.46 m (> r_prop = 0.8 m) must drive 11 m east to A
   // and come back west to B, whose window opens after A's closes: its lead path doubles back at A.

@@ -4,6 +4,7 @@
 #include <lgsst/stl/parser.hpp>
 #include <lgsst/stl/robustness.hpp>
 
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -322,4 +323,66 @@ TEST_CASE("convex polygons agree with the robustness of their formula (random ha
     }
   }
   CHECK(polygons > 100);
+}
+
+TEST_CASE("allowed_speed reads the speed caps of G conjuncts that hold for the whole lead path",
+          "[stl][fragment]") {
+  const std::vector<std::string> names{"x", "y", "theta", "v", "steer"};
+  const std::vector<lgsst::TimedGoal> goals =
+      extract_fragment(parse("F[0,20](dist((x,y),(5,5)) <= 0.5)", names), 0, 1).goals;
+  REQUIRE(goals.size() == 1);
+  auto window = [&](const std::string& spec) {
+    return lgsst::stl::allowed_speed(parse(spec, names), 3, goals);
+  };
+  const double inf = lgsst::kInf;
+  using W = std::array<double, 2>;
+  CHECK(window("F[0,20](x >= 5)") == W{-inf, inf});
+  CHECK(window("F[0,20](x >= 5) & G(v <= 0.88)") == W{-inf, 0.88});
+  CHECK(window("G(v <= 1.5) & F[0,20](x >= 5) & G(-0.25 <= v)") == W{-0.25, 1.5});
+  CHECK(window("G[0,30](v < 1 & v > -0.5)") == W{-0.5, 1});       // strict bounds compare as closed
+  CHECK(window("G(0.5 >= v) & G(2 * v >= -1)") == W{-0.5, 0.5});  // either side, a scale
+  CHECK(window("G(-v <= 0.4)") == W{-0.4, inf});                  // a negative coefficient flips it
+  CHECK(window("G(abs(v) <= 0.7)") == W{-0.7, 0.7});
+  CHECK(window("G(0.7 > abs(v))") == W{-0.7, 0.7});
+  CHECK(window("G(v <= 2) & G(v <= 1)") == W{-inf, 1});  // the tighter of two
+  // Not for the whole lead path (20 s): a later start, an earlier end. Not a speed bound alone: with
+  // x, inside an |, of another signal, not affine, or under a negation.
+  for (const std::string spec : {"G[1,30](v <= 1)", "G[0,10](v <= 1)", "G(v <= 1 & x >= 0)",
+                                 "G(v <= 1 | x >= 3)", "G(steer <= 0.2)", "G(v * v <= 1)", "G(!(v > 1))",
+                                 "F[0,20](v <= 1)", "G(v - x <= 1)", "G(abs(v - 1) <= 1)", "G(0 * v <= 1)"}) {
+    INFO(spec);
+    CHECK(window(spec) == W{-inf, inf});
+  }
+  // Inside a disjunction at the top: not a cap of every branch.
+  CHECK(window("G(v <= 1) | F[0,20](x >= 5)") == W{-inf, inf});
+  // A cap under a conjunction inside G joins the others; an empty intersection is kept as it is.
+  CHECK(window("G((v <= 1 & v >= 0.5) & v <= 0.8)") == W{0.5, 0.8});
+  CHECK(window("G(v <= -1) & G(v >= 1)") == W{1, -1});
+  // Without goals only an unbounded G covers the lead path.
+  CHECK(lgsst::stl::allowed_speed(parse("G(v <= 1) & G[0,5](v >= -1)", names), 3, {}) == W{-inf, 1});
+
+  // Oracle: over random affine atoms a v + b (op) c v + d, a speed inside the window is exactly one
+  // where the atom's robustness is >= 0 (off the boundary).
+  lgsst::Rng rng(41);
+  auto num = [](double v) { return "(" + std::to_string(v) + ")"; };
+  const char* ops[] = {"<=", "<", ">=", ">"};
+  for (int trial = 0; trial < 300; ++trial) {
+    const double a = rng.uniform(-2, 2), b = rng.uniform(-2, 2), c = rng.uniform(-2, 2),
+                 d = rng.uniform(-2, 2);
+    if (std::abs(a - c) < 0.05) continue;
+    const std::string atom =
+        num(a) + " * v + " + num(b) + " " + ops[trial % 4] + " " + num(c) + " * v + " + num(d);
+    const auto f = parse("G(" + atom + ")", names);
+    const W w = lgsst::stl::allowed_speed(f, 3, goals);
+    INFO("trial " << trial << ": " << atom << " window [" << w[0] << ", " << w[1] << "]");
+    REQUIRE((std::isinf(w[0]) != std::isinf(w[1])));  // one side bounded
+    const auto body = parse(atom, names);
+    for (int k = 0; k < 40; ++k) {
+      const double v = rng.uniform(-5, 5);
+      const std::vector<double> t{0.0}, s{0.0, 0.0, 0.0, v, 0.0};
+      const double rho = lgsst::stl::robustness(body, lgsst::stl::SignalView{t, s, 5});
+      if (std::abs(rho) < 1e-9) continue;
+      CHECK((v >= w[0] && v <= w[1]) == (rho > 0));
+    }
+  }
 }

@@ -54,9 +54,13 @@ class Ackermann : public detail::PlanarPose {
   /// How far from x's position the car gets while it turns to move along `bearing`, on its tightest
   /// circles (detail/turn_room.hpp): driving forwards (left on the upper steering bound, right on the
   /// lower) or, if vmin < 0, backwards (its motion then points against the heading and turns the
-  /// other way), whichever keeps nearer.
+  /// other way), whichever keeps nearer of those it drives at half the other's top speed or more.
   double turn_room(const State& x, double bearing) const noexcept {
     return detail::car_turn_room(x[2], bearing, wheelbase_, speed_, steering_);
+  }
+  /// The same at the speeds in `allowed` only (those a specification allows, e.g. G(v <= 1)).
+  double turn_room(const State& x, double bearing, const std::array<double, 2>& allowed) const noexcept {
+    return detail::car_turn_room(x[2], bearing, wheelbase_, detail::usable_speed(speed_, allowed), steering_);
   }
   /// Steering angle bounds [smin, smax] (rad).
   const std::array<double, 2>& steering() const noexcept { return steering_; }

@@ -82,7 +82,10 @@ concept Dynamics = detail::HasStaticDims<D> && requires {
 // - HasTurnRoom (`turn_room(x, bearing)`: how far from x's position the model gets while it turns
 //   to move along `bearing`, in radians): LG-SST-STL keeps room around the start inside its r_prop
 //   test when that is more than r_prop, so that a car that starts facing away from its lead path can
-//   turn onto it (kinodynamic/guidance.hpp). Without it the test is the paper's.
+//   turn onto it (kinodynamic/guidance.hpp). Without it the test is the paper's. A model may also
+//   offer `turn_room(x, bearing, allowed)`, the same at the speeds in allowed = {lo, hi} only (the
+//   cars): Guidance then passes SstOptions::allowed_speed, the caps the specification puts on a
+//   speed state.
 
 template <class D>
 concept HasSpeedControl = requires {

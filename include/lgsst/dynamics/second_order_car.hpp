@@ -95,6 +95,11 @@ class SecondOrderCar {
   double turn_room(const State& x, double bearing) const noexcept {
     return detail::car_turn_room(x[2], bearing, wheelbase_, speed_, steering_);
   }
+  /// The same at the speeds in `allowed` only (those the specification allows: `G(v <= 0.9)` caps the
+  /// state v, and then backing at 0.5 m/s is more than half the usable forward speed).
+  double turn_room(const State& x, double bearing, const std::array<double, 2>& allowed) const noexcept {
+    return detail::car_turn_room(x[2], bearing, wheelbase_, detail::usable_speed(speed_, allowed), steering_);
+  }
   /// Speed state bounds [vmin, vmax].
   const std::array<double, 2>& speed() const noexcept { return speed_; }
   /// Steering-angle state bounds [smin, smax] (rad).

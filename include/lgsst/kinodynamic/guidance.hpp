@@ -7,6 +7,7 @@
 /// uniform sampler.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -58,7 +59,8 @@ class Guidance {
         lead_(lead),
         schedule_(lead != nullptr ? schedule : nullptr),
         opt_(options),
-        start_room_(lead != nullptr ? start_turn_room(dynamics, start, *lead, options.propagation_radius)
+        start_room_(lead != nullptr ? start_turn_room(dynamics, start, *lead, options.propagation_radius,
+                                                      options.allowed_speed)
                                     : 0.0) {
     if (lead_ == nullptr) return;
     const double r = opt_.propagation_radius;
@@ -68,7 +70,8 @@ class Guidance {
       const Vec2 v = sub[i].back();
       std::vector<Vec2> back(sub[i].rbegin(), sub[i].rend()), ahead{v};
       ahead.insert(ahead.end(), sub[i + 1].begin(), sub[i + 1].end());
-      const double room = goal_turn_room(dynamics, point_along(back, r), v, point_along(ahead, r), r);
+      const double room =
+          goal_turn_room(dynamics, point_along(back, r), v, point_along(ahead, r), r, opt_.allowed_speed);
       if (room > 0) add_room(2 * i + 1, v, r + room);  // goal i's layer
     }
   }
@@ -190,13 +193,13 @@ class Guidance {
   /// states within r_prop + sqrt(2) turn of the start: the way back onto the lead path after the turn
   /// takes about as much again (2 R after a quarter turn, whose chord is sqrt(2) R).
   static double start_turn_room(const D& dyn, const State& start, const geometric::LeadPath& lead,
-                                double r_prop) {
+                                double r_prop, const std::array<double, 2>& allowed_speed = {-kInf, kInf}) {
     if constexpr (HasTurnRoom<D>) {
       const Vec2 from = dyn.position(start);
       const Vec2 ahead = point_along(lead.polyline(), r_prop);
       const Vec2 d = ahead - from;
       if (!(d.norm() > 0)) return 0.0;
-      const double turn = dyn.turn_room(start, std::atan2(d.y(), d.x()));
+      const double turn = turn_room_of(dyn, start, std::atan2(d.y(), d.x()), allowed_speed);
       return std::isfinite(turn) && turn > r_prop ? std::numbers::sqrt2 * turn : 0.0;
     } else {
       return 0.0;
@@ -212,7 +215,8 @@ class Guidance {
   /// r_prop that must double back, as algorithm.md section 2 warns), no state of the turn passes line
   /// 9: then, as at the start, the states within r_prop + sqrt(2) c of v are kept too and this returns
   /// sqrt(2) c; else 0. 0 also for a model without a heading (a double integrator stops and turns).
-  static double goal_turn_room(const D& dyn, const Vec2& from, const Vec2& v, const Vec2& to, double r_prop) {
+  static double goal_turn_room(const D& dyn, const Vec2& from, const Vec2& v, const Vec2& to, double r_prop,
+                               const std::array<double, 2>& allowed_speed = {-kInf, kInf}) {
     if constexpr (HasTurnRoom<D>) {
       const Vec2 in = v - from, out = to - v;
       int heading = -1;  // the first angle after the position (the models' heading)
@@ -225,12 +229,22 @@ class Guidance {
       x[heading] = std::atan2(in.y(), in.x());
       const double bearing = std::atan2(out.y(), out.x());
       const double phi = std::abs(wrap_angle(bearing - x[heading]));
-      const double chord = dyn.turn_room(x, bearing);
+      const double chord = turn_room_of(dyn, x, bearing, allowed_speed);
       const double cut = chord / 2 * std::tan(phi / 4);
       return std::isfinite(chord) && cut > r_prop ? std::numbers::sqrt2 * chord : 0.0;
     } else {
       return 0.0;
     }
+  }
+
+  /// The model's turn_room at the speeds the specification allows (SstOptions::allowed_speed), for a
+  /// model that can take them (the cars); else at its own bounds.
+  static double turn_room_of(const D& dyn, const State& x, double bearing,
+                             const std::array<double, 2>& allowed_speed) {
+    if constexpr (requires { dyn.turn_room(x, bearing, allowed_speed); })
+      return dyn.turn_room(x, bearing, allowed_speed);
+    else
+      return dyn.turn_room(x, bearing);
   }
 
   /// The point at arc length `s` along `poly` (its last point if it is shorter; (0, 0) if empty).

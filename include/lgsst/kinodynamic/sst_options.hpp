@@ -2,6 +2,7 @@
 /// \file Parameters of one SST run (SstOptions, filled by the high-level planner from PlannerOptions),
 /// their validation, and the run's counters (SstStats).
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -57,6 +58,12 @@ struct SstOptions {
   /// keep the best trajectory found so far. Setting it from a signal handler is safe (a lock-free
   /// atomic). nullptr = none.
   const std::atomic<bool>* cancel = nullptr;
+  /// The speeds the specification allows (no problem-file key): plan() narrows the caller's (every
+  /// speed by default) by the caps of its specification's top-level `G(v <= c)`, `G(v >= c)` and
+  /// `G(abs(v) <= c)` on a speed state v (stl::allowed_speed()). Beyond the paper, only the rooms to
+  /// turn use them (Guidance: which way a car turns round, forwards or backing); every edge is still
+  /// sampled over the model's bounds.
+  std::array<double, 2> allowed_speed{-kInf, kInf};
 };
 
 /// Counters of a run, for progress lines and benchmark logs.
@@ -100,6 +107,9 @@ inline void validate(const SstOptions& o, bool guided) {
     positive(o.propagation_radius, "propagation_radius");
   }
   if (!(o.goal_bias >= 0 && o.goal_bias <= 1)) throw InvalidArgument("goal_bias must be in [0, 1]");
+  if (!(o.allowed_speed[0] <= o.allowed_speed[1]))  // also NaN
+    throw InvalidArgument("allowed_speed must be an interval [lo, hi], got [" +
+                          format_number(o.allowed_speed[0]) + ", " + format_number(o.allowed_speed[1]) + "]");
   if (o.sst_star) {
     if (o.sst_star_iterations == 0) throw InvalidArgument("sst_star_iterations must be >= 1, got 0");
     if (!(o.sst_star_factor > 0 && o.sst_star_factor < 1))

@@ -5,6 +5,8 @@
 /// the search over orders (planner/order_search.hpp: deterministic slices, threads, anytime), the
 /// re-check of the returned trajectory (below).
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -204,18 +206,16 @@ PlanResult<D> plan(const D& dynamics, const world::Workspace& workspace, const t
   result.statistics.candidates = orders.size();
 
   // Alg. 1 lines 2-8: per order a lead path (Alg. 3, lazily) and a tree (Alg. 4), scheduled in slices.
-  const detail::SearchInputs<D> inputs{dynamics,
-                                       workspace,
-                                       x0,
-                                       monitor,
-                                       spec,
-                                       orders,
-                                       options,
-                                       detail::sst_options(options, op.horizon),
-                                       t0,
-                                       hooks,
-                                       !task.unguided.empty(),
-                                       task};
+  kinodynamic::SstOptions sst = detail::sst_options(options, op.horizon);
+  // Beyond the paper: a speed state `v` capped by the specification (`G(v <= 0.9)`) decides with the
+  // model's bounds which way a car turns round (Guidance's rooms to turn); so do the caller's
+  // allowed_speed, if set.
+  if (const int vi = detail::signal_index(dynamics, "v"); vi >= 0) {
+    const auto caps = stl::allowed_speed(spec, static_cast<std::size_t>(vi), task.goals);
+    sst.allowed_speed = {std::max(sst.allowed_speed[0], caps[0]), std::min(sst.allowed_speed[1], caps[1])};
+  }
+  const detail::SearchInputs<D> inputs{
+      dynamics, workspace, x0, monitor, spec, orders, options, sst, t0, hooks, !task.unguided.empty(), task};
   detail::OrderSearch<D, Indexes> search(inputs);
   search.run();
 

@@ -3,6 +3,7 @@
 /// that become the spatial goals of the lead path (paper, Sec. "Satisfy the spatial constraints").
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <optional>
@@ -520,6 +521,65 @@ inline bool covers_lead(const Interval& i, std::span<const TimedGoal> goals) {
   for (const auto& g : goals)
     if (!(g.b <= i.b)) return false;
   return true;
+}
+
+/// The speeds a specification allows for the whole lead path: the intersection of its top-level
+/// conjuncts `G_I(atoms)`, I covering the lead path (covers_lead), whose atoms are comparisons affine
+/// in the signal `v_index` against a constant (`v <= 0.9`, `2 * v > -1`, `0.5 >= v`) or `abs(v) <= c`,
+/// joined by `&`. Any other conjunct allows every speed. [-inf, inf] when there is none; an empty
+/// intersection is returned as it is (lo > hi). A bound is not made strict for `<`: the planner only
+/// compares speeds with it (usable_speed in dynamics/detail/turn_room.hpp).
+inline std::array<double, 2> allowed_speed(const Formula& f, std::size_t v_index,
+                                           std::span<const TimedGoal> goals) {
+  std::array<double, 2> out{-kInf, kInf};
+  if (f.empty() || f.root() < 0) return out;
+  constexpr std::size_t none = static_cast<std::size_t>(-1);
+  // The bounds of one atom, or false when it is not a speed bound.
+  auto atom = [&](int id, std::array<double, 2>& w) {
+    const Node& n = f.node(id);
+    if (!is_comparison(n.kind)) return false;
+    const bool le = n.kind == Kind::Le || n.kind == Kind::Lt;  // lhs <= rhs
+    const int lhs = f.child(id, 0), rhs = f.child(id, 1);
+    // abs(v) <= c, c >= abs(v)
+    const int abs_side = le ? lhs : rhs, c_side = le ? rhs : lhs;
+    if (f.node(abs_side).kind == Kind::Abs) {
+      const int arg = f.child(abs_side, 0);
+      const auto c = detail::constant_value(f, c_side);
+      if (f.node(arg).kind != Kind::Signal || f.node(arg).signal != v_index || !c) return false;
+      w[0] = std::max(w[0], -*c);
+      w[1] = std::min(w[1], *c);
+      return true;
+    }
+    const auto l = detail::affine_of(f, lhs, v_index, none), r = detail::affine_of(f, rhs, v_index, none);
+    if (!l || !r) return false;
+    const double a = l->ax - r->ax, c = r->c - l->c;  // a v (<= or >=) c
+    if (a == 0.0 || !std::isfinite(c / a)) return false;
+    const bool upper = le == (a > 0);
+    if (upper)
+      w[1] = std::min(w[1], c / a);
+    else
+      w[0] = std::max(w[0], c / a);
+    return true;
+  };
+  for_each_postorder(
+      f, f.root(),
+      [&](int id) {
+        const Node& n = f.node(id);
+        if (n.kind != Kind::Always || !covers_lead(n.interval, goals)) return;
+        std::array<double, 2> w{-kInf, kInf};
+        bool ok = true;
+        for_each_postorder(
+            f, f.child(id, 0),
+            [&](int v) {
+              if (ok && f.node(v).kind != Kind::And) ok = atom(v, w);
+            },
+            [&](int v) { return ok && f.node(v).kind == Kind::And; });
+        if (!ok) return;
+        out[0] = std::max(out[0], w[0]);
+        out[1] = std::min(out[1], w[1]);
+      },
+      [&](int id) { return f.node(id).kind == Kind::And; });
+  return out;
 }
 
 /// A stay-within `G[a,b] R` of the original formula: R a conjunction of bounds on x and y (a box, or

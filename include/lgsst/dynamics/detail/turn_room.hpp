@@ -36,19 +36,31 @@ inline double steering_radius(double wheelbase, double steer, double sign) noexc
   return steer * sign > 0 ? wheelbase / std::tan(std::abs(steer)) : std::numeric_limits<double>::infinity();
 }
 
-/// turn_room of a car with wheelbase L: forwards (vmax > 0) its motion is its heading, turning left
-/// on the upper steering bound; backwards (vmin < 0) its motion points against the heading and turns
-/// left on the lower bound. The smaller room of the directions it can drive; 0 if it cannot turn.
+/// turn_room of a car with wheelbase L that may drive at speeds in `speed` (its bounds, or the part of
+/// them the specification allows): forwards (vmax > 0) its motion is its heading, turning left on the
+/// upper steering bound; backwards (vmin < 0) its motion points against the heading and turns left on
+/// the lower bound. The smaller room of the directions it drives at half the other's top speed or
+/// more: a car that backs at a quarter of its forward speed turns round and drives, as its unguided
+/// tree does, rather than back along the whole lead path (docs/benchmarks.md, "Backing slowly").
+/// 0 if it cannot turn, or cannot move.
 inline double car_turn_room(double heading, double bearing, double wheelbase,
                             const std::array<double, 2>& speed,
                             const std::array<double, 2>& steering) noexcept {
   const double upper = steering_radius(wheelbase, steering[1], 1.0);  // forwards: left
   const double lower = steering_radius(wheelbase, steering[0], -1.0);
+  const double ahead = std::max(speed[1], 0.0), back = std::max(-speed[0], 0.0);
   double room = std::numeric_limits<double>::infinity();
-  if (speed[1] > 0) room = turn_room_two_sides(heading, bearing, upper, lower);
-  if (speed[0] < 0)
+  if (ahead > 0 && ahead >= 0.5 * back) room = turn_room_two_sides(heading, bearing, upper, lower);
+  if (back > 0 && back >= 0.5 * ahead)
     room = std::min(room, turn_room_two_sides(heading + std::numbers::pi, bearing, lower, upper));
   return std::isfinite(room) ? room : 0.0;
+}
+
+/// The speeds of `bounds` inside `allowed` ([lo, hi], possibly infinite); {0, 0} when none is.
+inline std::array<double, 2> usable_speed(const std::array<double, 2>& bounds,
+                                          const std::array<double, 2>& allowed) noexcept {
+  const double lo = std::max(bounds[0], allowed[0]), hi = std::min(bounds[1], allowed[1]);
+  return lo <= hi ? std::array<double, 2>{lo, hi} : std::array<double, 2>{0.0, 0.0};
 }
 
 }  // namespace lgsst::dynamics::detail
