@@ -130,6 +130,51 @@ TEST_CASE("compile_task: goals, keep-out regions, and a lead world without the o
       Catch::Contains("lies outside the workspace"));
 }
 
+TEST_CASE("compile_task: a region within the robot's radius of the start or a goal does not block it",
+          "[planner]") {
+  // The lead world sees a region as an obstacle of a robot disc: the start 0.1 m outside a keep-out,
+  // with a 0.25 m robot, is in collision there, as much as a start inside it. Before, only a region
+  // holding the start (or a goal's centre) was left out or used bare, and such a start failed every
+  // lead path (sweep-10257, -10382, -10702, -10764, -10936, -10990 and -9434: 7 of 1,000 generated
+  // problems, planned by the unguided job alone).
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8), 0.25);
+  const Vec2 start(2.9, 4);
+  const std::string goal = "F[0,20](dist((x,y),(9,4)) <= 0.4)";
+  // A keep-out 0.1 m east of the start: its grown box holds the start, its bare box touches the robot.
+  const auto touched =
+      lgsst::compile_task(kCar, ws, parse(goal + " & G(!(x >= 3 & x <= 4 & y >= 3 & y <= 5))"), start);
+  CHECK(touched.lead_world.valid(start));
+  CHECK(touched.lead_world.valid(Vec2(3.5, 4)));  // left to the cost, as one that holds the start
+  // 0.4 m east: the grown box touches the robot, the bare one does not: the bare one is avoided.
+  const auto bare =
+      lgsst::compile_task(kCar, ws, parse(goal + " & G(!(x >= 3.3 & x <= 4 & y >= 3 & y <= 5))"), start);
+  CHECK(bare.lead_world.valid(start));
+  CHECK_FALSE(bare.lead_world.valid(Vec2(3.5, 4)));
+  CHECK(bare.lead_world.valid(Vec2(3.0, 6)));  // the grown margin is not there
+  // 0.8 m east: neither touches: the grown box is avoided.
+  const auto grown =
+      lgsst::compile_task(kCar, ws, parse(goal + " & G(!(x >= 3.7 & x <= 4 & y >= 3 & y <= 5))"), start);
+  CHECK(grown.lead_world.valid(start));
+  CHECK_FALSE(grown.lead_world.valid(Vec2(3.5, 4)));  // 0.2 m from the bare box: inside the grown one
+  // A goal's centre 0.1 m from a keep-out disc: the same rule.
+  const auto at_goal =
+      lgsst::compile_task(kCar, ws, parse(goal + " & G(!(dist((x,y),(9,4.9)) <= 0.8))"), start);
+  CHECK(at_goal.lead_world.valid(Vec2(9, 4)));
+  // A stay-within whose edge is 0.35 m from the start (sweep-10257's G(x >= 0.1 & ...)): its grown
+  // outside touches the robot, the bare one is avoided; 0.2 m: the bare one touches, left to the cost.
+  const auto edge = lgsst::compile_task(kCar, ws, parse(goal + " & G(x >= 2.55)"), start);
+  CHECK(edge.lead_world.valid(start));
+  CHECK_FALSE(edge.lead_world.valid(Vec2(2.4, 4)));
+  const auto at_edge = lgsst::compile_task(kCar, ws, parse(goal + " & G(x >= 2.7)"), start);
+  CHECK(at_edge.lead_world.valid(start));
+  CHECK(at_edge.lead_world.valid(Vec2(2.4, 4)));
+  lgsst::Rng rng(3);
+  const std::vector<int> order{0};
+  for (const auto* t : {&touched, &bare, &grown, &at_goal, &edge, &at_edge})
+    CHECK(lgsst::plan_lead_path(*t, t->goals, start, order, lgsst::geometric::RrtStarOptions{}, rng)
+              .num_layers() == 1);
+}
+
 TEST_CASE("compile_task: doors of precedences, time-varying keep-outs, dwell times", "[planner]") {
   const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 10));
   // A door written as !(box) and one as the box's outside; a keep-out during [0,15]; a stay of 3 s.

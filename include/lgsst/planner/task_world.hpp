@@ -542,11 +542,17 @@ TaskWorld compile_conjunction(const D& dynamics, const world::Workspace& workspa
     // grown by kKeepOutMargin: the tree strays up to the propagation radius from its lead, and a lead
     // that grazes a keep-out's corner confines it to a band where most trajectories clip the corner
     // (spec-keepout-2: 13/20 seeds solved with the bare regions).
-    auto blocks_task = [&](const Region& r) {  // the start or a goal inside: leave it to the cost
-      bool blocks = r.contains(p0);
-      for (const auto& g : fragment.goals) blocks = blocks || r.contains(g.region.center);
+    // Whether the robot at p touches region r, as the lead world's Workspace::valid sees an obstacle
+    // (distance <= robot radius is a collision): a region that merely lies within the robot's radius
+    // of the start makes the start invalid for every lead path, as one that holds it does (1e-9 m
+    // absorbs the rounding between Region::distance and the obstacle shapes' own).
+    const double reach = workspace.robot_radius() + 1e-9;
+    auto touches = [reach](const Region& r, const Vec2& p) { return r.distance(p) <= reach; };
+    auto blocks_task = [&](const Region& r) {  // the start or a goal touched: leave it to the cost
+      bool blocks = touches(r, p0);
+      for (const auto& g : fragment.goals) blocks = blocks || touches(r, g.region.center);
       for (const auto& t : tasks.extra)
-        for (const auto& a : t.alternatives) blocks = blocks || r.contains(a.region.center);
+        for (const auto& a : t.alternatives) blocks = blocks || touches(r, a.region.center);
       return blocks;
     };
     // The region as the lead path avoids it: grown, else bare, else (it holds the start or a goal)
@@ -609,8 +615,8 @@ TaskWorld compile_conjunction(const D& dynamics, const world::Workspace& workspa
         // Goals may lie outside R (visited before a or after b), and so may the start when a > 0 (R is
         // reached by the goal above): only a start outside R at a = 0 decides here.
         const Region wide = grown(piece, kKeepOutMargin);
-        const Region& r = !later && wide.contains(p0) ? piece : wide;
-        if (!later && r.contains(p0)) continue;  // outside R when it must be in: left to the cost
+        const Region& r = !later && touches(wide, p0) ? piece : wide;
+        if (!later && touches(r, p0)) continue;  // outside R (or at its edge) when it must be in: the cost
         if (always) {
           // For the whole lead path, an obstacle: the bare piece when the grown one holds a goal's
           // centre (a goal that overlaps R from outside it), none when the bare one does (the cost).
