@@ -555,7 +555,7 @@ TaskWorld compile_conjunction(const D& dynamics, const world::Workspace& workspa
         for (const auto& a : t.alternatives) blocks = blocks || touches(r, a.region.center);
       return blocks;
     };
-    // The region as the lead path avoids it: grown, else bare, else (it holds the start or a goal)
+    // The region as the lead path avoids it: grown, else bare, else (it touches the start or a goal)
     // not at all.
     auto avoided = [&](const Region& bare) -> std::optional<Region> {
       const Region r = grown(bare, kKeepOutMargin);
@@ -618,7 +618,7 @@ TaskWorld compile_conjunction(const D& dynamics, const world::Workspace& workspa
         const Region& r = !later && touches(wide, p0) ? piece : wide;
         if (!later && touches(r, p0)) continue;  // outside R (or at its edge) when it must be in: the cost
         if (always) {
-          // For the whole lead path, an obstacle: the bare piece when the grown one holds a goal's
+          // For the whole lead path, an obstacle: the bare piece when the grown one touches a goal's
           // centre (a goal that overlaps R from outside it), none when the bare one does (the cost).
           if (const auto avoid = avoided(piece)) add_obstacle(task.lead_world, *avoid);
         } else {
