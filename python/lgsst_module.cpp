@@ -23,7 +23,6 @@
 #include <initializer_list>
 #include <lgsst/core/error.hpp>
 #include <lgsst/core/format.hpp>
-#include <lgsst/io/file.hpp>
 #include <lgsst/io/plan_problem.hpp>
 #include <lgsst/io/problem.hpp>
 #include <lgsst/io/result.hpp>
@@ -161,20 +160,6 @@ void merge_overrides(json& doc, const py::kwargs& overrides) {
   }
 }
 
-/// The JSON document of a problem file, as load_problem reads it (duplicate keys rejected).
-json read_problem_json(const std::string& path) {
-  // load_problem read it a moment before; this can fail only if the file changed in between.
-  const lgsst::io::FileText f = lgsst::io::read_file(path);
-  if (!f.error.empty())
-    throw lgsst::ProblemError("", "cannot read " + lgsst::printable(path) + ": " + f.error);
-  const std::string& text = f.text;
-  try {
-    return json::parse(text.begin(), text.end(), lgsst::io::detail::DuplicateKeyCheck{});
-  } catch (const json::exception& e) {
-    throw lgsst::ProblemError("", std::string("not valid JSON: ") + e.what());
-  }
-}
-
 /// plan()'s `problem` argument: a dict in the problem-file schema, or the path of a problem file.
 lgsst::io::Problem load(py::handle problem, const py::kwargs& overrides) {
   if (py::isinstance<py::dict>(problem)) {
@@ -191,9 +176,9 @@ lgsst::io::Problem load(py::handle problem, const py::kwargs& overrides) {
   // fsencode: the file name's bytes, as the program gets them from argv (need not be UTF-8).
   const std::string path = py::module_::import("os").attr("fsencode")(problem).cast<std::string>();
   // The program's loader first: every error (unreadable file, bad JSON, bad value) exactly as lgsst-plan's.
-  lgsst::io::Problem loaded = lgsst::io::load_problem(path);
+  json doc;
+  lgsst::io::Problem loaded = lgsst::io::load_problem(path, &doc);
   if (overrides.empty()) return loaded;
-  json doc = read_problem_json(path);
   merge_overrides(doc, overrides);
   // Relative paths inside the file (workspace.map) resolve against the file's folder, as without overrides.
   lgsst::io::Problem p = lgsst::io::parse_problem(doc, std::filesystem::path(path).parent_path().string());

@@ -436,6 +436,18 @@ TEST_CASE("io: the paper's problems load", "[io]") {
   REQUIRE(p3.workspace.hi() == lgsst::Vec2(6, 7));
   REQUIRE(p3.start == std::vector<double>{0.1, 4.0, 0.0});
   REQUIRE(p3.spec.find("F[35,150](dist((x,y),(4,6)) <= 0.3)") != std::string::npos);
+
+  // The document load_problem hands back (the Python module merges overrides into it) is the file's.
+  nlohmann::json doc;
+  const auto again = lgsst::io::load_problem(problem_path("paper-exp3"), &doc);
+  REQUIRE(again.spec == p3.spec);
+  std::ifstream in(problem_path("paper-exp3"));
+  REQUIRE(doc == nlohmann::json::parse(in));
+  REQUIRE(doc.at("spec").get<std::string>() == p3.spec);
+  // A problem that does not load leaves the document untouched.
+  nlohmann::json kept = {{"kept", true}};
+  REQUIRE_THROWS(lgsst::io::load_problem("/nonexistent/p.json", &kept));
+  REQUIRE(kept == nlohmann::json{{"kept", true}});
 }
 
 TEST_CASE("io: every planner key and the other models", "[io]") {

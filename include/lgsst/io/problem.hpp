@@ -610,13 +610,14 @@ inline Problem parse_problem(const nlohmann::json& j, const std::string& base_di
                  std::move(start), std::move(spec), planner};
 }
 
-/// Parses problem text (JSON); errors as parse_problem, syntax errors at `/` with line and column.
-inline Problem parse_problem_text(std::string_view text, const std::string& base_dir = "") {
+namespace detail {
+
+/// The JSON document of problem text, duplicate keys rejected; syntax errors at `/` with line and column.
+inline nlohmann::json parse_problem_document(std::string_view text) {
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
     throw ProblemError("", "empty file (expected a JSON object)");
-  nlohmann::json j;
   try {
-    j = nlohmann::json::parse(text.begin(), text.end(), detail::DuplicateKeyCheck{});
+    return nlohmann::json::parse(text.begin(), text.end(), DuplicateKeyCheck{});
   } catch (const nlohmann::json::exception& e) {
     std::string m = e.what();
     // Drop nlohmann's "[json.exception.parse_error.101] " tag; keep "parse error at line L, column C: ...".
@@ -626,20 +627,30 @@ inline Problem parse_problem_text(std::string_view text, const std::string& base
     }
     throw ProblemError("", "not valid JSON: " + m);
   }
-  return parse_problem(j, base_dir);
+}
+
+}  // namespace detail
+
+/// Parses problem text (JSON); errors as parse_problem, syntax errors at `/` with line and column.
+inline Problem parse_problem_text(std::string_view text, const std::string& base_dir = "") {
+  return parse_problem(detail::parse_problem_document(text), base_dir);
 }
 
 /// Reads and parses a problem file; `name` defaults to the file name without its extension.
-inline Problem load_problem(const std::string& path) {
+/// `document`, if given, receives the JSON document read (the Python module merges its overrides into
+/// it, so that the file is read once).
+inline Problem load_problem(const std::string& path, nlohmann::json* document = nullptr) {
   const FileText f = read_file(path);
   if (!f.error.empty()) throw ProblemError("", "cannot read " + printable(path) + ": " + f.error);
-  Problem p = parse_problem_text(f.text, std::filesystem::path(path).parent_path().string());
+  nlohmann::json j = detail::parse_problem_document(f.text);
+  Problem p = parse_problem(j, std::filesystem::path(path).parent_path().string());
   if (p.name.empty()) {
     std::string stem =
         path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
     if (const auto dot = stem.find_last_of('.'); dot != std::string::npos && dot > 0) stem.resize(dot);
     p.name = stem;
   }
+  if (document != nullptr) *document = std::move(j);
   return p;
 }
 

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "lgsst/core/error.hpp"
@@ -89,6 +90,14 @@ struct SstStats {
   double pruning_radius = 0.0;       ///< current witness radius (shrinks with SST*)
 };
 
+/// Why `allowed` is no interval [lo, hi] of speeds (lo > hi, or a NaN), or nothing when it is one.
+/// Shared by validate() below and PlannerOptions::validate(), which adds its "planner" prefix.
+inline std::optional<std::string> allowed_speed_error(const std::array<double, 2>& allowed) {
+  if (allowed[0] <= allowed[1]) return std::nullopt;
+  return "allowed_speed must be an interval [lo, hi], got [" + format_number(allowed[0]) + ", " +
+         format_number(allowed[1]) + "]";
+}
+
 /// Throws InvalidArgument naming the first bad option; `guided` = a lead path is given (its radii count).
 inline void validate(const SstOptions& o, bool guided) {
   auto positive = [](double v, const char* name) {
@@ -107,9 +116,7 @@ inline void validate(const SstOptions& o, bool guided) {
     positive(o.propagation_radius, "propagation_radius");
   }
   if (!(o.goal_bias >= 0 && o.goal_bias <= 1)) throw InvalidArgument("goal_bias must be in [0, 1]");
-  if (!(o.allowed_speed[0] <= o.allowed_speed[1]))  // also NaN
-    throw InvalidArgument("allowed_speed must be an interval [lo, hi], got [" +
-                          format_number(o.allowed_speed[0]) + ", " + format_number(o.allowed_speed[1]) + "]");
+  if (auto e = allowed_speed_error(o.allowed_speed)) throw InvalidArgument(*e);
   if (o.sst_star) {
     if (o.sst_star_iterations == 0) throw InvalidArgument("sst_star_iterations must be >= 1, got 0");
     if (!(o.sst_star_factor > 0 && o.sst_star_factor < 1))

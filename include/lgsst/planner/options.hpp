@@ -365,10 +365,8 @@ inline void PlannerOptions::validate() const {
   }
   if (auto e = steps_order_error(*this, true))
     throw InvalidArgument(std::string(e->first) + " " + e->second, "planner");
-  if (!(allowed_speed[0] <= allowed_speed[1]))  // no problem-file key: set in code only; also NaN
-    throw InvalidArgument("allowed_speed must be an interval [lo, hi], got [" +
-                              format_number(allowed_speed[0]) + ", " + format_number(allowed_speed[1]) + "]",
-                          "planner");
+  // No problem-file key: set in code only.
+  if (auto e = kinodynamic::allowed_speed_error(allowed_speed)) throw InvalidArgument(*e, "planner");
 }
 
 /// The table of docs/formats.md section 3.5, one row per option (generated: edit planner_options()).
