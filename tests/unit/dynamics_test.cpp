@@ -362,7 +362,9 @@ namespace {
 
 // Brute force for turn_room: drives the car on either steering bound, forwards and (if it can)
 // backwards, and returns the farthest it gets from its start before it moves along `bearing` (its
-// heading, or against it when backwards), the least over the drives that get there; infinity if none.
+// heading, or against it when backwards). Each direction takes its drive that turns the short way
+// round (towards the bearing), or its other drive when no steering bound turns that way; the least
+// over the directions; infinity if none gets there.
 double simulated_turn_room(double L, std::array<double, 2> steering, bool reverse, double heading,
                            double bearing) {
   const Ackermann car(L, {reverse ? -1.0 : 0.0, 1.0}, steering);
@@ -370,8 +372,13 @@ double simulated_turn_room(double L, std::array<double, 2> steering, bool revers
   for (double v : {1.0, -1.0}) {
     if (v < 0 && !reverse) continue;
     const double motion = v > 0 ? 0.0 : kPi;  // the motion's direction, from the heading
+    const bool left_turn = lgsst::wrap_angle(bearing - motion - heading) >= 0;  // the short way
+    bool short_way = false;  // whether a steering bound turns this direction's short way
+    for (double steer : {steering[0], steering[1]})
+      if (steer != 0.0 && (v * steer > 0) == left_turn) short_way = true;
+    double this_way = std::numeric_limits<double>::infinity();
     for (double steer : {steering[0], steering[1]}) {
-      if (steer == 0.0) continue;
+      if (steer == 0.0 || (short_way && (v * steer > 0) != left_turn)) continue;
       // Steps of 1/2000 rad of heading, the last one cut to end on the bearing; at most a full circle.
       const double rate = v * std::tan(steer) / L;  // heading rate, rad/s
       const double h = 1.0 / 2000 / std::abs(rate);
@@ -387,8 +394,10 @@ double simulated_turn_room(double L, std::array<double, 2> steering, bool revers
         x = lgsst::integrate_step(car, IntegrationMethod::Rk4, x, Ackermann::Control(v, steer), step);
         farthest = std::max(farthest, x.head<2>().norm());
       }
-      if (std::abs(lgsst::wrap_angle(bearing - x[2] - motion)) <= 1e-6) best = std::min(best, farthest);
+      if (std::abs(lgsst::wrap_angle(bearing - x[2] - motion)) <= 1e-6)
+        this_way = std::min(this_way, farthest);
     }
+    best = std::min(best, this_way);
   }
   return best;
 }
@@ -406,6 +415,13 @@ TEST_CASE("turn_room: the room a car needs to head along a bearing", "[dynamics]
   // Steering only to the left: a right turn is a left turn of nearly a full circle, 2 R.
   const Ackermann left_only(0.4, {0.0, 1.5}, {0.0, 0.5});
   CHECK(left_only.turn_room(Ackermann::State(0, 0, 0), -0.1) == Approx(2 * R));
+  // Steering tighter to the left: a right turn goes the short way on the wide circle, even where
+  // the long way round on the tight one keeps nearer (2 x 0.58 m): a keep-out may block that way.
+  const Ackermann lopsided(0.4, {0.0, 1.5}, {-0.3, 0.6});
+  const double wide = 0.4 / std::tan(0.3), tight = 0.4 / std::tan(0.6);
+  CHECK(lopsided.turn_room(Ackermann::State(0, 0, 0), -1.9) == Approx(2 * wide * std::sin(0.95)));
+  CHECK(lopsided.turn_room(Ackermann::State(0, 0, 0), 1.9) == Approx(2 * tight * std::sin(0.95)));
+  CHECK(2 * tight < 2 * wide * std::sin(0.95));
   // Backwards the motion points against the heading: no room to go that way; a quarter turn either
   // way is still a quarter turn.
   const Ackermann reversing(0.4, {-0.75, 1.5}, {-0.5, 0.5});
@@ -440,8 +456,9 @@ TEST_CASE("turn_room: the room a car needs to head along a bearing", "[dynamics]
   CHECK(Unicycle({0.2, 1.0}, {-1, 1}).turn_room(Unicycle::State(0, 0, 0), kPi) == Approx(0.4));
 
   // Against the car driven round its circles, over random headings, bearings and steering bounds
-  // (either side possibly unable to turn), forwards only or both ways: the farthest the nearest-keeping
-  // drive gets, and never more than 2 R of the tighter side.
+  // (either side possibly unable to turn), forwards only or both ways: the farthest the short way's
+  // drive gets (the long way's where it cannot turn the short way), and never more than 2 R of the
+  // wider side that turns.
   Rng rng(17);
   for (int k = 0; k < 300; ++k) {
     const double L = rng.uniform(0.2, 1.0);
@@ -460,9 +477,9 @@ TEST_CASE("turn_room: the room a car needs to head along a bearing", "[dynamics]
       continue;
     }
     CHECK(room == Approx(driven).margin(1e-6 * (1 + driven)));
-    double tight = std::numeric_limits<double>::infinity();
+    double widest = 0.0;
     for (double s : steering)
-      if (s != 0.0) tight = std::min(tight, L / std::tan(std::abs(s)));
-    CHECK(room <= 2 * tight + 1e-12);
+      if (s != 0.0) widest = std::max(widest, L / std::tan(std::abs(s)));
+    CHECK(room <= 2 * widest + 1e-12);
   }
 }

@@ -244,6 +244,21 @@ TEST_CASE("a guided tree turns round at its start when its car backs slowly", "[
                            "F[1.93,30.2](dist((x,y),(8.15,1.22)) <= 0.608)", 6000, {0});
 }
 
+TEST_CASE("a guided tree turns the short way round when the long way is kept out", "[e2e][planner]") {
+  // sweep-10990 as a first-order car without its obstacles: steering [-0.3, 0.6] turns right on a
+  // 1.29 m circle and left on a 0.58 m one. Heading south, 0.016 m west of a keep-out, it must turn
+  // right by 109 degrees onto its lead path. The start's room was the smaller of the short way (a
+  // chord of 2.1 m) and the long way round to the left (1.16 m): the long way, through the keep-out.
+  // The guided tree then ended at robustness -1.0 to -1.2 after 20,000 iterations on seeds 1-3
+  // (docs/benchmarks.md, "Both ways round"); the short way's room holds both ways, and it solves.
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(26.21, 7.72), 0.25);  // a robot of radius 0.25 m
+  const lgsst::dynamics::Ackermann car(0.4, {0.0, 1.5}, {-0.3, 0.6});
+  require_guided_car_plans(car, ws, Eigen::Vector3d(23.484, 2.0497, -1.5467),
+                           "G(!((x >= 23.5 & x <= 26.2 & y >= 0.841 & y <= 3.51))) & "
+                           "F[0,42.8](max(abs(x - 10.5), abs(y - 6.11)) <= 0.385)",
+                           20000, {0});
+}
+
 TEST_CASE("a speed cap of the specification decides which way a car turns round", "[e2e][planner]") {
   // A second-order car that backs at 0.5 m/s, facing away from its goal. G(v <= 0.88) caps its
   // forward speed: backing is more than half as fast, needs no turn and so no room (Guidance);

@@ -52,9 +52,10 @@ class Ackermann : public detail::PlanarPose {
   /// Wheelbase L (m).
   double wheelbase() const noexcept { return wheelbase_; }
   /// How far from x's position the car gets while it turns to move along `bearing`, on its tightest
-  /// circles (detail/turn_room.hpp): driving forwards (left on the upper steering bound, right on the
-  /// lower) or, if vmin < 0, backwards (its motion then points against the heading and turns the
-  /// other way), whichever keeps nearer of those it drives at half the other's top speed or more.
+  /// circles, the short way round where it can (detail/turn_room.hpp): driving forwards (left on the
+  /// upper steering bound, right on the lower) or, if vmin < 0, backwards (its motion then points
+  /// against the heading and turns the other way), whichever keeps nearer of those it drives at half
+  /// the other's top speed or more.
   double turn_room(const State& x, double bearing) const noexcept {
     return detail::car_turn_room(x[2], bearing, wheelbase_, speed_, steering_);
   }

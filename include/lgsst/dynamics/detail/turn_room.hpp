@@ -21,13 +21,19 @@ inline double turn_room_on_circles(double radius, double turn) noexcept {
 }
 
 /// turn_room for a vehicle heading `heading` that turns left on circles of radius `left` and right on
-/// circles of radius `right` (infinite where it cannot turn that way): the turn towards `bearing`
-/// the short way round, or the long way round the other way (more than half a circle: its diameter),
-/// whichever keeps nearer; 0 when the vehicle cannot turn at all (no room helps it).
+/// circles of radius `right` (infinite where it cannot turn that way): the chord of the turn towards
+/// `bearing` the short way round, or, when it cannot turn that way, the diameter of the long way
+/// round the other (more than half a circle). Where the long way is the more compact (a car that
+/// steers tighter to one side), its diameter is less than the short way's chord, so the short way's
+/// room holds both and the tree takes whichever the obstacles and the specification leave open.
+/// Taking the smaller of the two committed it to the long way, and a keep-out beside the start
+/// blocked every guided tree (docs/benchmarks.md, "Both ways round"). 0 when the vehicle cannot turn
+/// at all (no room helps it).
 inline double turn_room_two_sides(double heading, double bearing, double left, double right) noexcept {
   const double phi = wrap_angle(bearing - heading);  // > 0: a left (counter-clockwise) turn
   const double near_side = phi >= 0 ? left : right, far_side = phi >= 0 ? right : left;
-  const double room = std::min(turn_room_on_circles(near_side, phi), 2.0 * far_side);
+  const double short_way = turn_room_on_circles(near_side, phi);
+  const double room = std::isfinite(short_way) ? short_way : 2.0 * far_side;
   return std::isfinite(room) ? room : 0.0;
 }
 
