@@ -68,12 +68,17 @@ TEST_CASE("the paper's experiments give bit-identical trajectories (recorded has
   // Recorded at commit 33dc2ee (before issue 11's restructuring), Release build, g++ 12, x86-64;
   // re-recorded when LG-SST-STL's layer choice changed on purpose (issue 12: a node joins the nearest
   // layer it may join, kinodynamic/layered_sst.hpp child_layer(); unchanged otherwise since 33dc2ee).
+  // Experiment 2's re-recorded once more when SST's witness test changed on purpose (a node that can
+  // no longer satisfy never displaces one that can, LayeredSst::locally_best; twenty-third session):
+  // over 200,000 iterations seeds 1-5 keep satisfied plans of the same cost 2.7, with robustness
+  // 0.049, 0.042, 0.068, 0.076, 0.022 (before: 0.049, 0.154, 0.118, 0.063, 0.026). Experiments 1 and 3
+  // are unchanged.
   const Row rows[] = {
       {"paper-exp1", 1, 0x777168904a526c6aULL}, {"paper-exp1", 2, 0x89bf3705ab783c3aULL},
       {"paper-exp1", 3, 0x12a6a0176f26ba2fULL}, {"paper-exp1", 4, 0xcc29b74794952685ULL},
-      {"paper-exp1", 5, 0x26731103f5f7ebdfULL}, {"paper-exp2", 1, 0xaa4edf23e5e331feULL},
-      {"paper-exp2", 2, 0xf9fc6ab5bd726ba2ULL}, {"paper-exp2", 3, 0xbc4a82004108658cULL},
-      {"paper-exp2", 4, 0x6fdf4a0f613aabfULL},  {"paper-exp2", 5, 0x4776c5bead6630ccULL},
+      {"paper-exp1", 5, 0x26731103f5f7ebdfULL}, {"paper-exp2", 1, 0xf083643771d6b14bULL},
+      {"paper-exp2", 2, 0x73be01f1ca99a39eULL}, {"paper-exp2", 3, 0x5538d4529d6d6958ULL},
+      {"paper-exp2", 4, 0xd161c568fdd8ef4fULL}, {"paper-exp2", 5, 0xedf20c58d074394ULL},
       {"paper-exp3", 1, 0x92055161142f6618ULL}, {"paper-exp3", 2, 0x2051e7c8d34572ebULL},
       {"paper-exp3", 3, 0x9d0bba31135f344dULL}, {"paper-exp3", 4, 0xbef11cf5e73cf126ULL},
       {"paper-exp3", 5, 0x4e4bffdc6f6f828eULL},

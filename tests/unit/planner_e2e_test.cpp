@@ -259,6 +259,21 @@ TEST_CASE("a guided tree turns the short way round when the long way is kept out
                            20000, {0});
 }
 
+TEST_CASE("a node that can no longer satisfy never displaces one that still can", "[e2e][planner]") {
+  // The case above with a robot of radius 0. The room holds both ways, yet on seed 1 the tree's
+  // branch through the keep-out won the witness contests: the paper's rho-bar is the min over the
+  // conjuncts, and the goal 12 m away (-12) hides the keep-out's -1.2, so the cheaper branch looked
+  // no worse. It ended at robustness -1.18 after 20,000 iterations (docs/benchmarks.md, "Doomed
+  // nodes"). A node whose monitor bound hi is below 0 now yields its witness to one that can still
+  // satisfy (LayeredSst::locally_best), and seeds 1-3 solve.
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(26.21, 7.72));
+  const lgsst::dynamics::Ackermann car(0.4, {0.0, 1.5}, {-0.3, 0.6});
+  require_guided_car_plans(car, ws, Eigen::Vector3d(23.484, 2.0497, -1.5467),
+                           "G(!((x >= 23.5 & x <= 26.2 & y >= 0.841 & y <= 3.51))) & "
+                           "F[0,42.8](max(abs(x - 10.5), abs(y - 6.11)) <= 0.385)",
+                           20000, {0});
+}
+
 TEST_CASE("a speed cap of the specification decides which way a car turns round", "[e2e][planner]") {
   // A second-order car that backs at 0.5 m/s, facing away from its goal. G(v <= 0.88) caps its
   // forward speed: backing is more than half as fast, needs no turn and so no room (Guidance);

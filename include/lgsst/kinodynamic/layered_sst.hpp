@@ -202,7 +202,7 @@ class LayeredSst {
     const std::uint64_t tag = witness_tag(e.layer, progress);
     const int witness = witnesses_.nearest(wq, tag, radii_.pruning);
     const NodeId old = witness >= 0 ? witnesses_.representative(static_cast<std::size_t>(witness)) : kNoNode;
-    if (old != kNoNode && !(cost < nodes_.cost(old))) {
+    if (old != kNoNode && !locally_best(cost, verdict, old)) {
       ++stats_.rejected_dominated;
       return;
     }
@@ -524,6 +524,24 @@ class LayeredSst {
     double partial_rho = -kInf;
     double partial_star = -kInf;
   };
+
+  /// SST's IsNodeLocallyBest for a new node of cost `cost` and verdict `v` against its witness's
+  /// representative `old`: the lower cost wins. Beyond the paper, a node that can no longer satisfy
+  /// (the monitor's sound bound on every extension, hi < 0) never displaces one that still can, and
+  /// always yields to it. The paper's cost is blind there: rho-bar is the min over the conjuncts, so
+  /// far from a goal its running robustness hides a keep-out already entered, and a branch that stays
+  /// clear could lose to a cheaper one through the keep-out and be pruned (docs/benchmarks.md,
+  /// "Doomed nodes"). Only nodes that cannot satisfy lose anything, so no satisfying branch is pruned
+  /// that the paper's rule keeps. The old node's verdict is read only when it decides.
+  bool locally_best(double cost, const stl::Verdict& v, NodeId old) const {
+    const bool cheaper = cost < nodes_.cost(old);
+    const bool doomed = v.hi < 0;
+    if (doomed == cheaper) {  // a doomed cheaper node, or a viable dearer one: old's verdict decides
+      const bool old_doomed = mon_.verdict(nodes_.record(old)).hi < 0;
+      if (doomed != old_doomed) return !doomed;
+    }
+    return cheaper;
+  }
 
   /// Lines 17-18: record satisfying trajectories and the best partial one.
   void consider(NodeId id, const stl::Verdict& v) {
