@@ -244,34 +244,26 @@ TEST_CASE("a guided tree turns round at its start when its car backs slowly", "[
                            "F[1.93,30.2](dist((x,y),(8.15,1.22)) <= 0.608)", 6000, {0});
 }
 
-TEST_CASE("a guided tree turns the short way round when the long way is kept out", "[e2e][planner]") {
+TEST_CASE("a guided tree turns the short way round, past a keep-out beside its start", "[e2e][planner]") {
   // sweep-10990 as a first-order car without its obstacles: steering [-0.3, 0.6] turns right on a
   // 1.29 m circle and left on a 0.58 m one. Heading south, 0.016 m west of a keep-out, it must turn
-  // right by 109 degrees onto its lead path. The start's room was the smaller of the short way (a
-  // chord of 2.1 m) and the long way round to the left (1.16 m): the long way, through the keep-out.
-  // The guided tree then ended at robustness -1.0 to -1.2 after 20,000 iterations on seeds 1-3
-  // (docs/benchmarks.md, "Both ways round"); the short way's room holds both ways, and it solves.
-  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(26.21, 7.72), 0.25);  // a robot of radius 0.25 m
+  // right by 109 degrees onto its lead path (docs/benchmarks.md, "Both ways round", "Doomed nodes").
+  // - A robot of radius 0.25 m: the start's room was the smaller of the short way (a chord of 2.1 m)
+  //   and the long way round to the left (1.16 m), the loop through the keep-out, and the guided tree
+  //   ended at robustness -1.0 to -1.2 after 20,000 iterations. The short way's room holds both.
+  // - Radius 0: with that room, seed 1's branch through the keep-out still won the witness contests,
+  //   since the paper's rho-bar (the min over the conjuncts) is the goal's -12 on both branches; it
+  //   ended at -1.18. A node whose monitor bound hi is below 0 now yields its witness to one that
+  //   can still satisfy (LayeredSst::locally_best).
   const lgsst::dynamics::Ackermann car(0.4, {0.0, 1.5}, {-0.3, 0.6});
-  require_guided_car_plans(car, ws, Eigen::Vector3d(23.484, 2.0497, -1.5467),
-                           "G(!((x >= 23.5 & x <= 26.2 & y >= 0.841 & y <= 3.51))) & "
-                           "F[0,42.8](max(abs(x - 10.5), abs(y - 6.11)) <= 0.385)",
-                           20000, {0});
-}
-
-TEST_CASE("a node that can no longer satisfy never displaces one that still can", "[e2e][planner]") {
-  // The case above with a robot of radius 0. The room holds both ways, yet on seed 1 the tree's
-  // branch through the keep-out won the witness contests: the paper's rho-bar is the min over the
-  // conjuncts, and the goal 12 m away (-12) hides the keep-out's -1.2, so the cheaper branch looked
-  // no worse. It ended at robustness -1.18 after 20,000 iterations (docs/benchmarks.md, "Doomed
-  // nodes"). A node whose monitor bound hi is below 0 now yields its witness to one that can still
-  // satisfy (LayeredSst::locally_best), and seeds 1-3 solve.
-  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(26.21, 7.72));
-  const lgsst::dynamics::Ackermann car(0.4, {0.0, 1.5}, {-0.3, 0.6});
-  require_guided_car_plans(car, ws, Eigen::Vector3d(23.484, 2.0497, -1.5467),
-                           "G(!((x >= 23.5 & x <= 26.2 & y >= 0.841 & y <= 3.51))) & "
-                           "F[0,42.8](max(abs(x - 10.5), abs(y - 6.11)) <= 0.385)",
-                           20000, {0});
+  for (const double radius : {0.25, 0.0}) {
+    INFO("robot radius " << radius);
+    const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(26.21, 7.72), radius);
+    require_guided_car_plans(car, ws, Eigen::Vector3d(23.484, 2.0497, -1.5467),
+                             "G(!((x >= 23.5 & x <= 26.2 & y >= 0.841 & y <= 3.51))) & "
+                             "F[0,42.8](max(abs(x - 10.5), abs(y - 6.11)) <= 0.385)",
+                             20000, {0});
+  }
 }
 
 TEST_CASE("a speed cap of the specification decides which way a car turns round", "[e2e][planner]") {
