@@ -531,8 +531,8 @@ class LayeredSst {
   /// always yields to it. The paper's cost is blind there: rho-bar is the min over the conjuncts, so
   /// far from a goal its running robustness hides a keep-out already entered, and a branch that stays
   /// clear could lose to a cheaper one through the keep-out and be pruned (docs/benchmarks.md,
-  /// "Doomed nodes"). Only nodes that cannot satisfy lose anything, so no satisfying branch is pruned
-  /// that the paper's rule keeps. The old node's verdict is read only when it decides.
+  /// "Doomed nodes"). In every contest that this rule decides otherwise than SST's, the node that
+  /// loses is one that cannot satisfy. The old node's verdict is read only when it decides.
   bool locally_best(double cost, const stl::Verdict& v, NodeId old) const {
     const bool cheaper = cost < nodes_.cost(old);
     const bool doomed = v.hi < 0;
