@@ -23,8 +23,8 @@ using lgsst::kinodynamic::Rejection;
 
 const Car kCar(0.4, {0.0, 1.5}, {-0.5, 0.5});
 
-lgsst::kinodynamic::NodeData<Car> node(NodeId parent, double x) {
-  return {Eigen::Vector3d(x, 1, 0), 0, parent, Eigen::Vector2d::Zero(), 1, 0.0, 0, 0};
+lgsst::kinodynamic::NodeData<Car> node(NodeId parent, double x, bool doomed = false) {
+  return {Eigen::Vector3d(x, 1, 0), 0, parent, Eigen::Vector2d::Zero(), 1, 0.0, 0, 0, doomed};
 }
 
 }  // namespace
@@ -35,8 +35,10 @@ TEST_CASE("NodeStore: inactive leaves are deleted up the tree, never the root", 
   const NodeId root = store.add(node(lgsst::kinodynamic::kNoNode, 0), rec);
   const NodeId a = store.add(node(root, 1), rec);
   const NodeId b = store.add(node(a, 2), rec);
-  const NodeId c = store.add(node(a, 3), rec);
+  const NodeId c = store.add(node(a, 3, true), rec);
   REQUIRE(store.size() == 4);
+  REQUIRE(store.doomed(c));
+  REQUIRE_FALSE(store.doomed(b));
   REQUIRE(store.record(c)[1] == -2.5);
   REQUIRE(store.parent(b) == a);
   // a is inactive but has children: nothing goes.
@@ -61,7 +63,7 @@ TEST_CASE("NodeStore: bytes_per_node counts every array", "[kino]") {
   const lgsst::kinodynamic::NodeStore<Car> store(7);
   const std::size_t expected = sizeof(Car::State) + sizeof(std::int64_t) + sizeof(NodeId) +
                                sizeof(Car::Control) + sizeof(int) + sizeof(double) + sizeof(int) +
-                               sizeof(std::uint32_t) + sizeof(int) + 2 * sizeof(std::uint8_t) +
+                               sizeof(std::uint32_t) + sizeof(int) + 3 * sizeof(std::uint8_t) +
                                7 * sizeof(double);
   REQUIRE(store.bytes_per_node() == expected);
 }

@@ -206,7 +206,8 @@ class LayeredSst {
       ++stats_.rejected_dominated;
       return;
     }
-    const NodeId id = add_node({x, k0 + e.steps, parent, e.control, e.steps, cost, e.layer, progress});
+    const NodeId id =
+        add_node({x, k0 + e.steps, parent, e.control, e.steps, cost, e.layer, progress, verdict.hopeless()});
     if (witness < 0) {
       witnesses_.add(wq, tag, id);
     } else {
@@ -466,7 +467,7 @@ class LayeredSst {
     const stl::Verdict v = mon_.verdict(record_.data());
     const int layer = guide_.lead() != nullptr ? guide_.lead()->assign_layer(dyn_.position(s)) : 0;
     const double cost = node_cost(opt_.cost, 0.0, v.star);
-    const NodeId id = add_node({s, 0, kNoNode, Control::Zero(), 0, cost, layer, progress});
+    const NodeId id = add_node({s, 0, kNoNode, Control::Zero(), 0, cost, layer, progress, v.hopeless()});
     witnesses_.add(witness_point(s, 0.0), witness_tag(layer, progress), id);
     consider(id, v);
   }
@@ -527,20 +528,17 @@ class LayeredSst {
 
   /// SST's IsNodeLocallyBest for a new node of cost `cost` and verdict `v` against its witness's
   /// representative `old`: the lower cost wins. Beyond the paper, a node that can no longer satisfy
-  /// (the monitor's sound bound on every extension, hi < 0) never displaces one that still can, and
-  /// always yields to it. The paper's cost is blind there: rho-bar is the min over the conjuncts, so
-  /// far from a goal its running robustness hides a keep-out already entered, and a branch that stays
-  /// clear could lose to a cheaper one through the keep-out and be pruned (docs/benchmarks.md,
-  /// "Doomed nodes"). In every contest that this rule decides otherwise than SST's, the node that
-  /// loses is one that cannot satisfy. The old node's verdict is read only when it decides.
+  /// (doomed: the monitor's sound bound on every extension is below 0, stl::Verdict::hopeless) never
+  /// displaces one that still can, and always yields to it. The paper's cost is blind there: rho-bar
+  /// is the min over the conjuncts, so far from a goal its running robustness hides a keep-out already
+  /// entered, and a branch that stays clear could lose to a cheaper one through the keep-out and be
+  /// pruned (docs/benchmarks.md, "Doomed nodes"). In every contest that this rule decides otherwise
+  /// than SST's, the node that loses is one that cannot satisfy. Each node's kind is stored when it is
+  /// created.
   bool locally_best(double cost, const stl::Verdict& v, NodeId old) const {
-    const bool cheaper = cost < nodes_.cost(old);
-    const bool doomed = v.hi < 0;
-    if (doomed == cheaper) {  // a doomed cheaper node, or a viable dearer one: old's verdict decides
-      const bool old_doomed = mon_.verdict(nodes_.record(old)).hi < 0;
-      if (doomed != old_doomed) return !doomed;
-    }
-    return cheaper;
+    const bool doomed = v.hopeless();
+    if (doomed != nodes_.doomed(old)) return !doomed;
+    return cost < nodes_.cost(old);
   }
 
   /// Lines 17-18: record satisfying trajectories and the best partial one.

@@ -32,6 +32,7 @@ struct NodeData {
   double cost;
   int layer;
   std::uint32_t progress;  ///< bit i: goal i met inside its window on the way here
+  bool doomed;             ///< no extension can satisfy the specification (stl::Verdict::hopeless)
 };
 
 template <Dynamics D>
@@ -54,6 +55,7 @@ class NodeStore {
     cost_.push_back(n.cost);
     layer_.push_back(n.layer);
     progress_.push_back(n.progress);
+    doomed_.push_back(n.doomed ? 1 : 0);
     children_.push_back(0);
     active_.push_back(1);
     alive_.push_back(1);
@@ -94,14 +96,15 @@ class NodeStore {
   double cost(NodeId id) const noexcept { return cost_[index(id)]; }
   int layer(NodeId id) const noexcept { return layer_[index(id)]; }
   std::uint32_t progress(NodeId id) const noexcept { return progress_[index(id)]; }
+  bool doomed(NodeId id) const noexcept { return doomed_[index(id)] != 0; }
   bool active(NodeId id) const noexcept { return active_[index(id)] != 0; }
   bool alive(NodeId id) const noexcept { return alive_[index(id)] != 0; }
   const double* record(NodeId id) const noexcept { return records_.data() + index(id) * rec_size_; }
 
   /// Bytes held per created node by these arrays.
   std::size_t bytes_per_node() const noexcept {
-    return element_bytes(state_, step_index_, parent_, control_, steps_, cost_, layer_, progress_, children_,
-                         active_, alive_) +
+    return element_bytes(state_, step_index_, parent_, control_, steps_, cost_, layer_, progress_, doomed_,
+                         children_, active_, alive_) +
            rec_size_ * sizeof(double);
   }
 
@@ -120,6 +123,7 @@ class NodeStore {
   std::vector<double> cost_;
   std::vector<int> layer_;
   std::vector<std::uint32_t> progress_;
+  std::vector<std::uint8_t> doomed_;
   std::vector<int> children_;
   std::vector<std::uint8_t> active_;
   std::vector<std::uint8_t> alive_;

@@ -61,6 +61,8 @@ struct Verdict {
   bool exact;    ///< formula in the exact fragment
   /// No extension can change the value.
   bool decided() const { return lo == hi; }
+  /// No extension can satisfy the formula (the upper bound is below 0).
+  bool hopeless() const { return hi < 0; }
 };
 
 namespace detail {
