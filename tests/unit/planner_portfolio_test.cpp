@@ -105,8 +105,9 @@ TEST_CASE("with many orders the unguided job still gets a quarter of the iterati
   // from solving on purpose: r_prop = 5 cm, in which no car follows a lead path's corners. The
   // unguided job, last in each round with one slice, used to wait for all 117 slices: 18 times
   // SST-STL's iterations. It now runs out of turn whenever its share after its next slice would stay
-  // below a quarter, so LG-SST-STL solves within about 4 (U + slice) iterations, U <= 2 N: at most
-  // 8 N plus two slices.
+  // below a quarter, so LG-SST-STL solves within about 4 U iterations, where U = (2^k - 1) slices is
+  // what the unguided job has run when it first reaches N: U < 2 N + 1 slice, so 4 U < 8 N + 4
+  // slices (seed 4's N = 21,161, just over one slice, needs U = 3 slices).
   auto problem =
       lgsst::io::load_problem(std::string(LGSST_SOURCE_DIR) + "/tests/data/portfolio-many-orders.json");
   lgsst::io::visit_model(problem.robot, [&](const auto& robot) {
@@ -124,7 +125,7 @@ TEST_CASE("with many orders the unguided job still gets a quarter of the iterati
       if (!plain.satisfied) continue;  // the claim is about the problems SST-STL solves
       ++solved;
       o.algorithm = lgsst::Algorithm::LgSstStl;
-      o.max_iterations = 8 * plain.statistics.iterations + 2 * lgsst::detail::kSlice;
+      o.max_iterations = 8 * plain.statistics.iterations + 4 * lgsst::detail::kSlice;
       o.propagation_radius = 0.05;
       const auto lg = lgsst::plan(robot, problem.workspace, start, formula, o);
       INFO("LG-SST-STL iterations " << lg.statistics.iterations << ", notes " << lg.notes);

@@ -122,8 +122,9 @@ inline constexpr bool unguided_out_of_turn(std::uint64_t share, std::uint64_t ra
 /// beyond the 16th) and w the unguided one: for 8 orders of guided conjuncts, 3.75 times (it was 9
 /// with equal weights). Beyond that the unguided job also runs out of turn whenever its share would
 /// fall below 1 / unguided_share() (OrderSearch::next), which keeps that share, up to one slice, for
-/// any number of orders: as its slices double it has run at most about 2 N when it reaches N, so
-/// LG-SST-STL solves within about 8 N (4 N with an unguided conjunct) plus two slices. With up to 10
+/// any number of orders: as its slices double it has run U = (2^k - 1) slices when it first reaches N
+/// iterations, so U < 2 N + 1 slice (3 N where N is just over one slice), and LG-SST-STL solves
+/// within about 4 U < 8 N + 4 slices (half that with an unguided conjunct). With up to 10
 /// orders of guided conjuncts (50 with an unguided one) the rule never fires, so the round-robin above
 /// is the whole schedule.
 inline std::uint64_t unguided_weight(std::size_t guided_orders, bool some_conjunct_unguided) {
