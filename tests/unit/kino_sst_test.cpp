@@ -2,6 +2,7 @@
 // checked on real runs, plus the monitor record of every node against the offline evaluator.
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <lgsst/dynamics/ackermann.hpp>
@@ -12,6 +13,7 @@
 #include <lgsst/world/workspace.hpp>
 #include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "catch.hpp"
@@ -102,13 +104,13 @@ void check_tree(const Sst& sst, const World& w, const lgsst::kinodynamic::SstOpt
     double time, cost;
     int layer;
     std::uint32_t progress;
-    bool active, alive;
+    bool active, alive, doomed;
     Vec2 p;
   };
   std::vector<N> nodes;
   sst.for_each_node([&](const Sst::NodeView& n) {
-    nodes.push_back(
-        {n.parent, n.time, n.cost, n.layer, n.progress, n.active, n.alive, w.car.position(n.state)});
+    nodes.push_back({n.parent, n.time, n.cost, n.layer, n.progress, n.active, n.alive, n.doomed,
+                     w.car.position(n.state)});
   });
   const auto st = sst.stats();
   std::size_t alive = 0, active = 0, dead = 0;
@@ -180,6 +182,7 @@ void check_tree(const Sst& sst, const World& w, const lgsst::kinodynamic::SstOpt
     const auto v = sst.verdict(id);
     REQUIRE(v.exact);
     REQUIRE(v.value == offline);
+    REQUIRE(nodes[static_cast<std::size_t>(id)].doomed == v.hopeless());  // the kind stored at creation
     std::uint32_t met = 0;
     for (std::size_t g = 0; g < w.goals.size(); ++g)
       for (std::size_t k = 0; k < t.size(); ++k)
@@ -278,6 +281,111 @@ TEST_CASE("grid and k-d tree indexes make the same SST, decision by decision", "
           guided ? 15000 : 6000);
     }
   }
+}
+
+/// Best-near by brute force over the active nodes: within delta_BN the lowest cost among the nodes that
+/// can still satisfy (ties to the nearer, then the lower id); if only doomed nodes lie within delta_BN,
+/// the nearest node that can satisfy; with nothing within delta_BN, the nearest node of either kind;
+/// and the nearest doomed node when none can satisfy. Counts which case decided in `cases`.
+template <class Tree>
+int brute_best_near(const Tree& sst, const typename Tree::SelectionPoint& q, std::array<int, 4>& cases) {
+  const double r = sst.stats().selection_radius;
+  struct Best {
+    int id = -1;
+    double cost = 0, d2 = 0;
+  };
+  Best within, nearest_viable, nearest_any;
+  bool doomed_within = false;
+  sst.for_each_node([&](const typename Tree::NodeView& n) {
+    if (!n.active) return;
+    const auto p = sst.selection_metric_point(n.state, n.time);
+    double d2 = 0;
+    for (std::size_t k = 0; k < p.size(); ++k) d2 += (p[k] - q[k]) * (p[k] - q[k]);
+    auto closer = [&](const Best& b) { return b.id < 0 || d2 < b.d2 || (d2 == b.d2 && n.id < b.id); };
+    if (closer(nearest_any)) nearest_any = {n.id, n.cost, d2};
+    if (n.doomed) {
+      doomed_within = doomed_within || std::sqrt(d2) <= r;
+      return;
+    }
+    if (closer(nearest_viable)) nearest_viable = {n.id, n.cost, d2};
+    if (d2 <= r * r && (within.id < 0 || n.cost < within.cost || (n.cost == within.cost && closer(within))))
+      within = {n.id, n.cost, d2};
+  });
+  if (within.id >= 0) return ++cases[0], within.id;
+  if (doomed_within && nearest_viable.id >= 0) return ++cases[1], nearest_viable.id;
+  if (nearest_viable.id >= 0) return ++cases[2], nearest_any.id;
+  return ++cases[3], nearest_any.id;
+}
+
+TEST_CASE("best-near prefers the nodes that can still satisfy, against brute force, both indexes", "[kino]") {
+  // kSpec's first goal is 3 m away and closes at 3 s: most branches are doomed early, so every case
+  // of the rule is met. Checked on the trees after a few hundred and a few thousand iterations.
+  World w;
+  const lgsst::stl::Monitor mon(w.formula);
+  const Guide guide(w);
+  auto check = [&](auto indexes, bool guided) {
+    using Tree = lgsst::kinodynamic::LayeredSst<Car, decltype(indexes)>;
+    lgsst::kinodynamic::SstOptions o;
+    o.horizon = 70;
+    Tree sst(w.car, w.ws, Car::State(0.5, 1.0, M_PI / 2), mon, w.goals, guided ? &guide.lead : nullptr, o, 23,
+             guided ? &guide.schedule : nullptr);
+    std::array<int, 4> cases{};
+    lgsst::Rng rng(5);
+    for (const int iterations : {300, 3000}) {
+      while (sst.stats().iterations < static_cast<std::uint64_t>(iterations)) sst.iterate();
+      std::vector<std::pair<Car::State, double>> near;  // active nodes, to sample next to
+      sst.for_each_node([&](const typename Tree::NodeView& n) {
+        if (n.active) near.emplace_back(n.state, n.time);
+      });
+      for (int trial = 0; trial < 600; ++trial) {
+        // Half anywhere, half next to an active node (where delta_BN holds nodes of one kind or both).
+        Car::State x(rng.uniform(0, 12), rng.uniform(0, 8), rng.uniform(-M_PI, M_PI));
+        double t = rng.uniform(0, 70);
+        if (trial % 2 == 1) {
+          const auto& [s, ts] =
+              near[static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(near.size()) - 1))];
+          x = s + Car::State(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3));
+          t = ts + rng.uniform(-1, 1);
+        }
+        INFO("iterations " << iterations << " trial " << trial);
+        REQUIRE(sst.select_parent(x, t) == brute_best_near(sst, sst.selection_metric_point(x, t), cases));
+      }
+    }
+    INFO("guided " << guided);
+    CHECK(cases[0] > 0);  // a node that can satisfy within delta_BN
+    CHECK(cases[1] > 0);  // only doomed nodes within delta_BN
+    CHECK(cases[2] > 0);  // none within delta_BN
+  };
+  for (const bool guided : {true, false}) {
+    check(lgsst::spatial::UseGrid{}, guided);
+    check(lgsst::spatial::UseKdTree{}, guided);
+  }
+}
+
+TEST_CASE("when no trajectory can satisfy, the tree still grows from doomed nodes", "[kino]") {
+  // G[0,70](x >= 20) is false at the start: the root and every node after it are doomed, and
+  // best-near falls back to SST's choice among them instead of stalling at the root.
+  World w;
+  w.formula = lgsst::stl::parse(std::string(kSpec) + " & G[0,70](x >= 20)", {"x", "y", "theta"});
+  w.goals = lgsst::stl::extract_fragment(w.formula, 0, 1).goals;
+  lgsst::kinodynamic::SstOptions o;
+  o.horizon = 70;
+  o.max_iterations = 4000;
+  const lgsst::stl::Monitor mon(w.formula);
+  Sst sst(w.car, w.ws, Car::State(0.5, 1.0, M_PI / 2), mon, w.goals, nullptr, o, 5);
+  sst.run(std::chrono::steady_clock::now() + std::chrono::hours(1));
+  REQUIRE(sst.verdict(0).hopeless());
+  REQUIRE(!sst.solved());
+  int deep = 0, doomed = 0, alive = 0;
+  sst.for_each_node([&](const Sst::NodeView& n) {
+    if (!n.alive) return;
+    ++alive;
+    doomed += n.doomed;
+    if (n.parent > 0) ++deep;  // grown from a node other than the root
+  });
+  REQUIRE(doomed == alive);
+  REQUIRE(deep > 100);
+  check_tree(sst, w, o, nullptr, true);
 }
 
 TEST_CASE("SST* shrinks both radii on Li et al.'s schedule and keeps the tree invariants", "[kino]") {

@@ -71,17 +71,21 @@ TEST_CASE("the paper's experiments give bit-identical trajectories (recorded has
   // Experiment 2's re-recorded once more when SST's witness test changed on purpose (a node that can
   // no longer satisfy never displaces one that can, LayeredSst::locally_best; twenty-third session):
   // over 200,000 iterations seeds 1-5 keep satisfied plans of the same cost 2.7, with robustness
-  // 0.049, 0.042, 0.068, 0.076, 0.022 (before: 0.049, 0.154, 0.118, 0.063, 0.026). Experiments 1 and 3
-  // are unchanged.
+  // 0.049, 0.042, 0.068, 0.076, 0.022 (before: 0.049, 0.154, 0.118, 0.063, 0.026). Experiments 2 and
+  // 3 re-recorded when SST's best-near changed on purpose (nodes that can no longer satisfy come after
+  // those that can, LayeredSst::best_near; twenty-fourth session): experiment 2's seeds 1-5 keep cost
+  // 2.7, robustness 0.049, 0.164, 0.015, 0.083, 0.033; experiment 3's keep cost 0.1, and seeds 1-5
+  // robustness 0.052, 0.184, 0.103, 0.045, 0.144 (before: 0.052, 0.184, 0.103, 0.105, 0.144; seeds 2
+  // and 3 keep their hashes). Experiment 1 is unchanged.
   const Row rows[] = {
       {"paper-exp1", 1, 0x777168904a526c6aULL}, {"paper-exp1", 2, 0x89bf3705ab783c3aULL},
       {"paper-exp1", 3, 0x12a6a0176f26ba2fULL}, {"paper-exp1", 4, 0xcc29b74794952685ULL},
-      {"paper-exp1", 5, 0x26731103f5f7ebdfULL}, {"paper-exp2", 1, 0xf083643771d6b14bULL},
-      {"paper-exp2", 2, 0x73be01f1ca99a39eULL}, {"paper-exp2", 3, 0x5538d4529d6d6958ULL},
-      {"paper-exp2", 4, 0xd161c568fdd8ef4fULL}, {"paper-exp2", 5, 0xedf20c58d074394ULL},
-      {"paper-exp3", 1, 0x92055161142f6618ULL}, {"paper-exp3", 2, 0x2051e7c8d34572ebULL},
-      {"paper-exp3", 3, 0x9d0bba31135f344dULL}, {"paper-exp3", 4, 0xbef11cf5e73cf126ULL},
-      {"paper-exp3", 5, 0x4e4bffdc6f6f828eULL},
+      {"paper-exp1", 5, 0x26731103f5f7ebdfULL}, {"paper-exp2", 1, 0x6ce478f4440c10c4ULL},
+      {"paper-exp2", 2, 0x33110a867d25a9ccULL}, {"paper-exp2", 3, 0x7d035ece8ad4a33cULL},
+      {"paper-exp2", 4, 0x88f74e700993f36ULL},  {"paper-exp2", 5, 0xd8144b4e5101823dULL},
+      {"paper-exp3", 1, 0x4db3b7fa2e7a6318ULL}, {"paper-exp3", 2, 0x2051e7c8d34572ebULL},
+      {"paper-exp3", 3, 0x9d0bba31135f344dULL}, {"paper-exp3", 4, 0x38ac46a6482fd362ULL},
+      {"paper-exp3", 5, 0x33a251632a8dfd1fULL},
   };
 
   const bool print = std::getenv("LGSST_PRINT_HASHES") != nullptr;

@@ -35,6 +35,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -275,6 +276,7 @@ class LayeredSst {
     int layer;
     std::uint32_t progress;
     bool active, alive;
+    bool doomed;  ///< no extension can satisfy (stl::Verdict::hopeless when it was created)
   };
   /// Calls f(NodeView) for every node ever created (dead ones too, with alive = false).
   template <class F>
@@ -282,7 +284,7 @@ class LayeredSst {
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
       const auto n = static_cast<NodeId>(i);
       f(NodeView{to_int(n), to_int(nodes_.parent(n)), nodes_.state(n), time_of(n), nodes_.cost(n),
-                 nodes_.layer(n), nodes_.progress(n), nodes_.active(n), nodes_.alive(n)});
+                 nodes_.layer(n), nodes_.progress(n), nodes_.active(n), nodes_.alive(n), nodes_.doomed(n)});
     }
   }
 
@@ -308,6 +310,10 @@ class LayeredSst {
     const auto n = static_cast<NodeId>(id);
     return witness_point(nodes_.state(n), time_of(n));
   }
+  /// The point a state at time `t` has in the selection metric, where best-near measures distances.
+  SelectionPoint selection_metric_point(const State& x, double t) const { return selection_point(x, t); }
+  /// The node that best-near (Alg. 4 line 4) would extend towards a sample `x` at time `t`.
+  int select_parent(const State& x, double t) const { return to_int(best_near(selection_point(x, t))); }
 
   const SstOptions& options() const noexcept { return opt_; }
   /// Bytes held per created node by the tree's arrays (excluding the indexes).
@@ -413,31 +419,58 @@ class LayeredSst {
     if (r == Rejection::Propagation) ++stats_.rejected_propagation;
   }
 
-  /// SST BestNear: the lowest-cost active node within delta_BN of the sample, else the nearest one.
-  /// Ties of cost (common: the paper's cost is flat between windows) go to the nearest node, then to
-  /// the lower id, so the choice does not depend on the index's visiting order. A keyed index (the
-  /// grid) holds each node's cost next to its point and answers the query itself.
+  /// SST BestNear (Alg. 4 line 4): the lowest-cost active node within delta_BN of the sample, else
+  /// the nearest one. Ties of cost (common: the paper's cost is flat between windows) go to the
+  /// nearest node, then to the lower id, so the choice does not depend on the index's visiting order.
+  /// Beyond the paper, nodes that can no longer satisfy (doomed, see locally_best) are indexed apart
+  /// and come after every node that can, as in the witness test: within delta_BN a node that can
+  /// satisfy is chosen whatever its cost. Where only doomed nodes lie within delta_BN, the sample is
+  /// in a region that only branches which cannot satisfy have reached, and it goes to the nearest node
+  /// that can, which grows the tree into that region from its viable side. A sample with no node
+  /// within delta_BN goes to the nearest node of either kind, as in SST, so the tree's spread is
+  /// SST's (docs/benchmarks.md, "Doomed nodes are not extended"). Without doomed nodes this is SST's
+  /// choice, query for query; when no node can satisfy any more, doomed nodes are chosen as in SST.
   NodeId best_near(const SelectionPoint& sq) const {
+    if (const auto hit = lowest_within(sq, kViable)) return *hit;
+    const auto viable = selection_.nearest(sq, kViable);
+    if (doomed_active_ == 0) return viable ? static_cast<NodeId>(viable->id) : kRoot;
+    const auto doomed = selection_.nearest(sq, kDoomed);
+    // Never both empty: a node is deactivated only when its replacement is inserted.
+    if (!viable) return doomed ? static_cast<NodeId>(doomed->id) : kRoot;
+    if (doomed && doomed->distance <= radii_.selection) return static_cast<NodeId>(viable->id);
+    const bool nearer = doomed && (doomed->distance < viable->distance ||
+                                   (doomed->distance == viable->distance && doomed->id < viable->id));
+    return static_cast<NodeId>(nearer ? doomed->id : viable->id);
+  }
+
+  /// The selection index's tags: nodes that can still satisfy, and doomed ones.
+  static constexpr std::uint64_t kViable = 0, kDoomed = 1;
+  static constexpr std::uint64_t selection_tag(bool doomed) noexcept { return doomed ? kDoomed : kViable; }
+
+  /// The lowest-cost active node with `tag` within delta_BN of `sq` (ties as in best_near), if any.
+  /// A keyed index (the grid) holds each node's cost next to its point and answers the query itself.
+  std::optional<NodeId> lowest_within(const SelectionPoint& sq, std::uint64_t tag) const {
     if constexpr (spatial::KeyedIndex<SelectionIndex>) {
-      if (const auto hit = selection_.lowest_within(sq, radii_.selection))
+      if (const auto hit = selection_.lowest_within(sq, radii_.selection, tag))
         return static_cast<NodeId>(hit->id);
     } else {
       int best = -1;
       double best_cost = kInf, best_d2 = kInf;
-      selection_.visit_within(sq, radii_.selection, [&](std::size_t id, double d2) {
-        const double c = nodes_.cost(static_cast<NodeId>(id));
-        if (c < best_cost ||
-            (c == best_cost && (d2 < best_d2 || (d2 == best_d2 && static_cast<int>(id) < best)))) {
-          best = static_cast<int>(id);
-          best_cost = c;
-          best_d2 = d2;
-        }
-      });
+      selection_.visit_within(
+          sq, radii_.selection,
+          [&](std::size_t id, double d2) {
+            const double c = nodes_.cost(static_cast<NodeId>(id));
+            if (c < best_cost ||
+                (c == best_cost && (d2 < best_d2 || (d2 == best_d2 && static_cast<int>(id) < best)))) {
+              best = static_cast<int>(id);
+              best_cost = c;
+              best_d2 = d2;
+            }
+          },
+          tag);
       if (best >= 0) return static_cast<NodeId>(best);
     }
-    // Never empty: a node is deactivated only when its replacement is inserted.
-    const auto n = selection_.nearest(sq);
-    return n ? static_cast<NodeId>(n->id) : kRoot;
+    return std::nullopt;
   }
 
   /// SST*: the phase that has just ended shrinks both radii; the next one is longer.
@@ -477,16 +510,20 @@ class LayeredSst {
     const NodeId id = nodes_.add(n, record_.data());
     const SelectionPoint p = selection_point(n.state, static_cast<double>(n.step_index) * opt_.step);
     if constexpr (spatial::KeyedIndex<SelectionIndex>)
-      selection_.insert(index(id), p, 0, n.cost);  // the cost is fixed once the node exists
+      selection_.insert(index(id), p, selection_tag(n.doomed), n.cost);  // the cost is fixed from now on
     else
-      selection_.insert(index(id), p);
+      selection_.insert(index(id), p, selection_tag(n.doomed));
+    if (n.doomed) ++doomed_active_;
     ++stats_.tree_states;
     return id;
   }
 
   /// `id` leaves the selection index; it and its inactive ancestors are deleted while they are leaves.
   void prune(NodeId id) {
-    if (nodes_.deactivate(id)) selection_.remove(index(id));
+    if (nodes_.deactivate(id)) {
+      selection_.remove(index(id));
+      if (nodes_.doomed(id)) --doomed_active_;
+    }
     stats_.tree_states -= nodes_.delete_inactive_leaves(id);
   }
 
@@ -678,7 +715,8 @@ class LayeredSst {
   std::uint32_t all_goals_ = 0;
   std::vector<std::uint32_t> order_bits_;  ///< progress bit of the lead's i-th goal (empty: unknown)
   NodeStore<D> nodes_;
-  SelectionIndex selection_;  // active nodes
+  SelectionIndex selection_;       // active nodes, tagged kViable or kDoomed
+  std::size_t doomed_active_ = 0;  // active doomed nodes
   WitnessSet<WitnessIndex, kWitDim> witnesses_;
   // Buffers reused every iteration (no allocation once warm): the accepted edge and the one being
   // tried (swapped), and the monitor record of the node being built.
