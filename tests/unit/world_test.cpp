@@ -1,5 +1,6 @@
 #include <lgsst/core/error.hpp>
 #include <lgsst/core/random.hpp>
+#include <lgsst/world/detail/cells.hpp>
 #include <lgsst/world/world.hpp>
 
 #include <algorithm>
@@ -404,6 +405,23 @@ Vec2 index_query_point(Rng& rng, const Workspace& ws) {
 }
 
 }  // namespace
+
+TEST_CASE("both cell indexes number cells by one clamped floor, NaN and huge values included",
+          "[world][index]") {
+  using lgsst::world::detail::clamp_cell;
+  const double inf = std::numeric_limits<double>::infinity();
+  CHECK(clamp_cell(0.0, 5) == 0);
+  CHECK(clamp_cell(4.999, 5) == 4);
+  CHECK(clamp_cell(5.0, 5) == 4);
+  CHECK(clamp_cell(-0.5, 5) == 0);
+  CHECK(clamp_cell(2.5, 5) == 2);
+  CHECK(clamp_cell(1e300, 5) == 4);  // beyond int: clamped before the cast
+  CHECK(clamp_cell(-1e300, 5) == 0);
+  CHECK(clamp_cell(inf, 5) == 4);
+  CHECK(clamp_cell(-inf, 5) == 0);
+  CHECK(clamp_cell(std::numeric_limits<double>::quiet_NaN(), 5) == 0);
+  CHECK(clamp_cell(3.7, 1) == 0);
+}
 
 TEST_CASE("the obstacle grid gives the linear scan's answers to the bit", "[world][index]") {
   Rng rng(20261215);

@@ -7,6 +7,7 @@
 /// margin absorbs the rounding of a segment's x-range per row), so answers are identical.
 
 #include <lgsst/core/geometry.hpp>
+#include <lgsst/world/detail/cells.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -45,8 +46,8 @@ class ObstacleGrid {
   }
 
   /// Column of x (clamped into the grid). Monotone in x, so a point inside a box maps into the box's cells.
-  int col(double x) const noexcept { return clamp_cell((x - lo_.x()) * inv_sx_, nx_); }
-  int row(double y) const noexcept { return clamp_cell((y - lo_.y()) * inv_sy_, ny_); }
+  int col(double x) const noexcept { return detail::clamp_cell((x - lo_.x()) * inv_sx_, nx_); }
+  int row(double y) const noexcept { return detail::clamp_cell((y - lo_.y()) * inv_sy_, ny_); }
   int nx() const noexcept { return nx_; }
   int ny() const noexcept { return ny_; }
   double min_side() const noexcept { return std::min(sx_, sy_); }
@@ -122,11 +123,6 @@ class ObstacleGrid {
   static constexpr int kMaxSide = 512;
 
  private:
-  static int clamp_cell(double v, int n) noexcept {
-    // Clamp in floating point first: far-away (or huge) coordinates must not overflow the int cast.
-    return static_cast<int>(std::clamp(std::floor(v), 0.0, static_cast<double>(n - 1)));
-  }
-
   Vec2 lo_ = Vec2::Zero();
   int nx_ = 1, ny_ = 1;
   double sx_ = 1.0, sy_ = 1.0, inv_sx_ = 1.0, inv_sy_ = 1.0;

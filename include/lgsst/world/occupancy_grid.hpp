@@ -12,6 +12,7 @@
 
 #include <lgsst/core/error.hpp>
 #include <lgsst/core/geometry.hpp>
+#include <lgsst/world/detail/cells.hpp>
 #include <lgsst/world/shapes.hpp>
 
 #include <algorithm>
@@ -62,8 +63,8 @@ class OccupancyGrid {
     return Box{Vec2(o_.x() + c * s_, o_.y() + j * s_), Vec2(o_.x() + (c + 1) * s_, o_.y() + (j + 1) * s_)};
   }
   /// Column / row of the cell holding x / y, clamped into the grid.
-  int col(double x) const noexcept { return clamp_cell((x - o_.x()) * inv_s_, w_); }
-  int row(double y) const noexcept { return clamp_cell((y - o_.y()) * inv_s_, h_); }
+  int col(double x) const noexcept { return detail::clamp_cell((x - o_.x()) * inv_s_, w_); }
+  int row(double y) const noexcept { return detail::clamp_cell((y - o_.y()) * inv_s_, h_); }
 
   /// A lower bound of the distance from p to every non-free square (kInf when there is none), from the
   /// distance transform: O(1). Exact to within 2.2 cells.
@@ -114,10 +115,6 @@ class OccupancyGrid {
 
   std::size_t index(int c, int j) const noexcept {
     return static_cast<std::size_t>(j) * static_cast<std::size_t>(w_) + static_cast<std::size_t>(c);
-  }
-  static int clamp_cell(double v, int n) noexcept {
-    if (!(v == v)) return 0;  // NaN (callers reject it before; never index with it)
-    return static_cast<int>(std::clamp(std::floor(v), 0.0, static_cast<double>(n - 1)));
   }
 
   /// Calls f(square) for every non-free cell in the window [x0 - pad, x1 + pad] x [y0 - pad, y1 + pad]
