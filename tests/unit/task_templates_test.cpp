@@ -1,9 +1,11 @@
 // Task templates (task/templates.hpp): which conjuncts become goals, with which windows.
 
+#include <cmath>
 #include <lgsst/core/random.hpp>
 #include <lgsst/stl/stl.hpp>
 #include <lgsst/task/templates.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "catch.hpp"
@@ -97,10 +99,53 @@ TEST_CASE("bounded recurrence: unrolled visits, and non-templates stay unguided"
   CHECK(t.extra[3].goal.region.center == lgsst::Vec2(8, 2));
   CHECK(t.guidance.unguided.empty());
   const auto u = compile(
-      "G[0,30](F[1,20](x >= 1 & x <= 2 & y >= 1 & y <= 2)) & G[0,10](F[0,5](theta <= 1)) & "
+      "G[0,30](F[2,2](x >= 1 & x <= 2 & y >= 1 & y <= 2)) & G[0,10](F[0,5](theta <= 1)) & "
       "F[0,5](G(x >= 1 & x <= 2 & y >= 1 & y <= 2))");
   CHECK(u.extra.empty());
   CHECK(u.guidance.unguided.size() == 3);
+}
+
+TEST_CASE("delayed and unbounded recurrence: G[a,b] F[c,d] is G[a+c,b+c] F[0,d-c]", "[task][templates]") {
+  // F[c,d] with c > 0: the visits of the recurrence shifted by c.
+  const auto delayed = compile("G[0,30](F[1,20](x >= 1 & x <= 2 & y >= 1 & y <= 2))");
+  const auto w = lgsst::task::recurrence_windows(1, 31, 19);
+  REQUIRE(delayed.extra.size() == w.size());
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    CHECK(delayed.extra[k].kind == lgsst::task::Template::Recurrence);
+    CHECK(delayed.extra[k].goal.a == w[k].first);
+    CHECK(delayed.extra[k].goal.b == w[k].second);
+  }
+  CHECK(delayed.guidance.unguided.empty());
+  // F without a bound (and F[c,inf]): one visit from b + c on. Before, the infinite bound gave the
+  // windows inf - inf = NaN, and the planner refused the problem as a bad window.
+  CHECK(lgsst::task::recurrence_windows(0, 10, lgsst::kInf) ==
+        std::vector<std::pair<double, double>>{{10, lgsst::kInf}});
+  for (const auto& [text, a] :
+       std::vector<std::pair<std::string, double>>{{"G[0,10](F(dist((x,y),(4,4)) <= 0.8))", 10.0},
+                                                   {"G[1,10](F[2,inf](dist((x,y),(4,4)) <= 0.8))", 12.0}}) {
+    INFO(text);
+    const auto g = compile(text);
+    REQUIRE(g.extra.size() == 1);
+    CHECK(g.extra[0].goal.a == a);
+    CHECK(std::isinf(g.extra[0].goal.b));
+    CHECK(g.guidance.unguided.empty());
+  }
+  // Any visits in the windows satisfy G[a,b] F[c,d]: every t in [a,b] sees one in [t+c, t+d].
+  lgsst::Rng rng(11);
+  for (int trial = 0; trial < 1000; ++trial) {
+    const double a = rng.uniform(0, 10), b = a + rng.uniform(0, 40), c = rng.uniform(0, 8),
+                 d = c + rng.uniform(2, 20);
+    const auto windows = lgsst::task::recurrence_windows(a + c, b + c, d - c);
+    INFO("a " << a << " b " << b << " c " << c << " d " << d);
+    REQUIRE(!windows.empty());
+    std::vector<double> visits;
+    for (const auto& [lo, hi] : windows) visits.push_back(rng.uniform(lo, hi));
+    for (double t = a; t <= b; t += (b - a) / 200 + 1e-9) {
+      bool seen = false;
+      for (double v : visits) seen = seen || (v >= t + c - 1e-9 && v <= t + d + 1e-9);
+      REQUIRE(seen);
+    }
+  }
 }
 
 TEST_CASE("sequence: one goal per step, windows shifted by the delays, any depth", "[task][templates]") {

@@ -9,6 +9,8 @@
 ///   path's sub-paths before K (planner/geo_planner.hpp), free after; any other phi is left to the cost;
 /// - bounded recurrence `G[a,b] F[0,c] R`: unrolled into the fewest visits of R with fixed windows
 ///   such that every t in [a,b] has a visit in [t, t+c] (a sufficient condition, so fully guided);
+///   `G[a,b] F[c,d] R` is `G[a+c,b+c] F[0,d-c] R` shifted (every t in [a,b] needs a visit in
+///   [t+c, t+d]), and `G[a,b] F[c,inf] R` needs one visit from b + c on;
 /// - sequence `F[a,b](R1 & F[c,d] R2)`, nested to any depth (`F[a,b](R1 & F[c,d](R2 & F[e,f] R3))`):
 ///   goal R1 in [a,b], R2 in [a+c, b+d], R3 in [a+c+e, b+d+f], ... (where each can be, given when
 ///   the one before can be; the delay between consecutive visits is left to the offline check:
@@ -79,12 +81,17 @@ inline constexpr std::size_t kMaxTemplateGoals = 32;
 /// fewest with room to spare; one more when that leaves windows narrower than c / 2), visit k
 /// (0-based) in [L_k, L_k + w] with w = c - (b - a) / m,
 /// L_k = a + c - w + k (c - w). Consecutive visits are at most c apart, the first by a + c, the last
-/// from b on, so every t in [a, b] sees a visit within [t, t + c]. Empty when c <= 0 or more than
-/// `max_visits` would be needed.
+/// from b on, so every t in [a, b] sees a visit within [t, t + c]. c = inf (`G[a,b] F R`): one visit
+/// in [b, inf). Empty when c <= 0 or more than `max_visits` would be needed.
 inline std::vector<std::pair<double, double>> recurrence_windows(double a, double b, double c,
                                                                  std::size_t max_visits = kMaxTemplateGoals) {
   std::vector<std::pair<double, double>> out;
-  if (!(c > 0) || !std::isfinite(b) || b < a || (b - a) / c >= static_cast<double>(max_visits)) return out;
+  if (!(c > 0) || !std::isfinite(b) || !(b >= a)) return out;
+  if (std::isinf(c)) {  // (b - a) / c = 0 below would give w = inf and windows of inf - inf = NaN
+    out.emplace_back(b, c);
+    return out;
+  }
+  if ((b - a) / c >= static_cast<double>(max_visits)) return out;
   auto m = static_cast<std::size_t>(std::floor((b - a) / c)) + 1;
   // Windows narrower than c / 2 are hard to meet, above all for two recurrences at once (both
   // regions in the same narrow windows): one more visit widens them.
@@ -210,9 +217,12 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
   } else if (n.kind == Kind::Always && std::isfinite(n.interval.b)) {
     const int inner = f.child(id, 0);
     const stl::Node& m = f.node(inner);
-    if (m.kind != Kind::Eventually || m.interval.a != 0.0) return out;
+    if (m.kind != Kind::Eventually) return out;
+    // G[a,b] F[c,d]: every t in [a,b] needs a visit in [t+c, t+d], i.e. every s = t + c in
+    // [a+c, b+c] one in [s, s + (d-c)]: the recurrence with F[0, d-c], shifted by c.
+    const double c = m.interval.a;
     if (const auto r = stl::detail::region_of(f, f.child(inner, 0), xi, yi))
-      for (const auto& [lo, hi] : recurrence_windows(n.interval.a, n.interval.b, m.interval.b))
+      for (const auto& [lo, hi] : recurrence_windows(n.interval.a + c, n.interval.b + c, m.interval.b - c))
         add(*r, lo, hi, Template::Recurrence, 0.0);
   }
   return out;
