@@ -218,6 +218,26 @@ TEST_CASE("a result that satisfies only offline still has its first-solution tim
   REQUIRE(doc["time_to_first_solution"].is_number());
 }
 
+TEST_CASE("an infinite cost is written as null, the robustness as a number", "[e2e][planner]") {
+  // `false | F[5,20] A` is F[5,20] A, but the paper's cost sees the `false`: every node's star
+  // robustness is -inf, so J = -min(rho_bar, 0) = inf along every path. FORMATS.md's checker takes a
+  // finite number or null for `cost` ("inf" is for robustness only).
+  lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8));
+  const lgsst::dynamics::Ackermann car(0.4, {0.0, 1.5}, {-0.5, 0.5});
+  lgsst::PlannerOptions o;
+  o.max_iterations = 20000;
+  o.time_limit = 60;
+  o.stop_at_first = true;
+  const auto r =
+      lgsst::plan(car, ws, Eigen::Vector3d(2, 2, 0), "false | F[5,20](dist((x,y),(9,5)) <= 0.5)", o);
+  REQUIRE(r.satisfied);
+  REQUIRE(std::isinf(r.cost));
+  const auto doc = lgsst::io::result_json(car, r, "false-operand", 1);
+  REQUIRE(doc["cost"].is_null());
+  REQUIRE(doc["robustness"].is_number());
+  REQUIRE(doc["robustness"].get<double>() == r.robustness);
+}
+
 TEST_CASE("a guided tree turns onto its lead path when the car starts facing away from it",
           "[e2e][planner]") {
   // The generated problem sweep-5100 (docs/benchmarks.md, "Room to turn at the start"): a 25 x 9 m

@@ -45,7 +45,10 @@ nlohmann::json result_json(const D& dynamics, const PlanResult<D>& r, const std:
   out["seed"] = seed;
   out["satisfied"] = r.satisfied;
   out["robustness"] = number(r.robustness);
-  out["cost"] = number(r.cost);
+  // FORMATS.md gives `cost` as a number (its checker takes a finite number or null): an infinite cost
+  // (the paper's J = -min(rho_bar, 0) of a node whose star robustness is -inf, e.g. under a `false`
+  // operand) is written as null.
+  out["cost"] = std::isfinite(r.cost) ? json(r.cost) : json(nullptr);
   const PlanStatistics& st = r.statistics;
   const Trajectory<D>& tr = r.trajectory;
   out["time_to_first_solution"] =
