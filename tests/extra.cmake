@@ -146,5 +146,11 @@ if(LGSST_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/lgsst-plan.cp
                      "$<TARGET_FILE:lgsst-plan>" "${CMAKE_CURRENT_BINARY_DIR}/sweep" 6000 40 --det
                      --stl-eval "$<TARGET_FILE:lgsst-stl-eval>")
     set_tests_properties("sweep:generated" PROPERTIES TIMEOUT 600 LABELS sweep)
+    # 40 problems of the nested generator (random formula trees, every operator and window kind), the same checks.
+    add_test(NAME "sweep:nested"
+             COMMAND Python3::Interpreter "${PROJECT_SOURCE_DIR}/tests/tools/sweep.py" check
+                     "$<TARGET_FILE:lgsst-plan>" "${CMAKE_CURRENT_BINARY_DIR}/sweep-nested" 1 40 --det --nested
+                     --stl-eval "$<TARGET_FILE:lgsst-stl-eval>")
+    set_tests_properties("sweep:nested" PROPERTIES TIMEOUT 600 LABELS sweep)
   endif()
 endif()

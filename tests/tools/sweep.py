@@ -6,16 +6,21 @@ is always the same problem (its own random stream, seeded from I). A problem has
 with 0-10 boxes, discs and polygons, or (one in five) a ROS map_server PGM map; one of the four robot
 models; and a conjunction of 1-4 parts drawn from reach, either-or, reach-and-stay, until, patrol,
 keep-out, timed keep-out, stay-within, implication and speed bounds, with goals written in the four
-spellings of a disc or square the fragment reads.
+spellings of a disc or square the fragment reads. With --nested (twenty-fifth session) the
+specification is instead a conjunction of 1-3 random formula trees of depth 1-3 over F, G, U (with
+bounded, unbounded, [a,inf] and [a,a] windows), !, &, | and ->, whose leaves are discs, boxes,
+half-planes, speed bounds and the constants; the robots are the four models on a 6-20 m workspace
+with 0-4 boxes and discs. Problem I of one generator is unrelated to problem I of the other.
 
-    sweep.py generate OUT FIRST COUNT [--det]      write OUT/pI.json (and the maps they load)
-    sweep.py check PLAN OUT FIRST COUNT [--det] [--validate V] [--stl-eval E]
+    sweep.py generate OUT FIRST COUNT [--det] [--nested]      write OUT/pI.json (and the maps they load)
+    sweep.py check PLAN OUT FIRST COUNT [--det] [--nested] [--validate V] [--stl-eval E]
         plan each problem with its own planner block and report anomalies: a crash, a hang, an exit
-        status that disagrees with "satisfied", a run well over its time limit, a result that V
+        status that disagrees with "satisfied", a run well over its time limit, a robustness or cost
+        that is not a number as FORMATS.md writes them, a result that V
         (e.g. ../shared/tools/validate.py) rejects, a robustness that lgsst-stl-eval E does not
         reproduce from the result's samples, and with --det (max_iterations instead of a time limit)
         a second run whose result differs
-    sweep.py first PLAN OUT FIRST COUNT [--time-limit 2] [--seeds 1,2] [--algorithm lg-sst-stl]
+    sweep.py first PLAN OUT FIRST COUNT [--nested] [--time-limit 2] [--seeds 1,2] [--algorithm lg-sst-stl]
         one CSV line per problem: the first-solution time per seed ("-" = not satisfied), tagged g
         when a guided job of the portfolio won and u when its unguided job did
         (docs/bench/turn-room-nineteenth.csv was made with this at 2 s, seeds 1,2, problems 5000-5199)
@@ -227,8 +232,91 @@ def make(i, out, det=False):
             "planner": planner}
 
 
-def write(i, out, det):
-    p = make(i, out, det)
+def make_nested(i, out, det=False):
+    """Problem number i of the nested generator: formula trees of any shape, or None (no free start)."""
+    R = random.Random(7919 * i + 5)  # its own stream: problem i is not sweep-i
+    W, H = R.uniform(6, 20), R.uniform(6, 16)
+    model = R.choice(["ackermann", "unicycle", "double-integrator", "second-order-car", "ackermann"])
+    rad = R.choice([0, 0, 0.15])
+    robot = {"model": model, "radius": rad}
+    if model in ("ackermann", "second-order-car"):
+        robot["wheelbase"] = 0.4; robot["speed"] = [0, 1.5]; robot["steering"] = [-0.5, 0.5]
+    if model == "unicycle":
+        robot["speed"] = [0, 1.5]; robot["turn_rate"] = [-1, 1]
+    if model == "double-integrator":
+        robot["velocity"] = [-1, 1]; robot["acceleration"] = [-1, 1]
+    if model == "second-order-car":
+        robot["acceleration"] = [-1, 1]; robot["steering_rate"] = [-1, 1]
+    obs = []
+    for _ in range(R.randint(0, 4)):
+        cx, cy, s = R.uniform(0, W), R.uniform(0, H), R.uniform(0.3, 2)
+        if R.random() < 0.5:
+            obs.append({"type": "box", "min": [cx, cy], "max": [cx + s, cy + s]})
+        else:
+            obs.append({"type": "circle", "center": [cx, cy], "radius": s / 2})
+    def free(px, py, m):
+        if not (rad + m < px < W - rad - m and rad + m < py < H - rad - m): return False
+        for o in obs:
+            if o["type"] == "box":
+                dx = max(o["min"][0] - px, 0, px - o["max"][0]); dy = max(o["min"][1] - py, 0, py - o["max"][1])
+                if math.hypot(dx, dy) <= rad + m: return False
+            elif math.hypot(px - o["center"][0], py - o["center"][1]) <= o["radius"] + rad + m: return False
+        return True
+    def pt(m=0.3):
+        for _ in range(1000):
+            p = (R.uniform(0, W), R.uniform(0, H))
+            if free(*p, m): return p
+        return (W / 2, H / 2)
+    s = pt(0.3)
+    if not free(*s, 0.05): return None
+    start = [s[0], s[1]]
+    if model in ("ackermann", "unicycle"): start.append(R.uniform(-3, 3))
+    if model == "second-order-car": start += [R.uniform(-3, 3), 0.0, 0.0]
+    if model == "double-integrator": start += [0.0, 0.0]
+    def window():
+        k = R.random()
+        if k < 0.1: return ""
+        a = R.choice([0, 0, R.uniform(0, 10)])
+        if k < 0.15: return f"[{f(a)},inf]"
+        if k < 0.2: return f"[{f(a)},{f(a)}]"
+        return f"[{f(a)},{f(a + R.uniform(0.5, 25))}]"
+    def atom():
+        k = R.random()
+        g = pt(0.2); r = R.uniform(0.3, 1.5)
+        if k < 0.45: return f"dist((x,y),({f(g[0])},{f(g[1])})) <= {f(r)}"
+        if k < 0.65: return f"(x >= {f(g[0]-r)} & x <= {f(g[0]+r)} & y >= {f(g[1]-r)} & y <= {f(g[1]+r)})"
+        if k < 0.8: return R.choice([f"x >= {f(g[0])}", f"x <= {f(g[0])}", f"y >= {f(g[1])}", f"y < {f(g[1])}"])
+        if k < 0.9:
+            if model == "double-integrator": return f"abs(vx) + abs(vy) <= {f(R.uniform(0.2, 1.5))}"
+            if model == "second-order-car": return f"v <= {f(R.uniform(0.2, 1.5))}"
+            return f"min(x - {f(g[0])}, y - {f(g[1])}) >= 0"
+        if k < 0.95: return f"max(abs(x - {f(g[0])}), abs(y - {f(g[1])})) <= {f(r)}"
+        return R.choice(["true", "false"])
+    def phi(d):
+        if d == 0: return atom()
+        k = R.random()
+        if k < 0.22: return f"F{window()}({phi(d - 1)})"
+        if k < 0.40: return f"G{window()}({phi(d - 1)})"
+        if k < 0.50: return f"({phi(d - 1)}) U{window()} ({phi(d - 1)})"
+        if k < 0.58: return f"!({phi(d - 1)})"
+        if k < 0.70: return f"({phi(d - 1)}) & ({phi(d - 1)})"
+        if k < 0.82: return f"({phi(d - 1)}) | ({phi(d - 1)})"
+        if k < 0.88: return f"({phi(d - 1)}) -> ({phi(d - 1)})"
+        return atom()
+    parts = [phi(R.randint(1, 3)) for _ in range(R.randint(1, 3))]
+    planner = {"algorithm": R.choice(["lg-sst-stl", "lg-sst-stl", "sst-stl"]), "seed": R.randint(0, 99),
+               "time_limit": R.choice([0.5, 1.0])}
+    if R.random() < 0.3: planner["stop_at_first"] = True
+    if det:
+        planner["max_iterations"] = R.choice([2000, 8000]); planner["time_limit"] = 120
+    ws = {"x": [0, W], "y": [0, H]}
+    if obs: ws["obstacles"] = obs
+    return {"name": f"nested-{i}", "workspace": ws, "robot": robot, "start": start,
+            "spec": " & ".join(f"({p})" for p in parts), "planner": planner}
+
+
+def write(i, out, det, nested=False):
+    p = (make_nested if nested else make)(i, out, det)
     if p is None:
         return None
     pf = os.path.join(out, f"p{i}.json")
@@ -251,6 +339,17 @@ def without_timings(path):
     if d is None:
         return None
     return json.dumps({k: v for k, v in d.items() if "time" not in k or k == "trajectory"}, sort_keys=True)
+
+
+def number_fields(r):
+    """What breaks FORMATS.md's numbers in result r: robustness a number or "inf"/"-inf", cost a finite
+    number or null (or "")."""
+    rho, cost = r.get("robustness"), r.get("cost")
+    if not (rho in ("inf", "-inf") or (isinstance(rho, (int, float)) and math.isfinite(rho))):
+        return f"robustness {rho!r}"
+    if not (cost is None or (isinstance(cost, (int, float)) and not isinstance(cost, bool) and math.isfinite(cost))):
+        return f"cost {cost!r} (a finite number or null)"
+    return ""
 
 
 def robustness_mismatch(stl_eval, spec, r, csv):
@@ -277,7 +376,7 @@ def check(a):
         counts[tag] = counts.get(tag, 0) + 1
 
     for i in range(a.first, a.first + a.count):
-        made = write(i, a.out, a.det)
+        made = write(i, a.out, a.det, a.nested)
         if made is None:
             continue
         p, pf = made
@@ -311,6 +410,11 @@ def check(a):
             print(f"p{i}: exit status {rc} but satisfied = {None if r is None else r.get('satisfied')}")
             anomalies += 1
             continue
+        why = number_fields(r)
+        if why:
+            print(f"p{i}: SCHEMA {why}")
+            count("schema")
+            anomalies += 1
         if a.validate:
             v = subprocess.run([sys.executable, a.validate, pf, rf], capture_output=True, text=True)
             if v.returncode != 0 or "FAIL" in v.stdout:
@@ -339,7 +443,7 @@ def first(a):
     seeds = [int(s) for s in a.seeds.split(",")]
     print("problem,model," + ",".join(f"seed{s}" for s in seeds), flush=True)
     for i in range(a.first, a.first + a.count):
-        made = write(i, a.out, False)
+        made = write(i, a.out, False, a.nested)
         if made is None:
             continue
         p, pf = made
@@ -371,6 +475,8 @@ def main():
         q.add_argument("out", help="folder for problems, maps and results (created)")
         q.add_argument("first", type=int)
         q.add_argument("count", type=int)
+        q.add_argument("--nested", action="store_true",
+                       help="the nested generator: random formula trees (F, G, U, !, &, |, -> to depth 3)")
     for q in (g, sub.choices["check"]):
         q.add_argument("--det", action="store_true", help="max_iterations instead of a time limit")
     sub.choices["check"].add_argument("--validate", help="an independent checker run as V PROBLEM RESULT")
@@ -383,7 +489,7 @@ def main():
         ap.error(f"count must be >= 0, not {a.count}")
     os.makedirs(a.out, exist_ok=True)
     if a.cmd == "generate":
-        n = sum(write(i, a.out, a.det) is not None for i in range(a.first, a.first + a.count))
+        n = sum(write(i, a.out, a.det, a.nested) is not None for i in range(a.first, a.first + a.count))
         print(f"{n} problems in {a.out}")
         return 0
     return check(a) if a.cmd == "check" else first(a)
