@@ -73,6 +73,18 @@ TEST_CASE("reach-and-stay: goal window shifted by the stay's start, dwell record
   CHECK(t.extra[0].goal.a == 3.0);
   CHECK(t.extra[0].goal.b == 6.0);
   CHECK(t.extra[0].dwell == 3.0);
+  // Stay to the end (G unbounded): the same goal without a dwell (the trajectory may end there).
+  for (const char* stay :
+       {"F[1,4](G[2,inf](dist((x,y),(1,2)) <= 0.5))", "F[1,4] G (dist((x,y),(1,2)) <= 0.5)"}) {
+    INFO(stay);
+    const auto e = compile(stay);
+    REQUIRE(e.extra.size() == 1);
+    CHECK(e.extra[0].kind == lgsst::task::Template::ReachAndStay);
+    CHECK(e.extra[0].goal.a == (std::string(stay).find("[2,inf]") != std::string::npos ? 3.0 : 1.0));
+    CHECK(e.extra[0].goal.b == (std::string(stay).find("[2,inf]") != std::string::npos ? 6.0 : 4.0));
+    CHECK(e.extra[0].dwell == 0.0);
+    CHECK(e.guidance.unguided.empty());
+  }
 }
 
 TEST_CASE("precedence: the key is a goal with the until's window", "[task][templates]") {
@@ -100,7 +112,7 @@ TEST_CASE("bounded recurrence: unrolled visits, and non-templates stay unguided"
   CHECK(t.guidance.unguided.empty());
   const auto u = compile(
       "G[0,30](F[2,2](x >= 1 & x <= 2 & y >= 1 & y <= 2)) & G[0,10](F[0,5](theta <= 1)) & "
-      "F[0,5](G(x >= 1 & x <= 2 & y >= 1 & y <= 2))");
+      "F[0,5](G(theta <= 1 & x >= 1 & x <= 2))");
   CHECK(u.extra.empty());
   CHECK(u.guidance.unguided.size() == 3);
 }

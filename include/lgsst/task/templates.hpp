@@ -4,6 +4,7 @@
 ///
 /// - reach-and-stay `F[a,b] G[c,d] R`: a goal R with window [a+c, b+c] (the stay must start then) and
 ///   a dwell of d - c (the schedule holds the robot there that long: geometric/timed_lead.hpp);
+///   `F[a,b] G[c,inf] R` (stay to the end) the same goal without a dwell;
 /// - precedence `phi U[a,b] K`: K is a goal with window [a,b] (until needs K then); when phi keeps out
 ///   of a region D (`!D`, or D's outside written out), D is K's *door*: an obstacle for the lead
 ///   path's sub-paths before K (planner/geo_planner.hpp), free after; any other phi is left to the cost;
@@ -202,10 +203,13 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
   if (n.kind == Kind::Eventually) {
     const int inner = f.child(id, 0);
     const stl::Node& m = f.node(inner);
-    if (m.kind != Kind::Always || !std::isfinite(m.interval.b)) return out;
+    if (m.kind != Kind::Always) return out;
+    // G[c,inf] (and G): stay from the visit to the end. The windows are cut at the last sample
+    // (FORMATS.md 2), so a trajectory that ends at the visit, or stays on from it, meets it: a
+    // goal with no dwell, the trajectory's last (an order that leaves R afterwards fails the check).
+    const double dwell = std::isfinite(m.interval.b) ? m.interval.b - m.interval.a : 0.0;
     if (const auto r = stl::detail::region_of(f, f.child(inner, 0), xi, yi))
-      add(*r, n.interval.a + m.interval.a, n.interval.b + m.interval.a, Template::ReachAndStay,
-          m.interval.b - m.interval.a);
+      add(*r, n.interval.a + m.interval.a, n.interval.b + m.interval.a, Template::ReachAndStay, dwell);
   } else if (n.kind == Kind::Until) {
     if (const auto r = stl::detail::region_of(f, f.child(id, 1), xi, yi)) {
       const int phi = f.child(id, 0);
