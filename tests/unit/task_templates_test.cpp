@@ -87,6 +87,39 @@ TEST_CASE("reach-and-stay: goal window shifted by the stay's start, dwell record
   }
 }
 
+TEST_CASE("nested reach: F[a,b] F[c,d] R is R in [a+c, b+d], before sequences and stays too",
+          "[task][templates]") {
+  const auto one = compile("F[0,5](F[2,10](dist((x,y),(1,2)) <= 0.5))");
+  REQUIRE(one.extra.size() == 1);
+  CHECK(one.extra[0].kind == lgsst::task::Template::Reach);
+  CHECK(one.extra[0].goal.a == 2.0);
+  CHECK(one.extra[0].goal.b == 15.0);
+  CHECK(one.guidance.unguided.empty());
+  const auto three = compile("F[0,5] F[1,2] F[3,4] (x >= 1 & x <= 2 & y >= 1 & y <= 2)");
+  REQUIRE(three.extra.size() == 1);
+  CHECK(three.extra[0].goal.a == 4.0);
+  CHECK(three.extra[0].goal.b == 11.0);
+  CHECK(three.extra[0].goal.region.min == lgsst::Vec2(1, 1));
+  // A sequence behind an F, and an F F inside a step.
+  const auto seq =
+      compile("F[0,5](F[1,3](dist((x,y),(1,2)) <= 0.5 & F[2,4] F[1,1](dist((x,y),(5,6)) <= 0.5)))");
+  REQUIRE(seq.extra.size() == 2);
+  CHECK(seq.extra[0].goal.a == 1.0);
+  CHECK(seq.extra[0].goal.b == 8.0);
+  CHECK(seq.extra[1].kind == lgsst::task::Template::Sequence);
+  CHECK(seq.extra[1].goal.a == 4.0);
+  CHECK(seq.extra[1].goal.b == 13.0);
+  CHECK(seq.extra[1].goal.region.center == lgsst::Vec2(5, 6));
+  const auto stay = compile("F[1,2] F[0,3] G[0,2](dist((x,y),(1,2)) <= 0.5)");
+  REQUIRE(stay.extra.size() == 1);
+  CHECK(stay.extra[0].kind == lgsst::task::Template::ReachAndStay);
+  CHECK(stay.extra[0].goal.a == 1.0);
+  CHECK(stay.extra[0].goal.b == 5.0);
+  CHECK(stay.extra[0].dwell == 2.0);
+  // Not a region inside: unguided as before.
+  CHECK(compile("F[0,5] F[1,2] (theta <= 1)").guidance.unguided.size() == 1);
+}
+
 TEST_CASE("precedence: the key is a goal with the until's window", "[task][templates]") {
   for (const char* text : {"(!(x >= 4.8 & x <= 5.2 & y >= 4 & y <= 6)) U[0,40] (dist((x,y),(2,8.5)) <= 0.5)",
                            "(theta <= 1) U[2,40] (x >= 1 & x <= 2 & y >= 8 & y <= 9)"}) {

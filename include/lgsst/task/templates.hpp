@@ -12,6 +12,8 @@
 ///   such that every t in [a,b] has a visit in [t, t+c] (a sufficient condition, so fully guided);
 ///   `G[a,b] F[c,d] R` is `G[a+c,b+c] F[0,d-c] R` shifted (every t in [a,b] needs a visit in
 ///   [t+c, t+d]), and `G[a,b] F[c,inf] R` needs one visit from b + c on;
+/// - nested reach `F[a,b] F[c,d] R` (any depth): R with window [a+c, b+d]; an `F` chain before a
+///   sequence or a reach-and-stay is folded the same way;
 /// - sequence `F[a,b](R1 & F[c,d] R2)`, nested to any depth (`F[a,b](R1 & F[c,d](R2 & F[e,f] R3))`):
 ///   goal R1 in [a,b], R2 in [a+c, b+d], R3 in [a+c+e, b+d+f], ... (where each can be, given when
 ///   the one before can be; the delay between consecutive visits is left to the offline check:
@@ -170,15 +172,35 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
     g.door = door;
     out.push_back(g);
   };
-  if (n.kind == Kind::Eventually && f.node(f.child(id, 0)).kind == Kind::And) {
+  // F[a,b] F[c,d] phi is F[a+c, b+d] phi (in continuous time; goals only guide): the chain folded.
+  double fa = n.interval.a, fb = n.interval.b;
+  int fbody = n.kind == Kind::Eventually ? f.child(id, 0) : -1;
+  bool folded = false;
+  while (fbody >= 0 && f.node(fbody).kind == Kind::Eventually) {
+    fa += f.node(fbody).interval.a;
+    fb += f.node(fbody).interval.b;
+    fbody = f.child(fbody, 0);
+    folded = true;
+  }
+  if (n.kind == Kind::Eventually && f.node(fbody).kind == Kind::Always) {
+    const stl::Node& m = f.node(fbody);
+    // G[c,inf] (and G): stay from the visit to the end. The windows are cut at the last sample
+    // (FORMATS.md 2), so a trajectory that ends at the visit, or stays on from it, meets it: a
+    // goal with no dwell, the trajectory's last (an order that leaves R afterwards fails the check).
+    const double dwell = std::isfinite(m.interval.b) ? m.interval.b - m.interval.a : 0.0;
+    if (const auto r = stl::detail::region_of(f, f.child(fbody, 0), xi, yi))
+      add(*r, fa + m.interval.a, fb + m.interval.a, Template::ReachAndStay, dwell);
+    return out;
+  }
+  if (n.kind == Kind::Eventually && (folded || f.node(fbody).kind == Kind::And)) {
     // Sequence: F[a,b](R1 & F[c,d](...)), each step a region and the next F, the last a region
     // (a box is itself a conjunction: the whole body is tried as a region first).
-    double a = n.interval.a, b = n.interval.b;
-    int body = f.child(id, 0);
+    double a = fa, b = fb;
+    int body = fbody;
     for (;;) {
       if (const auto r = stl::detail::region_of(f, body, xi, yi)) {
-        if (out.empty()) return out;  // F[a,b](R): the paper's reach, not a sequence
-        add(*r, a, b, Template::Sequence, 0.0);
+        if (out.empty() && !folded) return out;  // F[a,b](R): the paper's reach, not a sequence
+        add(*r, a, b, out.empty() ? Template::Reach : Template::Sequence, 0.0);
         return out;
       }
       const auto kids = f.children(body);
@@ -192,6 +214,10 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
       a += f.node(next).interval.a;
       b += f.node(next).interval.b;
       body = f.child(next, 0);
+      for (; f.node(body).kind == Kind::Eventually; body = f.child(body, 0)) {  // a step's F F, folded
+        a += f.node(body).interval.a;
+        b += f.node(body).interval.b;
+      }
     }
   }
   if (auto choice = either_or(f, id, xi, yi); choice.size() >= 2) {
@@ -200,17 +226,7 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
     out.back().alternatives = std::move(choice);
     return out;
   }
-  if (n.kind == Kind::Eventually) {
-    const int inner = f.child(id, 0);
-    const stl::Node& m = f.node(inner);
-    if (m.kind != Kind::Always) return out;
-    // G[c,inf] (and G): stay from the visit to the end. The windows are cut at the last sample
-    // (FORMATS.md 2), so a trajectory that ends at the visit, or stays on from it, meets it: a
-    // goal with no dwell, the trajectory's last (an order that leaves R afterwards fails the check).
-    const double dwell = std::isfinite(m.interval.b) ? m.interval.b - m.interval.a : 0.0;
-    if (const auto r = stl::detail::region_of(f, f.child(inner, 0), xi, yi))
-      add(*r, n.interval.a + m.interval.a, n.interval.b + m.interval.a, Template::ReachAndStay, dwell);
-  } else if (n.kind == Kind::Until) {
+  if (n.kind == Kind::Until) {
     if (const auto r = stl::detail::region_of(f, f.child(id, 1), xi, yi)) {
       const int phi = f.child(id, 0);
       const auto door = f.node(phi).kind == Kind::Not
