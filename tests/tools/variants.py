@@ -1,0 +1,102 @@
+#!/usr/bin/env python3
+"""Variants of sweep.py's generated problems that exercise one task template each (twenty-fifth session).
+
+Each takes sweep.py's problems FIRST, FIRST+1, ... in turn, rewrites one part of the specification
+and keeps the first COUNT that have such a part; every problem gets stop_at_first and a budget of
+150,000 iterations (no time limit that counts), so iterations to the first solution can be compared
+exactly between two builds (docs/benchmarks.md, "Nested templates").
+
+    variants.py delayed OUT FIRST COUNT       a patrol G[0,X] F[0,Y] R becomes G[0,X] F[c,Y] R,
+                                              c = 0.2, 0.4 or 0.6 of Y (delayed recurrence)
+    variants.py stay-end OUT FIRST COUNT      of two or more parts, the reach F[a,b] R with the latest
+                                              a becomes F[a,b] G(R) (reach and stay to the end)
+    variants.py nested-reach OUT FIRST COUNT  one reach F[a,b] R becomes F[a1,b1] F[a2,b2] R with
+                                              a1 + a2 = a, b1 + b2 = b (nested reach)
+
+Problem I is written to OUT/vI.json, with its maps.
+"""
+
+import argparse
+import json
+import os
+import random
+import re
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sweep  # noqa: E402
+
+NUM = r"([0-9.e+-]+)"
+
+
+def reaches(chunks):
+    """(index, match) of the parts that are plain reaches F[a,b](R)."""
+    out = []
+    for k, c in enumerate(chunks):
+        m = re.match(r"^F\[" + NUM + "," + NUM + r"\]\((.*)\)$", c)
+        if m and " G[" not in c and "|" not in c and "F[" not in m.group(3) and "U" not in c and "->" not in c:
+            out.append((k, m))
+    return out
+
+
+def delayed(p, i):
+    m = re.search(r"G\[0," + NUM + r"\] F\[0," + NUM + r"\]", p["spec"])
+    if not m:
+        return None
+    c = round(float(m.group(2)) * random.Random(i).choice([0.2, 0.4, 0.6]), 2)
+    return p["spec"].replace(m.group(0), f"G[0,{m.group(1)}] F[{c},{m.group(2)}]", 1)
+
+
+def stay_end(p, i):
+    chunks = re.split(r" & (?=F\[)", p["spec"])
+    rs = reaches(chunks)
+    if len(chunks) < 2 or not rs:
+        return None
+    k, m = max(rs, key=lambda km: (float(km[1].group(1)), km[0]))
+    chunks[k] = f"F[{m.group(1)},{m.group(2)}] G({m.group(3)})"
+    return " & ".join(chunks)
+
+
+def nested_reach(p, i):
+    chunks = re.split(r" & (?=F\[)", p["spec"])
+    rs = reaches(chunks)
+    if not rs:
+        return None
+    R = random.Random(i)
+    k, m = R.choice(rs)
+    a, b = float(m.group(1)), float(m.group(2))
+    a1 = round(a * R.uniform(0, 1), 3)
+    b1 = round(R.uniform(0.2, 0.8) * (b - a) + a1, 3) if b > a else a1
+    a2, b2 = round(a - a1, 3), round(b - b1, 3)
+    if b2 < a2:
+        return None
+    chunks[k] = f"F[{a1},{b1}] F[{a2},{b2}]({m.group(3)})"
+    return " & ".join(chunks)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("kind", choices=["delayed", "stay-end", "nested-reach"])
+    ap.add_argument("out")
+    ap.add_argument("first", type=int)
+    ap.add_argument("count", type=int)
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    rewrite = {"delayed": delayed, "stay-end": stay_end, "nested-reach": nested_reach}[a.kind]
+    n, i = 0, a.first
+    while n < a.count and i < a.first + 100 * max(a.count, 1):
+        p = sweep.make(i, a.out, False)
+        spec = rewrite(p, i) if p is not None else None
+        if spec is not None:
+            p["spec"], p["name"] = spec, f"{a.kind}-{i}"
+            p["planner"] = {"stop_at_first": True, "max_iterations": 150000, "time_limit": 600}
+            with open(os.path.join(a.out, f"v{i}.json"), "w") as fh:
+                json.dump(p, fh, indent=1)
+            n += 1
+        i += 1
+    print(f"{n} problems in {a.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
