@@ -62,6 +62,20 @@ TEST_CASE("compile_task labels each goal with the template it comes from", "[pla
   }
 }
 
+TEST_CASE("compile_task labels a stay to the end and the nested templates' goals", "[planner]") {
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(12, 8));
+  const auto spec = parse(
+      "F[0,5] F[1,15](dist((x,y),(5,4)) <= 0.3) & F[20,30](G(dist((x,y),(9,2)) <= 0.5)) & "
+      "G[0,10](F[2,inf](dist((x,y),(2,6)) <= 0.5))");
+  const auto task = lgsst::compile_task(kCar, ws, spec, Vec2(0.5, 4));
+  REQUIRE(task.goals.size() == 3);
+  CHECK(task.goal_labels[0] == "G0 [1,20]");
+  CHECK(task.goal_labels[1] == "G1 [20,30] stay to the end");
+  CHECK(task.goal_labels[2] == "G2 [12,inf) visit");  // an unbounded window is written [a,inf)
+  CHECK(task.dwell == std::vector<double>{0.0, 0.0, 0.0});
+  CHECK(task.unguided.empty());
+}
+
 TEST_CASE("compile_task makes the same task of any spelling of the discs and boxes", "[planner]") {
   // A user writes the distance as a square root, a squared distance or with the points swapped, and a
   // box with abs() and min(): the same goals, templates and keep-outs as with dist() and bounds.

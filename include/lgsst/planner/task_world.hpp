@@ -291,7 +291,8 @@ inline std::string window_label(std::size_t i, const TimedGoal& g) {
 }
 
 /// What each goal is, for pictures and programs (TaskWorld::goal_labels): "G<i> [a,b]", plus " stay
-/// <tau> s", " key", " visit" or " then" (a step of a sequence) for template goals. `extra` are the template
+/// <tau> s" (" stay to the end" without a dwell), " key", " visit" or " then" (a step of a sequence) for
+/// template goals. `extra` are the template
 /// goals, which come last in `goals` (task::compile).
 inline std::vector<std::string> goal_labels(std::span<const TimedGoal> goals,
                                             std::span<const task::TemplateGoal> extra) {
@@ -302,7 +303,9 @@ inline std::vector<std::string> goal_labels(std::span<const TimedGoal> goals,
     std::string label = window_label(i, g);
     if (i >= first_extra) {
       const task::TemplateGoal& t = extra[i - first_extra];
-      if (t.kind == task::Template::ReachAndStay) label += " stay " + format_significant(t.dwell, 4) + " s";
+      if (t.kind == task::Template::ReachAndStay)
+        label +=
+            t.dwell > 0 ? " stay " + format_significant(t.dwell, 4) + " s" : std::string(" stay to the end");
       if (t.kind == task::Template::Precedence) label += " key";
       if (t.kind == task::Template::Recurrence) label += " visit";
       if (t.kind == task::Template::Sequence) label += " then";
