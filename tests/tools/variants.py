@@ -12,6 +12,9 @@ exactly between two builds (docs/benchmarks.md, "Nested templates").
                                               a becomes F[a,b] G(R) (reach and stay to the end)
     variants.py nested-reach OUT FIRST COUNT  one reach F[a,b] R becomes F[a1,b1] F[a2,b2] R with
                                               a1 + a2 = a, b1 + b2 = b (nested reach)
+    variants.py disc-stay OUT FIRST COUNT     after the first reach of a disc dist((x,y),c) <= r, a
+                                              stay-within G[b+1,b+6](dist((x,y),c) <= r+1) is added
+                                              (a timed stay-within of a disc)
 
 Problem I is written to OUT/vI.json, with its maps.
 """
@@ -74,15 +77,26 @@ def nested_reach(p, i):
     return " & ".join(chunks)
 
 
+def disc_stay(p, i):
+    chunks = re.split(r" & (?=F\[)", p["spec"])
+    for k, m in reaches(chunks):
+        d = re.match(r"^dist\(\(x,y\),\(" + NUM + "," + NUM + r"\)\) <= " + NUM + "$", m.group(3))
+        if d:
+            b, r = float(m.group(2)), float(d.group(3))
+            chunks.insert(k + 1, f"G[{b + 1:.3g},{b + 6:.3g}](dist((x,y),({d.group(1)},{d.group(2)})) <= {r + 1:.3g})")
+            return " & ".join(chunks)
+    return None
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("kind", choices=["delayed", "stay-end", "nested-reach"])
+    ap.add_argument("kind", choices=["delayed", "stay-end", "nested-reach", "disc-stay"])
     ap.add_argument("out")
     ap.add_argument("first", type=int)
     ap.add_argument("count", type=int)
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    rewrite = {"delayed": delayed, "stay-end": stay_end, "nested-reach": nested_reach}[a.kind]
+    rewrite = {"delayed": delayed, "stay-end": stay_end, "nested-reach": nested_reach, "disc-stay": disc_stay}[a.kind]
     n, i = 0, a.first
     while n < a.count and i < a.first + 100 * max(a.count, 1):
         p = sweep.make(i, a.out, False)
