@@ -134,6 +134,33 @@ TEST_CASE("precedence: the key is a goal with the until's window", "[task][templ
   }
 }
 
+TEST_CASE("precedence with a next step: phi U[a,b] (K & F[c,d] R) is K in [a,b], then R in [a+c, b+d]",
+          "[task][templates]") {
+  for (const char* text :
+       {"(!(x >= 4.8 & x <= 5.2 & y >= 4 & y <= 6)) U[0,30] (dist((x,y),(9,2)) <= 0.6 & "
+        "F[0,10](dist((x,y),(2,6)) <= 0.6))",
+        "(!(x >= 4.8 & x <= 5.2 & y >= 4 & y <= 6)) U[0,30] (F[0,10](dist((x,y),(2,6)) <= 0.6) & "
+        "dist((x,y),(9,2)) <= 0.6)"}) {
+    INFO(text);
+    const auto t = compile(text);
+    REQUIRE(t.extra.size() == 2);
+    CHECK(t.extra[0].kind == lgsst::task::Template::Precedence);
+    CHECK(t.extra[0].goal.region.center == lgsst::Vec2(9, 2));
+    CHECK(t.extra[0].goal.b == 30.0);
+    REQUIRE(t.extra[0].door.has_value());
+    CHECK(t.extra[0].door->min == lgsst::Vec2(4.8, 4));
+    CHECK(t.extra[1].kind == lgsst::task::Template::Sequence);
+    CHECK(t.extra[1].goal.region.center == lgsst::Vec2(2, 6));
+    CHECK(t.extra[1].goal.a == 0.0);
+    CHECK(t.extra[1].goal.b == 40.0);
+    CHECK(!t.extra[1].door.has_value());
+    CHECK(t.guidance.unguided.empty());
+  }
+  // Anything else after K stays unguided.
+  CHECK(compile("(x >= 1) U[0,30] (dist((x,y),(9,2)) <= 0.6 & G[0,10](x >= 2))").guidance.unguided.size() ==
+        1);
+}
+
 TEST_CASE("bounded recurrence: unrolled visits, and non-templates stay unguided", "[task][templates]") {
   const auto t =
       compile("G[0,30](F[0,20](dist((x,y),(2,8)) <= 0.6)) & G[0,30](F[0,20](dist((x,y),(8,2)) <= 0.6))");

@@ -8,6 +8,7 @@
 /// - precedence `phi U[a,b] K`: K is a goal with window [a,b] (until needs K then); when phi keeps out
 ///   of a region D (`!D`, or D's outside written out), D is K's *door*: an obstacle for the lead
 ///   path's sub-paths before K (planner/geo_planner.hpp), free after; any other phi is left to the cost;
+///   `phi U[a,b] (K & F[c,d] R)` (K, then R) adds R as a sequence step in [a+c, b+d];
 /// - bounded recurrence `G[a,b] F[0,c] R`: unrolled into the fewest visits of R with fixed windows
 ///   such that every t in [a,b] has a visit in [t, t+c] (a sufficient condition, so fully guided);
 ///   `G[a,b] F[c,d] R` is `G[a+c,b+c] F[0,d-c] R` shifted (every t in [a,b] needs a visit in
@@ -227,12 +228,25 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
     return out;
   }
   if (n.kind == Kind::Until) {
-    if (const auto r = stl::detail::region_of(f, f.child(id, 1), xi, yi)) {
-      const int phi = f.child(id, 0);
-      const auto door = f.node(phi).kind == Kind::Not
-                            ? stl::detail::region_of(f, f.child(phi, 0), xi, yi)
-                            : stl::detail::region_of(f, phi, xi, yi, /*complement=*/true);
-      add(*r, n.interval.a, n.interval.b, Template::Precedence, 0.0, door);
+    const int phi = f.child(id, 0), psi = f.child(id, 1);
+    const auto door = f.node(phi).kind == Kind::Not
+                          ? stl::detail::region_of(f, f.child(phi, 0), xi, yi)
+                          : stl::detail::region_of(f, phi, xi, yi, /*complement=*/true);
+    if (const auto key = stl::detail::region_of(f, psi, xi, yi)) {
+      add(*key, n.interval.a, n.interval.b, Template::Precedence, 0.0, door);
+    } else if (const auto kids = f.children(psi); f.node(psi).kind == Kind::And && kids.size() == 2) {
+      // K and the next F, in either order: K with the door, then R as a sequence step.
+      const bool first_is_next = f.node(kids[0]).kind == Kind::Eventually;
+      const int next = first_is_next ? kids[0] : kids[1];
+      const auto k = stl::detail::region_of(f, first_is_next ? kids[1] : kids[0], xi, yi);
+      const auto then = f.node(next).kind == Kind::Eventually
+                            ? stl::detail::region_of(f, f.child(next, 0), xi, yi)
+                            : std::nullopt;
+      if (k && then) {
+        add(*k, n.interval.a, n.interval.b, Template::Precedence, 0.0, door);
+        add(*then, n.interval.a + f.node(next).interval.a, n.interval.b + f.node(next).interval.b,
+            Template::Sequence, 0.0);
+      }
     }
   } else if (n.kind == Kind::Always && std::isfinite(n.interval.b)) {
     const int inner = f.child(id, 0);
