@@ -156,6 +156,22 @@ TEST_CASE("precedence with a next step: phi U[a,b] (K & F[c,d] R) is K in [a,b],
     CHECK(!t.extra[1].door.has_value());
     CHECK(t.guidance.unguided.empty());
   }
+  // A longer sequence after K, with an F F inside a step: every step, as a sequence's.
+  const auto longer = compile(
+      "(!(x >= 4.8 & x <= 5.2 & y >= 4 & y <= 6)) U[2,30] (dist((x,y),(9,2)) <= 0.6 & "
+      "F[1,10](dist((x,y),(2,6)) <= 0.6 & F[0,5] F[1,2](dist((x,y),(2,2)) <= 0.6)))");
+  REQUIRE(longer.extra.size() == 3);
+  CHECK(longer.extra[0].kind == lgsst::task::Template::Precedence);
+  CHECK(longer.extra[0].door.has_value());
+  CHECK(longer.extra[1].kind == lgsst::task::Template::Sequence);
+  CHECK(longer.extra[1].goal.a == 3.0);
+  CHECK(longer.extra[1].goal.b == 40.0);
+  CHECK(longer.extra[2].kind == lgsst::task::Template::Sequence);
+  CHECK(longer.extra[2].goal.region.center == lgsst::Vec2(2, 2));
+  CHECK(longer.extra[2].goal.a == 4.0);
+  CHECK(longer.extra[2].goal.b == 47.0);
+  CHECK(!longer.extra[2].door.has_value());
+  CHECK(longer.guidance.unguided.empty());
   // Anything else after K stays unguided.
   CHECK(compile("(x >= 1) U[0,30] (dist((x,y),(9,2)) <= 0.6 & G[0,10](x >= 2))").guidance.unguided.size() ==
         1);

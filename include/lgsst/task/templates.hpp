@@ -8,7 +8,8 @@
 /// - precedence `phi U[a,b] K`: K is a goal with window [a,b] (until needs K then); when phi keeps out
 ///   of a region D (`!D`, or D's outside written out), D is K's *door*: an obstacle for the lead
 ///   path's sub-paths before K (planner/geo_planner.hpp), free after; any other phi is left to the cost;
-///   `phi U[a,b] (K & F[c,d] R)` (K, then R) adds R as a sequence step in [a+c, b+d];
+///   `phi U[a,b] (K & F[c,d] R)` (K, then R) adds R as a sequence step in [a+c, b+d], and a longer
+///   `K & F[c,d](R2 & F[e,f] R3)` its steps the same way as a sequence does;
 /// - bounded recurrence `G[a,b] F[0,c] R`: unrolled into the fewest visits of R with fixed windows
 ///   such that every t in [a,b] has a visit in [t, t+c] (a sufficient condition, so fully guided);
 ///   `G[a,b] F[c,d] R` is `G[a+c,b+c] F[0,d-c] R` shifted (every t in [a,b] needs a visit in
@@ -155,6 +156,40 @@ inline std::vector<TimedGoal> either_or(const stl::Formula& f, int id, std::size
   return out;
 }
 
+/// One step of a sequence: a region and the window it can be visited in.
+struct SequenceStep {
+  Region region;
+  double a = 0.0, b = 0.0;
+};
+
+/// The steps of a sequence body `body` whose first step has window [a,b]: `R1 & F[c,d](R2 & ...)`,
+/// each step a region and the next F (either order; the next F's own F chain folded), the last a
+/// region. Step k+1's window is step k's shifted by the F's bounds (where it can be, given when the
+/// one before can be). Empty when `body` is not such a chain; one step when it is a region. (A box is
+/// itself a conjunction: every body is tried as a region first.)
+inline std::vector<SequenceStep> sequence_steps(const stl::Formula& f, int body, double a, double b,
+                                                std::size_t xi, std::size_t yi) {
+  using stl::Kind;
+  std::vector<SequenceStep> out;
+  for (;;) {
+    if (const auto r = stl::detail::region_of(f, body, xi, yi)) {
+      out.push_back({*r, a, b});
+      return out;
+    }
+    const auto kids = f.children(body);
+    if (f.node(body).kind != Kind::And || kids.size() != 2) return {};
+    const bool first_is_next = f.node(kids[0]).kind == Kind::Eventually;
+    const int next = first_is_next ? kids[0] : kids[1];
+    const auto r = stl::detail::region_of(f, first_is_next ? kids[1] : kids[0], xi, yi);
+    if (f.node(next).kind != Kind::Eventually || !r) return {};
+    out.push_back({*r, a, b});
+    for (body = next; f.node(body).kind == Kind::Eventually; body = f.child(body, 0)) {
+      a += f.node(body).interval.a;
+      b += f.node(body).interval.b;
+    }
+  }
+}
+
 /// The goals of top-level conjunct `id` of `f` (one of the templates above), empty if it is none.
 inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, std::size_t xi,
                                                 std::size_t yi) {
@@ -194,32 +229,11 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
     return out;
   }
   if (n.kind == Kind::Eventually && (folded || f.node(fbody).kind == Kind::And)) {
-    // Sequence: F[a,b](R1 & F[c,d](...)), each step a region and the next F, the last a region
-    // (a box is itself a conjunction: the whole body is tried as a region first).
-    double a = fa, b = fb;
-    int body = fbody;
-    for (;;) {
-      if (const auto r = stl::detail::region_of(f, body, xi, yi)) {
-        if (out.empty() && !folded) return out;  // F[a,b](R): the paper's reach, not a sequence
-        add(*r, a, b, out.empty() ? Template::Reach : Template::Sequence, 0.0);
-        return out;
-      }
-      const auto kids = f.children(body);
-      if (f.node(body).kind != Kind::And || kids.size() != 2) return {};
-      // One child is the region, the other the next F (either order).
-      const bool first_is_next = f.node(kids[0]).kind == Kind::Eventually;
-      const int next = first_is_next ? kids[0] : kids[1];
-      const auto r = stl::detail::region_of(f, first_is_next ? kids[1] : kids[0], xi, yi);
-      if (f.node(next).kind != Kind::Eventually || !r) return {};
-      add(*r, a, b, Template::Sequence, 0.0);
-      a += f.node(next).interval.a;
-      b += f.node(next).interval.b;
-      body = f.child(next, 0);
-      for (; f.node(body).kind == Kind::Eventually; body = f.child(body, 0)) {  // a step's F F, folded
-        a += f.node(body).interval.a;
-        b += f.node(body).interval.b;
-      }
-    }
+    const auto steps = sequence_steps(f, fbody, fa, fb, xi, yi);
+    if (steps.empty() || (steps.size() == 1 && !folded)) return {};  // F[a,b](R): the paper's reach
+    for (const auto& s : steps)
+      add(s.region, s.a, s.b, steps.size() == 1 ? Template::Reach : Template::Sequence, 0.0);
+    return out;
   }
   if (auto choice = either_or(f, id, xi, yi); choice.size() >= 2) {
     add(choice.front().region, choice.front().a, choice.front().b, Template::Choice, 0.0);
@@ -234,19 +248,12 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
                           : stl::detail::region_of(f, phi, xi, yi, /*complement=*/true);
     if (const auto key = stl::detail::region_of(f, psi, xi, yi)) {
       add(*key, n.interval.a, n.interval.b, Template::Precedence, 0.0, door);
-    } else if (const auto kids = f.children(psi); f.node(psi).kind == Kind::And && kids.size() == 2) {
-      // K and the next F, in either order: K with the door, then R as a sequence step.
-      const bool first_is_next = f.node(kids[0]).kind == Kind::Eventually;
-      const int next = first_is_next ? kids[0] : kids[1];
-      const auto k = stl::detail::region_of(f, first_is_next ? kids[1] : kids[0], xi, yi);
-      const auto then = f.node(next).kind == Kind::Eventually
-                            ? stl::detail::region_of(f, f.child(next, 0), xi, yi)
-                            : std::nullopt;
-      if (k && then) {
-        add(*k, n.interval.a, n.interval.b, Template::Precedence, 0.0, door);
-        add(*then, n.interval.a + f.node(next).interval.a, n.interval.b + f.node(next).interval.b,
-            Template::Sequence, 0.0);
-      }
+    } else if (const auto steps = sequence_steps(f, psi, n.interval.a, n.interval.b, xi, yi);
+               steps.size() >= 2) {
+      // psi = K & F[c,d](...): K with the door, then the rest as sequence steps.
+      add(steps.front().region, steps.front().a, steps.front().b, Template::Precedence, 0.0, door);
+      for (std::size_t k = 1; k < steps.size(); ++k)
+        add(steps[k].region, steps[k].a, steps[k].b, Template::Sequence, 0.0);
     }
   } else if (n.kind == Kind::Always && std::isfinite(n.interval.b)) {
     const int inner = f.child(id, 0);
