@@ -15,6 +15,10 @@ exactly between two builds (docs/benchmarks.md, "Nested templates").
     variants.py until-seq OUT FIRST COUNT     of two reaches F[a1,b1] R1, F[a2,b2] R2, the specification
                                               becomes !R2 U[0,b1] (R1 & F[0,X] R2), X = max(b2 - a1, 10)
                                               (key, then door: an until whose goal is a sequence)
+    variants.py until-seq3 OUT FIRST COUNT    of three reaches, !R2 U[0,b1] (R1 & F[0,X](R2 & F[0,Y] R3)),
+                                              X as above, Y = max(b3 - a2, 10) (a longer sequence)
+    variants.py sequence OUT FIRST COUNT      of two reaches, F[a1,b1](R1 & F[0,X] R2) with X as above
+                                              replaces both (a sequence whose windows overlap)
     variants.py disc-stay OUT FIRST COUNT     after the first reach of a disc dist((x,y),c) <= r, a
                                               stay-within G[b+1,b+6](dist((x,y),c) <= r+1) is added
                                               (a timed stay-within of a disc)
@@ -90,6 +94,31 @@ def until_seq(p, i):
     return f"(!({m2.group(3)})) U[0,{b1:.3g}] (({m1.group(3)}) & F[0,{x:.3g}]({m2.group(3)}))"
 
 
+def sequence(p, i):
+    chunks = re.split(r" & (?=F\[)", p["spec"])
+    rs = reaches(chunks)
+    if len(rs) < 2:
+        return None
+    (k1, m1), (k2, m2) = rs[0], rs[1]
+    a1, b1, b2 = float(m1.group(1)), float(m1.group(2)), float(m2.group(2))
+    x = max(b2 - a1, 10.0)
+    chunks[k1] = f"F[{a1:.3g},{b1:.3g}](({m1.group(3)}) & F[0,{x:.3g}]({m2.group(3)}))"
+    del chunks[k2]
+    return " & ".join(chunks)
+
+
+def until_seq3(p, i):
+    rs = reaches(re.split(r" & (?=F\[)", p["spec"]))
+    if len(rs) < 3:
+        return None
+    (_, m1), (_, m2), (_, m3) = rs[0], rs[1], rs[2]
+    a1, b1, a2, b2, b3 = (float(m1.group(1)), float(m1.group(2)), float(m2.group(1)), float(m2.group(2)),
+                          float(m3.group(2)))
+    x, y = max(b2 - a1, 10.0), max(b3 - a2, 10.0)
+    return (f"(!({m2.group(3)})) U[0,{b1:.3g}] (({m1.group(3)}) & "
+            f"F[0,{x:.3g}](({m2.group(3)}) & F[0,{y:.3g}]({m3.group(3)})))")
+
+
 def disc_stay(p, i):
     chunks = re.split(r" & (?=F\[)", p["spec"])
     for k, m in reaches(chunks):
@@ -103,14 +132,15 @@ def disc_stay(p, i):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("kind", choices=["delayed", "stay-end", "nested-reach", "until-seq", "disc-stay"])
+    ap.add_argument("kind", choices=["delayed", "stay-end", "nested-reach", "until-seq", "until-seq3", "sequence",
+                                         "disc-stay"])
     ap.add_argument("out")
     ap.add_argument("first", type=int)
     ap.add_argument("count", type=int)
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     rewrite = {"delayed": delayed, "stay-end": stay_end, "nested-reach": nested_reach, "until-seq": until_seq,
-               "disc-stay": disc_stay}[a.kind]
+               "until-seq3": until_seq3, "sequence": sequence, "disc-stay": disc_stay}[a.kind]
     n, i = 0, a.first
     while n < a.count and i < a.first + 100 * max(a.count, 1):
         p = sweep.make(i, a.out, False)

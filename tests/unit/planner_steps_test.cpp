@@ -517,6 +517,38 @@ TEST_CASE("stay-within goals: after the goals due by the stay, lead target on th
   for (const auto& o : c2.orders) CHECK(o.order.front() == 0);  // the reach, due by 20, first
 }
 
+TEST_CASE("sequence steps: each visited after the step before it", "[planner]") {
+  // until-seq3-9903's shape (tests/tools/variants.py): the windows all open at 0, and the shortest
+  // order, G2 -> G0 -> G1, led to the last step first.
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(10, 10));
+  const Vec2 p0(4, 2);
+  const auto task = lgsst::compile_task(
+      kCar, ws,
+      parse("(!(dist((x,y),(1,4.5)) <= 0.6)) U[0,16] (dist((x,y),(2,5)) <= 0.7 & "
+            "F[0,18](dist((x,y),(1,4.5)) <= 0.6 & F[0,10](x >= 3.6 & x <= 4.7 & y >= 3.3 & y <= 4.3)))"),
+      p0);
+  REQUIRE(task.goals.size() == 3);
+  CHECK(task.step_order == std::vector<std::pair<std::size_t, std::size_t>>{{0, 1}, {1, 2}});
+  const auto c = lgsst::candidate_orders(task, p0, 1.0, far_deadline());
+  REQUIRE(c.orders.size() == 1);
+  CHECK(c.orders[0].order == std::vector<int>{0, 1, 2});
+  CHECK(c.plans.explanation.find("the next step of its sequence") != std::string::npos);
+  // A sequence beside a reach: only the steps are ordered, the reach goes anywhere.
+  const auto two =
+      lgsst::compile_task(kCar, ws,
+                          parse("F[0,30](dist((x,y),(8,8)) <= 0.5 & F[0,20](dist((x,y),(2,8)) <= 0.5)) & "
+                                "F[0,40](dist((x,y),(5,5)) <= 0.5)"),
+                          p0);
+  REQUIRE(two.goals.size() == 3);
+  REQUIRE(two.step_order.size() == 1);
+  const auto c2 = lgsst::candidate_orders(two, p0, 1.0, far_deadline());
+  CHECK(c2.orders.size() == 3);
+  for (const auto& o : c2.orders) {
+    const auto at = [&](int g) { return std::find(o.order.begin(), o.order.end(), g) - o.order.begin(); };
+    CHECK(at(static_cast<int>(two.step_order[0].first)) < at(static_cast<int>(two.step_order[0].second)));
+  }
+}
+
 TEST_CASE("stay_target: inside R, on the shortest way from the goal before to the goal after", "[planner]") {
   lgsst::Rng rng(11);
   int crossing = 0, missing = 0;

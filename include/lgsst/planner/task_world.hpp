@@ -219,6 +219,9 @@ struct TaskWorld {
     std::vector<TimedGoal> alternatives;  ///< each a region and its window
   };
   std::vector<Choice> choices;
+  /// (i, j): goals i and j are consecutive steps of one sequence (`F[a,b](R1 & F[c,d] R2)`, also
+  /// after an until's key), i the earlier: CandidatePlans visits i before j (step_precedences).
+  std::vector<std::pair<std::size_t, std::size_t>> step_order;
   /// Stay-withins `G[a,b] R` (R of bounds on x and y), R clipped to the workspace, for pictures. The lead
   /// path keeps inside R (grown inwards by kKeepOutMargin): R's outside, cut into boxes
   /// (outside_boxes), is an obstacle of lead_world when [a,b] covers the lead path from t = 0, the last
@@ -473,7 +476,7 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
   if (texts.empty()) return compile_conjunction(dynamics, workspace, spec, p0);
   std::vector<std::string> names;
   for (const auto& n : dynamics.state_names()) names.emplace_back(n);
-  TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}, {}, {}, 0, {}, {}};
+  TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}, {}, {}, {}, 0, {}, {}};
   std::exception_ptr first_error;
   auto note_unguided = [&](const std::string& text) {
     if (std::find(task.unguided.begin(), task.unguided.end(), text) == task.unguided.end())
@@ -528,7 +531,7 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
 template <Dynamics D>
 TaskWorld compile_conjunction(const D& dynamics, const world::Workspace& workspace, const stl::Formula& spec,
                               const Vec2& p0) {
-  TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}, {}, {}, 0, {}, {}};
+  TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}, {}, {}, {}, 0, {}, {}};
   const int xi = detail::signal_index(dynamics, "x");
   const int yi = detail::signal_index(dynamics, "y");
   if (xi >= 0 && yi >= 0) {
@@ -584,6 +587,10 @@ TaskWorld compile_conjunction(const D& dynamics, const world::Workspace& workspa
         if (const auto r = avoided(*t.door)) task.doors.push_back(TaskWorld::Door{*r, first_extra + j});
       if (t.kind == task::Template::Choice)
         task.choices.push_back(TaskWorld::Choice{first_extra + j, t.alternatives});
+      // A sequence's steps follow one another in `extra`, each after the one before it.
+      if (j > 0 && t.kind == task::Template::Sequence &&
+          tasks.extra[j - 1].goal.formula_node == t.goal.formula_node)
+        task.step_order.emplace_back(first_extra + j - 1, first_extra + j);
     }
     // Stay-withins: R's outside is kept out of during [a,b]; a > 0 adds the goal "in R by a".
     const std::size_t template_goals_end = task.goals.size();
@@ -697,11 +704,33 @@ inline std::vector<task::KnownPrecedence> stay_precedences(const TaskWorld& task
   return out;
 }
 
+/// The precedences of a task's sequence steps (beyond the paper): step i of a sequence before step
+/// i + 1 (TaskWorld::step_order). This drops orders, never a trajectory: one that satisfies
+/// `F[a,b](R1 & F[c,d] R2)` is in R1 at some t1 in [a,b] and in R2 at some t2 in [t1+c, t1+d], inside
+/// both goals' windows, with t1 <= t2 (c >= 0). Without it, where the windows overlap, the shortest
+/// order could lead to the later step first (a visit that meets nothing), and an until's three-step
+/// goal `!R2 U (R1 & F(R2 & F R3))` was led to R3 first.
+inline std::vector<task::KnownPrecedence> step_precedences(const TaskWorld& task) {
+  std::vector<task::KnownPrecedence> out;
+  for (const auto& [i, j] : task.step_order)
+    out.push_back({static_cast<int>(i), static_cast<int>(j), "the next step of its sequence"});
+  return out;
+}
+
+/// Every precedence the task layer knows for `goals` (one of the task's alternatives): the sequence
+/// steps' and the stay-withins'.
+inline std::vector<task::KnownPrecedence> known_precedences(const TaskWorld& task,
+                                                            std::span<const TimedGoal> goals) {
+  std::vector<task::KnownPrecedence> out = step_precedences(task);
+  for (auto& p : stay_precedences(task, goals)) out.push_back(std::move(p));
+  return out;
+}
+
 /// The candidate orders of `goals`. The search ends at `deadline` (very many unconstrained goals have
 /// more orders than any budget can enumerate; the best ones found are kept). When no order can meet
 /// the deadlines even in straight lines at top speed, the precedence-respecting orders are planned
 /// anyway: the user gets the best trajectory and satisfied = false. `known`: precedences of the task
-/// layer (stay_precedences).
+/// layer (known_precedences).
 inline OrderChoice candidate_orders(std::span<const TimedGoal> goals, const Vec2& p0, double max_speed,
                                     std::chrono::steady_clock::time_point deadline,
                                     std::vector<task::KnownPrecedence> known = {}) {
@@ -728,7 +757,7 @@ inline OrderChoice candidate_orders(const TaskWorld& task, const Vec2& p0, doubl
   const std::size_t n = task.alternatives();
   if (n <= 1)
     return candidate_orders(std::span<const TimedGoal>(task.goals), p0, max_speed, deadline,
-                            stay_precedences(task, task.goals));
+                            known_precedences(task, task.goals));
   OrderChoice all;
   const std::size_t max_orders = task::CandidateOptions{}.max_orders;
   bool any_feasible = false;
@@ -740,7 +769,7 @@ inline OrderChoice candidate_orders(const TaskWorld& task, const Vec2& p0, doubl
     }
     const std::vector<TimedGoal> goals = task.goals_of(alt);
     OrderChoice c = candidate_orders(std::span<const TimedGoal>(goals), p0, max_speed, deadline,
-                                     stay_precedences(*task.branch_of(alt).first, goals));
+                                     known_precedences(*task.branch_of(alt).first, goals));
     const bool feasible = !c.plans.orders.empty();
     // Alternatives whose orders all miss a deadline count only when no alternative has a feasible one.
     if (feasible && !any_feasible) all.orders.clear();
