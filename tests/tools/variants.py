@@ -19,6 +19,10 @@ exactly between two builds (docs/benchmarks.md, "Nested templates").
                                               X as above, Y = max(b3 - a2, 10) (a longer sequence)
     variants.py sequence OUT FIRST COUNT      of two reaches, F[a1,b1](R1 & F[0,X] R2) with X as above
                                               replaces both (a sequence whose windows overlap)
+    variants.py until-f OUT FIRST COUNT       a precedence (!D) U[0,X] (K) becomes (!D) U[0,X1] F[0,X-X1](K),
+                                              X1 = 0.3-0.8 of X (an until whose goal is a reach)
+    variants.py nested-or OUT FIRST COUNT     an either-or of two reaches F[a,b](R1) | F[c,d](R2) becomes
+                                              F[a1,b1] F[a2,b2](R1 | R2), [a,b] split as in nested-reach
     variants.py disc-stay OUT FIRST COUNT     after the first reach of a disc dist((x,y),c) <= r, a
                                               stay-within G[b+1,b+6](dist((x,y),c) <= r+1) is added
                                               (a timed stay-within of a disc)
@@ -119,6 +123,43 @@ def until_seq3(p, i):
             f"F[0,{x:.3g}](({m2.group(3)}) & F[0,{y:.3g}]({m3.group(3)})))")
 
 
+def until_f(p, i):
+    m = re.search(r"U\[0," + NUM + r"\] \(", p["spec"])
+    if not m:
+        return None
+    x = float(m.group(1))
+    x1 = round(x * random.Random(i).uniform(0.3, 0.8), 3)
+    # The until's right operand: from the "(" after U[...] to its matching ")".
+    start = m.end() - 1
+    depth = 0
+    for k in range(start, len(p["spec"])):
+        depth += {"(": 1, ")": -1}.get(p["spec"][k], 0)
+        if depth == 0:
+            break
+    operand = p["spec"][start:k + 1]
+    return p["spec"][:m.start()] + f"U[0,{x1:.6g}] F[0,{x - x1:.6g}]{operand}" + p["spec"][k + 1:]
+
+
+def split_window(a, b, R):
+    """a = a1 + a2, b = b1 + b2 with a1 <= b1, a2 <= b2 (None if it fails)."""
+    a1 = round(a * R.uniform(0, 1), 3)
+    b1 = round(R.uniform(0.2, 0.8) * (b - a) + a1, 3) if b > a else a1
+    a2, b2 = max(0.0, round(a - a1, 3)), round(b - b1, 3)  # max: no "-0.0"
+    return None if b2 < a2 else (a1, b1, a2, b2)
+
+
+def nested_or(p, i):
+    m = re.search(r"\(F\[" + NUM + "," + NUM + r"\]\((.*?)\) \| F\[" + NUM + "," + NUM + r"\]\((.*?)\)\)( &|$)",
+                  p["spec"])
+    if not m:
+        return None
+    w = split_window(float(m.group(1)), float(m.group(2)), random.Random(i))
+    if w is None:
+        return None
+    return (p["spec"][:m.start()] + f"F[{w[0]},{w[1]}] F[{w[2]},{w[3]}](({m.group(3)}) | ({m.group(6)}))" +
+            m.group(7) + p["spec"][m.end():])
+
+
 def disc_stay(p, i):
     chunks = re.split(r" & (?=F\[)", p["spec"])
     for k, m in reaches(chunks):
@@ -133,14 +174,15 @@ def disc_stay(p, i):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("kind", choices=["delayed", "stay-end", "nested-reach", "until-seq", "until-seq3", "sequence",
-                                         "disc-stay"])
+                                         "until-f", "nested-or", "disc-stay"])
     ap.add_argument("out")
     ap.add_argument("first", type=int)
     ap.add_argument("count", type=int)
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     rewrite = {"delayed": delayed, "stay-end": stay_end, "nested-reach": nested_reach, "until-seq": until_seq,
-               "until-seq3": until_seq3, "sequence": sequence, "disc-stay": disc_stay}[a.kind]
+               "until-seq3": until_seq3, "sequence": sequence,
+               "until-f": until_f, "nested-or": nested_or, "disc-stay": disc_stay}[a.kind]
     n, i = 0, a.first
     while n < a.count and i < a.first + 100 * max(a.count, 1):
         p = sweep.make(i, a.out, False)

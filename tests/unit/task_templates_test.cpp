@@ -172,6 +172,21 @@ TEST_CASE("precedence with a next step: phi U[a,b] (K & F[c,d] R) is K in [a,b],
   CHECK(longer.extra[2].goal.b == 47.0);
   CHECK(!longer.extra[2].door.has_value());
   CHECK(longer.guidance.unguided.empty());
+  // An F (chain) after the until: phi U[a,b] F[c,d] K is K in [a+c, b+d], with the door.
+  const auto later =
+      compile("(!(x >= 4.8 & x <= 5.2 & y >= 4 & y <= 6)) U[0,20] F[2,5] F[0,1](dist((x,y),(9,2)) <= 0.6)");
+  REQUIRE(later.extra.size() == 1);
+  CHECK(later.extra[0].kind == lgsst::task::Template::Precedence);
+  CHECK(later.extra[0].goal.a == 2.0);
+  CHECK(later.extra[0].goal.b == 26.0);
+  CHECK(later.extra[0].door.has_value());
+  const auto later_seq = compile(
+      "(!(x >= 4.8 & x <= 5.2 & y >= 4 & y <= 6)) U[0,20] F[2,5](dist((x,y),(9,2)) <= 0.6 & "
+      "F[0,10](dist((x,y),(2,6)) <= 0.6))");
+  REQUIRE(later_seq.extra.size() == 2);
+  CHECK(later_seq.extra[0].goal.b == 25.0);
+  CHECK(later_seq.extra[1].goal.a == 2.0);
+  CHECK(later_seq.extra[1].goal.b == 35.0);
   // Anything else after K stays unguided.
   CHECK(compile("(x >= 1) U[0,30] (dist((x,y),(9,2)) <= 0.6 & G[0,10](x >= 2))").guidance.unguided.size() ==
         1);
@@ -294,6 +309,18 @@ TEST_CASE("either-or: alternatives from F(R1 | R2 ...) and F R1 | F R2, at most 
   CHECK(b.alternatives[1].a == 5.0);
   CHECK(b.alternatives[3].region.center == lgsst::Vec2(2, 2));
   CHECK(b.alternatives[3].a == 1.0);
+  // An F chain above the disjunction, or above a disjunct's region, is folded.
+  const auto ff = compile(
+      "F[0,5] F[1,2](dist((x,y),(8,2)) <= 0.5 | dist((x,y),(2,8)) <= 0.5) & "
+      "(F[2,4] F[0,3](dist((x,y),(5,5)) <= 0.5) | F[0,3](dist((x,y),(1,1)) <= 0.5))");
+  REQUIRE(ff.extra.size() == 2);
+  CHECK(ff.guidance.unguided.empty());
+  REQUIRE(ff.extra[0].alternatives.size() == 2);
+  for (const auto& g : ff.extra[0].alternatives) CHECK((g.a == 1.0 && g.b == 7.0));
+  REQUIRE(ff.extra[1].alternatives.size() == 2);
+  CHECK(ff.extra[1].alternatives[0].a == 2.0);
+  CHECK(ff.extra[1].alternatives[0].b == 7.0);
+  CHECK(ff.extra[1].alternatives[1].b == 3.0);
   // Not either-or: a disjunct that is no region, or no reach; a single region stays the paper's goal.
   const auto u = compile(
       "F[0,20](dist((x,y),(8,2)) <= 0.5 | theta <= 1) & (F[0,30](dist((x,y),(8,8)) <= 0.5) | G[0,5](x <= 3)) "

@@ -9,13 +9,14 @@
 ///   of a region D (`!D`, or D's outside written out), D is K's *door*: an obstacle for the lead
 ///   path's sub-paths before K (planner/geo_planner.hpp), free after; any other phi is left to the cost;
 ///   `phi U[a,b] (K & F[c,d] R)` (K, then R) adds R as a sequence step in [a+c, b+d], and a longer
-///   `K & F[c,d](R2 & F[e,f] R3)` its steps the same way as a sequence does;
+///   `K & F[c,d](R2 & F[e,f] R3)` its steps the same way as a sequence does; `phi U[a,b] F[c,d] K`
+///   is K in [a+c, b+d] with the same door (kept until K: stronger than until the until's instant);
 /// - bounded recurrence `G[a,b] F[0,c] R`: unrolled into the fewest visits of R with fixed windows
 ///   such that every t in [a,b] has a visit in [t, t+c] (a sufficient condition, so fully guided);
 ///   `G[a,b] F[c,d] R` is `G[a+c,b+c] F[0,d-c] R` shifted (every t in [a,b] needs a visit in
 ///   [t+c, t+d]), and `G[a,b] F[c,inf] R` needs one visit from b + c on;
 /// - nested reach `F[a,b] F[c,d] R` (any depth): R with window [a+c, b+d]; an `F` chain before a
-///   sequence or a reach-and-stay is folded the same way;
+///   sequence, a reach-and-stay or an either-or is folded the same way;
 /// - sequence `F[a,b](R1 & F[c,d] R2)`, nested to any depth (`F[a,b](R1 & F[c,d](R2 & F[e,f] R3))`):
 ///   goal R1 in [a,b], R2 in [a+c, b+d], R3 in [a+c+e, b+d+f], ... (where each can be, given when
 ///   the one before can be; the delay between consecutive visits is left to the offline check:
@@ -116,9 +117,17 @@ inline std::vector<TimedGoal> either_or(const stl::Formula& f, int id, std::size
   using stl::Kind;
   std::vector<TimedGoal> out;
   bool all = true;
-  // The regions of the disjunction under F node `ev` (one region, or a disjunction of regions).
+  // The regions of the disjunction under F node `ev` (one region, or a disjunction of regions), an F
+  // chain below it folded (F[a,b] F[c,d] is F[a+c, b+d]).
   auto regions_under = [&](int ev) {
-    const stl::Interval& w = f.node(ev).interval;
+    double a = 0.0, b = 0.0;
+    for (; f.node(ev).kind == Kind::Eventually && f.node(f.child(ev, 0)).kind == Kind::Eventually;
+         ev = f.child(ev, 0)) {
+      a += f.node(ev).interval.a;
+      b += f.node(ev).interval.b;
+    }
+    a += f.node(ev).interval.a;
+    b += f.node(ev).interval.b;
     stl::for_each_postorder(
         f, f.child(ev, 0),
         [&](int v) {
@@ -126,8 +135,8 @@ inline std::vector<TimedGoal> either_or(const stl::Formula& f, int id, std::size
           if (const auto r = stl::detail::region_of(f, v, xi, yi)) {
             TimedGoal g;
             g.region = *r;
-            g.a = w.a;
-            g.b = w.b;
+            g.a = a;
+            g.b = b;
             out.push_back(g);
           } else {
             all = false;
@@ -136,7 +145,9 @@ inline std::vector<TimedGoal> either_or(const stl::Formula& f, int id, std::size
         [&](int v) { return all && f.node(v).kind == Kind::Or; });
   };
   const stl::Node& n = f.node(id);
-  if (n.kind == Kind::Eventually && f.node(f.child(id, 0)).kind == Kind::Or) {
+  int body = id;
+  while (f.node(body).kind == Kind::Eventually) body = f.child(body, 0);
+  if (n.kind == Kind::Eventually && f.node(body).kind == Kind::Or) {
     regions_under(id);
   } else if (n.kind == Kind::Or) {
     stl::for_each_postorder(
@@ -228,7 +239,8 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
       add(*r, fa + m.interval.a, fb + m.interval.a, Template::ReachAndStay, dwell);
     return out;
   }
-  if (n.kind == Kind::Eventually && (folded || f.node(fbody).kind == Kind::And)) {
+  if (n.kind == Kind::Eventually && (folded || f.node(fbody).kind == Kind::And) &&
+      f.node(fbody).kind != Kind::Or) {  // F F (R1 | R2): an either-or below
     const auto steps = sequence_steps(f, fbody, fa, fb, xi, yi);
     if (steps.empty() || (steps.size() == 1 && !folded)) return {};  // F[a,b](R): the paper's reach
     for (const auto& s : steps)
@@ -246,10 +258,17 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
     const auto door = f.node(phi).kind == Kind::Not
                           ? stl::detail::region_of(f, f.child(phi, 0), xi, yi)
                           : stl::detail::region_of(f, phi, xi, yi, /*complement=*/true);
-    if (const auto key = stl::detail::region_of(f, psi, xi, yi)) {
-      add(*key, n.interval.a, n.interval.b, Template::Precedence, 0.0, door);
-    } else if (const auto steps = sequence_steps(f, psi, n.interval.a, n.interval.b, xi, yi);
-               steps.size() >= 2) {
+    // phi U[a,b] F[c,d] K: K from some t' in [a,b] on, within [t'+c, t'+d], so in [a+c, b+d]; phi
+    // kept until K's visit is a stronger condition (t' <= the visit), and the precedence's own.
+    double ua = n.interval.a, ub = n.interval.b;
+    int goal = psi;
+    for (; f.node(goal).kind == Kind::Eventually; goal = f.child(goal, 0)) {
+      ua += f.node(goal).interval.a;
+      ub += f.node(goal).interval.b;
+    }
+    if (const auto key = stl::detail::region_of(f, goal, xi, yi)) {
+      add(*key, ua, ub, Template::Precedence, 0.0, door);
+    } else if (const auto steps = sequence_steps(f, goal, ua, ub, xi, yi); steps.size() >= 2) {
       // psi = K & F[c,d](...): K with the door, then the rest as sequence steps.
       add(steps.front().region, steps.front().a, steps.front().b, Template::Precedence, 0.0, door);
       for (std::size_t k = 1; k < steps.size(); ++k)
