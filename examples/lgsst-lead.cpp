@@ -198,7 +198,8 @@ int run(const Model& model, const lgsst::io::Problem& problem, const Args& args)
   // The compiled tasks (task/templates.hpp): the fragment's goals, then the templates' goals.
   lgsst::task::Tasks tasks;
   if (xi >= 0 && yi >= 0)
-    tasks = lgsst::task::compile(formula, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
+    tasks = lgsst::task::compile(formula, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi),
+                                 lgsst::stl::Clip{problem.workspace.lo(), problem.workspace.hi()});
   const Vec2 start(problem.start[0], problem.start[1]);
   // The task exactly as the planner compiles it (planner/task_world.hpp): the goals (either-or goals
   // without their alternatives outside the workspace), the lead world, doors, waits.

@@ -23,6 +23,14 @@ exactly between two builds (docs/benchmarks.md, "Nested templates").
                                               X1 = 0.3-0.8 of X (an until whose goal is a reach)
     variants.py nested-or OUT FIRST COUNT     an either-or of two reaches F[a,b](R1) | F[c,d](R2) becomes
                                               F[a1,b1] F[a2,b2](R1 | R2), [a,b] split as in nested-reach
+    variants.py response OUT FIRST COUNT      G[0,H](T -> F[0,4] R2) is added, T a disc of radius 0.8 at 0.4 of the
+                                              way from the start to the first reach's region R1, R2 the
+                                              second reach's region (a trigger to keep out of)
+    variants.py response-easy OUT FIRST COUNT the same T, but G[0,H](T -> F[0,30] R1): R1 the region the
+                                              robot is heading for anyway (a trigger that costs nothing)
+    variants.py half-plane OUT FIRST COUNT    one reach F[a,b](R) becomes F[a,b](x >= cx - r) (or x <=, y >=,
+                                              y <=: towards the workspace edge nearest R's centre):
+                                              a goal written as a half-plane (not for map workspaces)
     variants.py disc-stay OUT FIRST COUNT     after the first reach of a disc dist((x,y),c) <= r, a
                                               stay-within G[b+1,b+6](dist((x,y),c) <= r+1) is added
                                               (a timed stay-within of a disc)
@@ -160,6 +168,50 @@ def nested_or(p, i):
             m.group(7) + p["spec"][m.end():])
 
 
+def centre(region):
+    """The centre of a region as sweep.py writes it (disc, square or box), or None."""
+    v = [float(x) for x in re.findall(r"-?[0-9]+\.?[0-9]*(?:e[+-]?[0-9]+)?", region)]
+    if region.startswith("(x >=") or region.startswith("x >="):
+        return ((v[0] + v[1]) / 2, (v[2] + v[3]) / 2) if len(v) >= 4 else None
+    return (v[0], v[1]) if len(v) >= 2 else None
+
+
+def response(p, i, easy=False):
+    rs = reaches(re.split(r" & (?=F\[)", p["spec"]))
+    if len(rs) < 2:
+        return None
+    c = centre(rs[0][1].group(3))
+    if c is None:
+        return None
+    x0, y0 = p["start"][0], p["start"][1]
+    t = (x0 + 0.4 * (c[0] - x0), y0 + 0.4 * (c[1] - y0))
+    if (t[0] - x0) ** 2 + (t[1] - y0) ** 2 < 1.5 ** 2:  # the start would be in (or next to) T
+        return None
+    h = max(float(m.group(2)) for _, m in rs)
+    then = f"F[0,30]({rs[0][1].group(3)})" if easy else f"F[0,4]({rs[1][1].group(3)})"
+    return p["spec"] + f" & G[0,{h:.3g}](dist((x,y),({t[0]:.3g},{t[1]:.3g})) <= 0.8 -> {then})"
+
+
+def half_plane(p, i):
+    ws = p["workspace"]
+    if "x" not in ws:
+        return None
+    chunks = re.split(r" & (?=F\[)", p["spec"])
+    rs = reaches(chunks)
+    if not rs:
+        return None
+    k, m = random.Random(i).choice(rs)
+    c = centre(m.group(3))
+    if c is None:
+        return None
+    (x0, x1), (y0, y1) = ws["x"], ws["y"]
+    r = 0.8
+    side = min([(x1 - c[0], f"x >= {c[0] - r:.3g}"), (c[0] - x0, f"x <= {c[0] + r:.3g}"),
+                (y1 - c[1], f"y >= {c[1] - r:.3g}"), (c[1] - y0, f"y <= {c[1] + r:.3g}")])[1]
+    chunks[k] = f"F[{m.group(1)},{m.group(2)}]({side})"
+    return " & ".join(chunks)
+
+
 def disc_stay(p, i):
     chunks = re.split(r" & (?=F\[)", p["spec"])
     for k, m in reaches(chunks):
@@ -174,7 +226,8 @@ def disc_stay(p, i):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("kind", choices=["delayed", "stay-end", "nested-reach", "until-seq", "until-seq3", "sequence",
-                                         "until-f", "nested-or", "disc-stay"])
+                                         "until-f", "nested-or", "response", "response-easy", "half-plane",
+                                         "disc-stay"])
     ap.add_argument("out")
     ap.add_argument("first", type=int)
     ap.add_argument("count", type=int)
@@ -182,7 +235,9 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     rewrite = {"delayed": delayed, "stay-end": stay_end, "nested-reach": nested_reach, "until-seq": until_seq,
                "until-seq3": until_seq3, "sequence": sequence,
-               "until-f": until_f, "nested-or": nested_or, "disc-stay": disc_stay}[a.kind]
+               "until-f": until_f, "nested-or": nested_or,
+               "response": response, "response-easy": lambda p, i: response(p, i, True),
+               "half-plane": half_plane, "disc-stay": disc_stay}[a.kind]
     n, i = 0, a.first
     while n < a.count and i < a.first + 100 * max(a.count, 1):
         p = sweep.make(i, a.out, False)

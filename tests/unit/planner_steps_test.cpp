@@ -549,6 +549,28 @@ TEST_CASE("sequence steps: each visited after the step before it", "[planner]") 
   }
 }
 
+TEST_CASE("a half-plane goal: cut to the workspace, targeted on the way in", "[planner]") {
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(10, 10));
+  const Vec2 p0(1, 5);
+  const auto task =
+      lgsst::compile_task(kCar, ws, parse("F[0,30](x >= 8) & F[0,40](dist((x,y),(9,9)) <= 0.5)"), p0);
+  REQUIRE(task.goals.size() == 2);
+  CHECK(task.goals[0].region.kind == lgsst::Region::Kind::Box);
+  CHECK(task.goals[0].region.min == Vec2(8, 0));
+  CHECK(task.goals[0].region.max == Vec2(10, 10));
+  CHECK(task.unguided.empty());
+  lgsst::geometric::RrtStarOptions ropt;
+  ropt.iterations = 2000;
+  lgsst::Rng rng(3);
+  const std::vector<int> order{0, 1};
+  const auto lead = lgsst::plan_lead_path(task, task.goals, p0, order, ropt, rng);
+  // On the way to the next goal, inside the band's inside (0.5 m in), not at the band's centre (9, 5).
+  const Vec2 end = lead.subpaths()[0].back();
+  CHECK(end.x() >= 8.5 - 1e-9);
+  CHECK(end.y() > 8.0);
+  CHECK(lead.length() < 10.0);  // through the centre: 8 + 4
+}
+
 TEST_CASE("stay_target: inside R, on the shortest way from the goal before to the goal after", "[planner]") {
   lgsst::Rng rng(11);
   int crossing = 0, missing = 0;

@@ -169,6 +169,53 @@ TEST_CASE("a disc written as a distance any other way, and squares written with 
   CHECK(lgsst::stl::guidance(f, 0, 1).unguided.empty());
 }
 
+TEST_CASE("goals cut to the workspace: half-planes, strips and quadrants are goals", "[stl][fragment]") {
+  const lgsst::stl::Clip ws{Vec2(0, 0), Vec2(10, 10)};
+  const auto f = parse(
+      "F[0,10](x >= 9) & F[0,20](min(x - 3, y - 9) >= 0) & F[0,30](y >= 2 & y <= 3) & F[0,40](x + y >= 15) & "
+      "F[0,50](x >= 9 & x <= 12 & y >= 1 & y <= 2)",
+      kXYT);
+  CHECK(extract_fragment(f, 0, 1).goals.size() == 1);  // unclipped: only the bounded box
+  const auto g = extract_fragment(f, 0, 1, ws).goals;
+  REQUIRE(g.size() == 5);
+  require_box(g[0], 9, 0, 10, 10);
+  require_box(g[1], 3, 9, 10, 10);
+  require_box(g[2], 0, 2, 10, 3);
+  CHECK(g[3].region.kind == Region::Kind::Polygon);  // the triangle (5,10), (10,5), (10,10)
+  CHECK(g[3].region.contains(Vec2(9, 9)));
+  CHECK(!g[3].region.contains(Vec2(6, 6)));
+  require_box(g[4], 9, 1, 12, 2);  // a bounded box stays as written, even where it leaves the workspace
+  // Outside the workspace: no goal.
+  CHECK(extract_fragment(parse("F(x >= 11)", kXYT), 0, 1, ws).goals.empty());
+}
+
+TEST_CASE("responses: G(T -> phi) keeps the lead path out of T, nothing else does", "[stl][fragment]") {
+  const auto f = parse(
+      "G[0,20](dist((x,y),(3,3)) <= 1 -> F[0,4](x >= 8 & x <= 9 & y >= 8 & y <= 9)) & "
+      "G(x >= 1 & x <= 2 & y >= 5 & y <= 6 -> theta <= 1) & "
+      "G(theta <= 1 -> F[0,4](dist((x,y),(3,3)) <= 1)) & G(x >= 5 -> theta <= 1) & "
+      "F[0,30](dist((x,y),(8,2)) <= 0.5)",
+      kXYT);
+  const auto nf = lgsst::stl::normalize(f);
+  const auto r = lgsst::stl::response_keep_outs(nf, 0, 1);
+  REQUIRE(r.size() == 2);  // a trigger that is no region (theta, a half-plane x >= 5): none
+  CHECK(r[0].region.kind == Region::Kind::Circle);
+  CHECK(r[0].region.center == Vec2(3, 3));
+  CHECK(r[0].interval.b == 20.0);
+  CHECK(r[1].region.kind == Region::Kind::Box);
+  CHECK(r[1].region.contains(Vec2(1.5, 5.5)));
+  CHECK(std::isinf(r[1].interval.b));
+  CHECK(lgsst::stl::keep_outs(nf, 0, 1).empty());  // not keep-outs of their own
+  const auto g = lgsst::stl::guidance(f, 0, 1);
+  CHECK(g.lead_obstacles.size() == 1);   // G(...): for the whole lead path
+  CHECK(g.timed_obstacles.size() == 1);  // G[0,20] ends before the goal's window (30)
+  CHECK(g.unguided.size() == 2);
+  // A plain keep-out written as a disjunction is read whole by keep_outs, not as a response.
+  const auto box = lgsst::stl::normalize(parse("G(x <= 1 | x >= 2 | y <= 1 | y >= 2)", kXYT));
+  CHECK(lgsst::stl::keep_outs(box, 0, 1).size() == 1);
+  CHECK(lgsst::stl::response_keep_outs(box, 0, 1).empty());
+}
+
 TEST_CASE("the regions of random disc and square spellings agree with their formula's robustness",
           "[stl][fragment]") {
   // Oracle: the offline robustness of the region's formula at one sample is >= 0 exactly inside.

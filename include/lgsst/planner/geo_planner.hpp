@@ -35,26 +35,36 @@ inline std::vector<std::vector<bool>> shut_doors(const TaskWorld& task, std::spa
   return out;
 }
 
+/// Box goals wider than this (metres, on some side) are targeted on the way (plan_lead_path), not at
+/// their centre.
+inline constexpr double kWideGoal = 2.0;
+
 /// Alg. 3 for `order`: the lead path from p0 through `goals` (task.goals, or one alternative's:
 /// TaskWorld::goals_of) in that order, each sub-path planned in task.lead_world plus the doors still
 /// shut before it. Throws lgsst::Error when a sub-path cannot be planned (an order that would pass a
 /// door before its key usually cannot).
 ///
 /// Beyond the paper: the target of a stay-within's goal (its region's centre, which the sub-path leads
-/// to) is chosen for the order, on the way from the goal before to the goal after (stay_target).
+/// to) is chosen for the order, on the way from the goal before to the goal after (stay_target), and
+/// so is a wide box goal's (wider than kWideGoal on a side: a half-plane or strip cut to the
+/// workspace, a room), whose centre can lie metres off the way.
 inline geometric::LeadPath plan_lead_path(const TaskWorld& task, std::span<const TimedGoal> goals0,
                                           const Vec2& p0, std::span<const int> order,
                                           const geometric::RrtStarOptions& options, Rng& rng) {
   std::vector<TimedGoal> moved;
   std::span<const TimedGoal> goals = goals0;
   const std::size_t first_stay = goals0.size() - std::min(task.stay_goals(), goals0.size());
-  if (first_stay < goals0.size()) {
+  auto wide = [](const Region& r) {
+    return r.kind == Region::Kind::Box && (r.max - r.min).maxCoeff() > kWideGoal;
+  };
+  if (first_stay < goals0.size() ||
+      std::any_of(goals0.begin(), goals0.end(), [&](const TimedGoal& g) { return wide(g.region); })) {
     moved.assign(goals0.begin(), goals0.end());
     Vec2 from = p0;
     for (std::size_t i = 0; i < order.size(); ++i) {
       const auto g = static_cast<std::size_t>(order[i]);
       if (g >= moved.size()) break;  // LeadPath::plan names the bad order
-      if (g >= first_stay) {
+      if (g >= first_stay || wide(moved[g].region)) {
         const Vec2* next = nullptr;
         if (i + 1 < order.size() && static_cast<std::size_t>(order[i + 1]) < moved.size())
           next = &moved[static_cast<std::size_t>(order[i + 1])].region.center;

@@ -537,7 +537,8 @@ TaskWorld compile_conjunction(const D& dynamics, const world::Workspace& workspa
   if (xi >= 0 && yi >= 0) {
     const auto x = static_cast<std::size_t>(xi), y = static_cast<std::size_t>(yi);
     // Goals, keep-outs and the unguided rest, from the normalised formula (stl/normalize.hpp).
-    const task::Tasks tasks = task::compile(spec, x, y);
+    // Goals are cut to the workspace: a half-plane or a strip is a goal too (stl::Clip).
+    const task::Tasks tasks = task::compile(spec, x, y, stl::Clip{workspace.lo(), workspace.hi()});
     const stl::Fragment& fragment = tasks.guidance.fragment;
     task.goals = fragment.goals;
     task.goal_labels = goal_labels(fragment.goals, tasks.extra);

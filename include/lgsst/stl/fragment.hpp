@@ -24,6 +24,14 @@ struct Fragment {
   std::vector<int> other_conjuncts;  ///< node ids of the top-level conjuncts that are not goals
 };
 
+/// The part of the plane a goal's region is cut to: the workspace, which a trajectory never leaves,
+/// so that a goal may be written as a half-plane, a strip or a quadrant (`F(x >= 9)`: the workspace's
+/// part right of x = 9). Unbounded by default: such a region is then none (nullopt).
+struct Clip {
+  Vec2 lo = Vec2::Constant(-kInf);
+  Vec2 hi = Vec2::Constant(kInf);
+};
+
 namespace detail {
 
 /// Value of an expression subtree without signals (numbers, + - * / abs sqrt min max dist); nullopt
@@ -346,12 +354,14 @@ inline std::optional<Region> disc_of(const Formula& f, int small, int big, std::
 /// The convex polygon that the conjunction (`junction` And) or, with `complement`, the outside of the
 /// disjunction (`junction` Or, each atom read negated) of the half-planes under `id` is; nullopt when an
 /// atom is not linear in x and y, or the polygon is empty, unbounded, or has more than
-/// kMaxPolygonVertices vertices. Half-planes are clipped off a large square, counter-clockwise.
+/// kMaxPolygonVertices vertices. Half-planes are clipped off a large square (`clip`'s box where it is
+/// finite), counter-clockwise.
 inline std::optional<Region> polygon_of(const Formula& f, int id, std::size_t xi, std::size_t yi,
-                                        bool complement) {
+                                        bool complement, const Clip& within = {}) {
   const Kind junction = complement ? Kind::Or : Kind::And;
   constexpr double kFar = 1e6;
-  std::vector<Vec2> poly{Vec2(-kFar, -kFar), Vec2(kFar, -kFar), Vec2(kFar, kFar), Vec2(-kFar, kFar)};
+  const Vec2 lo = within.lo.cwiseMax(Vec2::Constant(-kFar)), hi = within.hi.cwiseMin(Vec2::Constant(kFar));
+  std::vector<Vec2> poly{lo, Vec2(hi.x(), lo.y()), hi, Vec2(lo.x(), hi.y())};
   bool ok = true;
   // Keeps the part of the polygon where ax x + ay y + c <= 0.
   auto clip = [&](const Affine& h) {
@@ -408,11 +418,12 @@ inline std::optional<Region> polygon_of(const Formula& f, int id, std::size_t xi
 
 /// The region of a goal's operand: `dist((x,y),(cx,cy)) <= r` (or `<`, `r >= dist`, `r > dist`),
 /// a conjunction of bounds on x and y giving a bounded non-empty box, or else a conjunction of
-/// half-planes linear in x and y (`x + y <= 9`, `2*x - y >= 1`) giving a bounded convex polygon. With
+/// half-planes linear in x and y (`x + y <= 9`, `2*x - y >= 1`) giving a bounded convex polygon; a box
+/// or polygon unbounded on some side is cut to `within` (a goal's region: Clip). With
 /// `complement`, the region whose outside the operand is: `dist(...) > r`, or a disjunction of negated bounds
 /// such as `x < 4 | x > 6 | y < 3 | y > 7` (the normal form of `!(box)`), in any order and on either side.
 inline std::optional<Region> region_of(const Formula& f, int id, std::size_t xi, std::size_t yi,
-                                       bool complement = false) {
+                                       bool complement = false, const Clip& within = {}) {
   const Node& n = f.node(id);
   const Kind junction = complement ? Kind::Or : Kind::And;
   if (is_comparison(n.kind)) {
@@ -432,7 +443,15 @@ inline std::optional<Region> region_of(const Formula& f, int id, std::size_t xi,
         if (ok && f.node(v).kind != junction) ok = add_box_atom(f, v, xi, yi, box, complement);
       },
       [&](int v) { return ok && f.node(v).kind == junction; });
-  if (!ok) return polygon_of(f, id, xi, yi, complement);  // some half-plane is not axis-aligned
+  if (!ok) {  // some half-plane is not axis-aligned: a polygon, cut to `within` only if unbounded
+    if (auto poly = polygon_of(f, id, xi, yi, complement)) return poly;
+    return complement ? std::nullopt : polygon_of(f, id, xi, yi, complement, within);
+  }
+  if (!complement)
+    for (int ax = 0; ax < 2; ++ax) {  // only the missing sides come from `within`: a box stays as written
+      if (!std::isfinite(box.lo[ax])) box.lo[ax] = within.lo[ax];
+      if (!std::isfinite(box.hi[ax])) box.hi[ax] = within.hi[ax];
+    }
   for (int ax = 0; ax < 2; ++ax)
     if (!std::isfinite(box.lo[ax]) || !std::isfinite(box.hi[ax]) || box.lo[ax] > box.hi[ax])
       return std::nullopt;
@@ -443,7 +462,8 @@ inline std::optional<Region> region_of(const Formula& f, int id, std::size_t xi,
 
 /// Split the top-level conjunction of `f` into timed goals (`F[a,b] region` over signals x_index,
 /// y_index: disc by dist, or box by bounds / abs()) and other conjuncts, both in source order.
-inline Fragment extract_fragment(const Formula& f, std::size_t x_index, std::size_t y_index) {
+inline Fragment extract_fragment(const Formula& f, std::size_t x_index, std::size_t y_index,
+                                 const Clip& within = {}) {
   Fragment out;
   if (f.empty() || f.root() < 0) return out;
   for_each_postorder(
@@ -452,7 +472,7 @@ inline Fragment extract_fragment(const Formula& f, std::size_t x_index, std::siz
         const Node& n = f.node(v);
         if (n.kind == Kind::And) return;
         if (n.kind == Kind::Eventually) {
-          if (const auto region = detail::region_of(f, f.child(v, 0), x_index, y_index)) {
+          if (const auto region = detail::region_of(f, f.child(v, 0), x_index, y_index, false, within)) {
             TimedGoal g;
             g.region = *region;
             g.a = n.interval.a;
@@ -507,6 +527,31 @@ inline std::vector<KeepOut> keep_outs(const Normalized& nf, std::size_t x_index,
     if (f.node(id).kind != Kind::Always) continue;
     if (auto r = detail::region_of(f, f.child(id, 0), x_index, y_index, /*complement=*/true))
       out.push_back(KeepOut{*r, f.node(id).interval, nf.origin[i]});
+  }
+  return out;
+}
+
+/// The responses among the normalised conjuncts: `G_I(!T | phi)` (`G_I(T -> phi)`, T a region, phi
+/// anything else) is met whenever the robot keeps out of T during I, so T serves as a keep-out of
+/// the lead path (a stronger condition than the response; the planned and checked formula stays the
+/// original). The first disjunct, or disjunction of disjuncts, that is a region's outside is taken. Conjuncts
+/// keep_outs() reads whole are not responses.
+inline std::vector<KeepOut> response_keep_outs(const Normalized& nf, std::size_t x_index,
+                                               std::size_t y_index) {
+  std::vector<KeepOut> out;
+  const Formula& f = nf.formula;
+  for (std::size_t i = 0; i < nf.conjuncts.size(); ++i) {
+    const int id = nf.conjuncts[i];
+    if (f.node(id).kind != Kind::Always || f.node(f.child(id, 0)).kind != Kind::Or) continue;
+    if (detail::region_of(f, f.child(id, 0), x_index, y_index, /*complement=*/true)) continue;
+    std::optional<Region> r;
+    for_each_postorder(
+        f, f.child(id, 0),
+        [&](int v) {  // postorder: the disjuncts, then the disjunctions of them (`!(box)` is one)
+          if (!r) r = detail::region_of(f, v, x_index, y_index, /*complement=*/true);
+        },
+        [&](int v) { return !r && f.node(v).kind == Kind::Or; });
+    if (r) out.push_back(KeepOut{*r, f.node(id).interval, nf.origin[i]});
   }
   return out;
 }
@@ -633,16 +678,18 @@ struct Guidance {
 };
 
 /// Goals, keep-outs and the unguided rest of `f` over signals x_index, y_index. An original top-level
-/// conjunct is guided when it is a goal, or when every piece of its normal form is a keep-out that
-/// holds for the whole lead path (`G(!A & !B)` is two of them) or a keep-out with an end, which the
-/// schedule waits for, or when it is a stay-within (stay_within_of); otherwise it is listed, as the parser
-/// prints it (FORMATS.md section 4, `unguided_conjuncts`).
-inline Guidance guidance(const Formula& f, std::size_t x_index, std::size_t y_index) {
+/// conjunct is guided when it is a goal, or when every piece of its normal form is a keep-out (or a
+/// response's trigger, response_keep_outs) that holds for the whole lead path (`G(!A & !B)` is two of them)
+/// or a keep-out with an end, which the schedule waits for, or when it is a stay-within (stay_within_of);
+/// otherwise it is listed, as the parser prints it (FORMATS.md section 4, `unguided_conjuncts`).
+inline Guidance guidance(const Formula& f, std::size_t x_index, std::size_t y_index,
+                         const Clip& within = {}) {
   Guidance g;
   if (f.empty() || f.root() < 0) return g;
-  g.fragment = extract_fragment(f, x_index, y_index);
+  g.fragment = extract_fragment(f, x_index, y_index, within);
   const Normalized nf = normalize(f);
   g.keep_outs = keep_outs(nf, x_index, y_index);
+  for (auto& k : response_keep_outs(nf, x_index, y_index)) g.keep_outs.push_back(k);
   std::vector<int> pieces(f.size(), 0), guided(f.size(), 0);
   for (int o : nf.origin) ++pieces[static_cast<std::size_t>(o)];
   for (const auto& k : g.keep_outs)

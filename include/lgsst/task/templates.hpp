@@ -113,7 +113,8 @@ inline std::vector<std::pair<double, double>> recurrence_windows(double a, doubl
 /// The alternatives of an either-or conjunct `id`: `F[a,b](R1 | R2 | ...)` gives (R_k, [a,b]) for every
 /// region R_k of the (flattened) disjunction; a disjunction of such and of reaches `F[c,d] R` gives all
 /// of theirs. Empty when any disjunct is something else.
-inline std::vector<TimedGoal> either_or(const stl::Formula& f, int id, std::size_t xi, std::size_t yi) {
+inline std::vector<TimedGoal> either_or(const stl::Formula& f, int id, std::size_t xi, std::size_t yi,
+                                        const stl::Clip& within = {}) {
   using stl::Kind;
   std::vector<TimedGoal> out;
   bool all = true;
@@ -132,7 +133,7 @@ inline std::vector<TimedGoal> either_or(const stl::Formula& f, int id, std::size
         f, f.child(ev, 0),
         [&](int v) {
           if (!all || f.node(v).kind == Kind::Or) return;
-          if (const auto r = stl::detail::region_of(f, v, xi, yi)) {
+          if (const auto r = stl::detail::region_of(f, v, xi, yi, false, within)) {
             TimedGoal g;
             g.region = *r;
             g.a = a;
@@ -179,11 +180,12 @@ struct SequenceStep {
 /// one before can be). Empty when `body` is not such a chain; one step when it is a region. (A box is
 /// itself a conjunction: every body is tried as a region first.)
 inline std::vector<SequenceStep> sequence_steps(const stl::Formula& f, int body, double a, double b,
-                                                std::size_t xi, std::size_t yi) {
+                                                std::size_t xi, std::size_t yi,
+                                                const stl::Clip& within = {}) {
   using stl::Kind;
   std::vector<SequenceStep> out;
   for (;;) {
-    if (const auto r = stl::detail::region_of(f, body, xi, yi)) {
+    if (const auto r = stl::detail::region_of(f, body, xi, yi, false, within)) {
       out.push_back({*r, a, b});
       return out;
     }
@@ -191,7 +193,7 @@ inline std::vector<SequenceStep> sequence_steps(const stl::Formula& f, int body,
     if (f.node(body).kind != Kind::And || kids.size() != 2) return {};
     const bool first_is_next = f.node(kids[0]).kind == Kind::Eventually;
     const int next = first_is_next ? kids[0] : kids[1];
-    const auto r = stl::detail::region_of(f, first_is_next ? kids[1] : kids[0], xi, yi);
+    const auto r = stl::detail::region_of(f, first_is_next ? kids[1] : kids[0], xi, yi, false, within);
     if (f.node(next).kind != Kind::Eventually || !r) return {};
     out.push_back({*r, a, b});
     for (body = next; f.node(body).kind == Kind::Eventually; body = f.child(body, 0)) {
@@ -202,8 +204,8 @@ inline std::vector<SequenceStep> sequence_steps(const stl::Formula& f, int body,
 }
 
 /// The goals of top-level conjunct `id` of `f` (one of the templates above), empty if it is none.
-inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, std::size_t xi,
-                                                std::size_t yi) {
+inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, std::size_t xi, std::size_t yi,
+                                                const stl::Clip& within = {}) {
   using stl::Kind;
   std::vector<TemplateGoal> out;
   const stl::Node& n = f.node(id);
@@ -235,19 +237,19 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
     // (FORMATS.md 2), so a trajectory that ends at the visit, or stays on from it, meets it: a
     // goal with no dwell, the trajectory's last (an order that leaves R afterwards fails the check).
     const double dwell = std::isfinite(m.interval.b) ? m.interval.b - m.interval.a : 0.0;
-    if (const auto r = stl::detail::region_of(f, f.child(fbody, 0), xi, yi))
+    if (const auto r = stl::detail::region_of(f, f.child(fbody, 0), xi, yi, false, within))
       add(*r, fa + m.interval.a, fb + m.interval.a, Template::ReachAndStay, dwell);
     return out;
   }
   if (n.kind == Kind::Eventually && (folded || f.node(fbody).kind == Kind::And) &&
       f.node(fbody).kind != Kind::Or) {  // F F (R1 | R2): an either-or below
-    const auto steps = sequence_steps(f, fbody, fa, fb, xi, yi);
+    const auto steps = sequence_steps(f, fbody, fa, fb, xi, yi, within);
     if (steps.empty() || (steps.size() == 1 && !folded)) return {};  // F[a,b](R): the paper's reach
     for (const auto& s : steps)
       add(s.region, s.a, s.b, steps.size() == 1 ? Template::Reach : Template::Sequence, 0.0);
     return out;
   }
-  if (auto choice = either_or(f, id, xi, yi); choice.size() >= 2) {
+  if (auto choice = either_or(f, id, xi, yi, within); choice.size() >= 2) {
     add(choice.front().region, choice.front().a, choice.front().b, Template::Choice, 0.0);
     for (auto& g : choice) g.formula_node = id;
     out.back().alternatives = std::move(choice);
@@ -256,7 +258,7 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
   if (n.kind == Kind::Until) {
     const int phi = f.child(id, 0), psi = f.child(id, 1);
     const auto door = f.node(phi).kind == Kind::Not
-                          ? stl::detail::region_of(f, f.child(phi, 0), xi, yi)
+                          ? stl::detail::region_of(f, f.child(phi, 0), xi, yi, false, within)
                           : stl::detail::region_of(f, phi, xi, yi, /*complement=*/true);
     // phi U[a,b] F[c,d] K: K from some t' in [a,b] on, within [t'+c, t'+d], so in [a+c, b+d]; phi
     // kept until K's visit is a stronger condition (t' <= the visit), and the precedence's own.
@@ -266,9 +268,9 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
       ua += f.node(goal).interval.a;
       ub += f.node(goal).interval.b;
     }
-    if (const auto key = stl::detail::region_of(f, goal, xi, yi)) {
+    if (const auto key = stl::detail::region_of(f, goal, xi, yi, false, within)) {
       add(*key, ua, ub, Template::Precedence, 0.0, door);
-    } else if (const auto steps = sequence_steps(f, goal, ua, ub, xi, yi); steps.size() >= 2) {
+    } else if (const auto steps = sequence_steps(f, goal, ua, ub, xi, yi, within); steps.size() >= 2) {
       // psi = K & F[c,d](...): K with the door, then the rest as sequence steps.
       add(steps.front().region, steps.front().a, steps.front().b, Template::Precedence, 0.0, door);
       for (std::size_t k = 1; k < steps.size(); ++k)
@@ -281,7 +283,7 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
     // G[a,b] F[c,d]: every t in [a,b] needs a visit in [t+c, t+d], i.e. every s = t + c in
     // [a+c, b+c] one in [s, s + (d-c)]: the recurrence with F[0, d-c], shifted by c.
     const double c = m.interval.a;
-    if (const auto r = stl::detail::region_of(f, f.child(inner, 0), xi, yi))
+    if (const auto r = stl::detail::region_of(f, f.child(inner, 0), xi, yi, false, within))
       for (const auto& [lo, hi] : recurrence_windows(n.interval.a + c, n.interval.b + c, m.interval.b - c))
         add(*r, lo, hi, Template::Recurrence, 0.0);
   }
@@ -296,15 +298,15 @@ struct Tasks {
 };
 
 /// Compiles `f` over signals xi, yi; a conjunct turned into template goals leaves the unguided list.
-inline Tasks compile(const stl::Formula& f, std::size_t xi, std::size_t yi) {
+inline Tasks compile(const stl::Formula& f, std::size_t xi, std::size_t yi, const stl::Clip& within = {}) {
   Tasks t;
-  t.guidance = stl::guidance(f, xi, yi);
+  t.guidance = stl::guidance(f, xi, yi, within);
   if (f.empty() || f.root() < 0) return t;
   std::vector<std::string> still;
   std::vector<std::string> guided_text;
   std::size_t combinations = 1;  // of the either-or alternatives so far
   for (int id : t.guidance.fragment.other_conjuncts) {
-    auto goals = template_goals(f, id, xi, yi);
+    auto goals = template_goals(f, id, xi, yi, within);
     if (goals.empty() || t.guidance.fragment.goals.size() + goals.size() > kMaxTemplateGoals) continue;
     if (goals.front().kind == Template::Choice) {
       if (combinations * goals.front().alternatives.size() > kMaxAlternatives) continue;
