@@ -571,6 +571,26 @@ TEST_CASE("a half-plane goal: cut to the workspace, targeted on the way in", "[p
   CHECK(lead.length() < 10.0);  // through the centre: 8 + 4
 }
 
+TEST_CASE("a response's trigger: a keep-out of the lead path, unguided when it holds the start",
+          "[planner]") {
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(10, 10));
+  const std::string reach = " & F[0,40](dist((x,y),(9,9)) <= 0.5)";
+  const auto away = lgsst::compile_task(
+      kCar, ws, parse("G(dist((x,y),(5,5)) <= 1 -> F[0,3](dist((x,y),(9,1)) <= 0.5))" + reach), Vec2(1, 1));
+  CHECK(away.unguided.empty());
+  CHECK(!away.lead_world.valid(Vec2(5, 5)));  // the trigger, grown, is an obstacle of the lead path
+  CHECK(away.lead_world.valid(Vec2(1, 1)));
+  // Around the start: it cannot be kept out of, so it is left to the cost and listed (FORMATS.md 4),
+  // as a keep-out that holds the start is.
+  for (const char* text :
+       {"G(dist((x,y),(1,1)) <= 1 -> F[0,3](dist((x,y),(9,1)) <= 0.5))", "G(!(dist((x,y),(1,1)) <= 1))"}) {
+    INFO(text);
+    const auto start_in = lgsst::compile_task(kCar, ws, parse(text + reach), Vec2(1, 1));
+    REQUIRE(start_in.unguided.size() == 1);
+    CHECK(start_in.lead_world.valid(Vec2(1.5, 1)));
+  }
+}
+
 TEST_CASE("stay_target: inside R, on the shortest way from the goal before to the goal after", "[planner]") {
   lgsst::Rng rng(11);
   int crossing = 0, missing = 0;

@@ -638,10 +638,14 @@ TaskWorld compile_conjunction(const D& dynamics, const world::Workspace& workspa
         }
       }
     }
-    for (const Region& bare : task.keep_out) {
-      const auto avoid = avoided(bare);
-      if (!avoid) continue;
-      add_obstacle(task.lead_world, *avoid);
+    for (std::size_t k = 0; k < task.keep_out.size(); ++k) {
+      if (const auto avoid = avoided(task.keep_out[k])) {
+        add_obstacle(task.lead_world, *avoid);
+      } else {  // it touches the start or a goal: left to the cost, as a time-varying one is above
+        const std::string text = spec.to_string(tasks.guidance.lead_obstacle_origins[k]);
+        if (std::find(task.unguided.begin(), task.unguided.end(), text) == task.unguided.end())
+          task.unguided.push_back(text);
+      }
     }
     // An either-or goal needs one alternative in the workspace: the others can never be met and are
     // dropped (a choice left with one is a plain goal).

@@ -665,9 +665,10 @@ inline std::optional<StayWithin> stay_within_of(const Formula& f, int id, std::s
 
 /// What the task layer takes from a specification for the lead path.
 struct Guidance {
-  Fragment fragment;                   ///< goals (from the original formula, as before)
-  std::vector<KeepOut> keep_outs;      ///< every keep-out of the normalised formula
-  std::vector<Region> lead_obstacles;  ///< the keep-outs that hold for every lead path (covers_lead)
+  Fragment fragment;                       ///< goals (from the original formula, as before)
+  std::vector<KeepOut> keep_outs;          ///< every keep-out of the normalised formula
+  std::vector<Region> lead_obstacles;      ///< the keep-outs that hold for every lead path (covers_lead)
+  std::vector<int> lead_obstacle_origins;  ///< per lead obstacle: node id of its original top-level conjunct
   /// The keep-outs active for part of the lead path only, with an end (`G[a,b] !R`, b finite): the lead
   /// path's schedule waits for them (geometric/timed_lead.hpp).
   std::vector<KeepOut> timed_obstacles;
@@ -696,6 +697,7 @@ inline Guidance guidance(const Formula& f, std::size_t x_index, std::size_t y_in
     if (covers_lead(k.interval, g.fragment.goals)) {
       ++guided[static_cast<std::size_t>(k.origin)];
       g.lead_obstacles.push_back(k.region);
+      g.lead_obstacle_origins.push_back(k.origin);
     } else if (std::isfinite(k.interval.b)) {
       ++guided[static_cast<std::size_t>(k.origin)];
       g.timed_obstacles.push_back(k);
