@@ -591,6 +591,36 @@ TEST_CASE("a response's trigger: a keep-out of the lead path, unguided when it h
   }
 }
 
+TEST_CASE("task-level branches that the start already breaks are not planned", "[planner]") {
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(10, 10));
+  const Vec2 p0(8, 1);
+  // nested-399's shape: the first branch's `x <= 1.44` is read at t = 0 only, and the start breaks it.
+  const auto one = lgsst::compile_task(
+      kCar, ws,
+      parse("F[0,30](dist((x,y),(2,8)) <= 0.5) & ((x <= 1.44 & F[0,20](dist((x,y),(8,8)) <= 0.5)) | "
+            "F[0,40](dist((x,y),(5,5)) <= 0.5))"),
+      p0);
+  CHECK(one.branches.empty());  // one branch left: the task is that branch
+  REQUIRE(one.goals.size() == 2);
+  CHECK(one.goals[1].region.center == Vec2(5, 5));
+  // A disjunction of regions at t = 0, or `false`: the same; one the start meets stays.
+  const auto kept = lgsst::compile_task(
+      kCar, ws,
+      parse("(((dist((x,y),(1,1)) <= 0.5 | y >= 9) & F[0,20](dist((x,y),(8,8)) <= 0.5)) | "
+            "(false & F[0,20](dist((x,y),(2,2)) <= 0.5)) | (x >= 7 & F[0,40](dist((x,y),(5,5)) <= 0.5)) | "
+            "(theta <= 9 & F[0,40](dist((x,y),(1,9)) <= 0.5)))"),
+      p0);
+  REQUIRE(kept.branches.size() == 2);
+  CHECK(kept.branches[0].goals[0].region.center == Vec2(5, 5));
+  CHECK(kept.branches[1].goals[0].region.center == Vec2(1, 9));  // theta: not decided here
+  // Every branch broken: all are kept (the result's robustness tells).
+  const auto all = lgsst::compile_task(
+      kCar, ws,
+      parse("(x <= 1 & F[0,20](dist((x,y),(8,8)) <= 0.5)) | (y >= 9 & F[0,40](dist((x,y),(5,5)) <= 0.5))"),
+      p0);
+  CHECK(all.branches.size() == 2);
+}
+
 TEST_CASE("stay_target: inside R, on the shortest way from the goal before to the goal after", "[planner]") {
   lgsst::Rng rng(11);
   int crossing = 0, missing = 0;

@@ -453,6 +453,26 @@ inline std::vector<BranchText> task_branches(const stl::Formula& f, std::size_t 
   return out;
 }
 
+/// Whether `id`, a part of a conjunction read at t = 0 only (no F, G or U below it), is false for every
+/// trajectory from `p0`: `false`, a region (cut to `within`) that p0 lies outside, a conjunction with
+/// such a part, or a disjunction of such parts. Anything else (other signals, say) may hold.
+inline bool false_at_start(const stl::Formula& f, int id, std::size_t xi, std::size_t yi,
+                           const stl::Clip& within, const Vec2& p0) {
+  using stl::Kind;
+  const stl::Node& n = f.node(id);
+  if (f.has_temporal(id)) return false;
+  if (n.kind == Kind::False) return true;
+  if (const auto r = stl::detail::region_of(f, id, xi, yi, false, within)) return r->distance(p0) > 1e-9;
+  const auto kids = f.children(id);
+  if (n.kind == Kind::And)
+    return std::any_of(kids.begin(), kids.end(),
+                       [&](int c) { return false_at_start(f, c, xi, yi, within, p0); });
+  if (n.kind == Kind::Or)
+    return std::all_of(kids.begin(), kids.end(),
+                       [&](int c) { return false_at_start(f, c, xi, yi, within, p0); });
+  return false;
+}
+
 }  // namespace detail
 
 template <Dynamics D>
@@ -472,10 +492,28 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
   const int yi = detail::signal_index(dynamics, "y");
   if (xi < 0 || yi < 0 || spec.empty() || spec.root() < 0)
     return compile_conjunction(dynamics, workspace, spec, p0);
-  const auto texts = detail::task_branches(spec, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
+  auto texts = detail::task_branches(spec, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi));
   if (texts.empty()) return compile_conjunction(dynamics, workspace, spec, p0);
   std::vector<std::string> names;
   for (const auto& n : dynamics.state_names()) names.emplace_back(n);
+  // A branch with a part read at t = 0 only that the start already breaks (`x <= 1 & F R` from
+  // x = 8) can never be met: it is not planned, unless every branch is such (then the search and
+  // the result's robustness say so). It would cost the portfolio slices for nothing.
+  std::vector<detail::BranchText> live;
+  for (const auto& b : texts) {
+    try {
+      const stl::Formula bf = stl::parse(b.text, names);
+      bool dead = false;
+      for (int c : stl::and_operands(bf, bf.root()))
+        dead =
+            dead || detail::false_at_start(bf, c, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi),
+                                           stl::Clip{workspace.lo(), workspace.hi()}, p0);
+      if (!dead) live.push_back(b);
+    } catch (const InvalidArgument&) {
+      live.push_back(b);  // the loop below reports it
+    }
+  }
+  if (!live.empty()) texts = std::move(live);
   TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}, {}, {}, {}, 0, {}, {}};
   std::exception_ptr first_error;
   auto note_unguided = [&](const std::string& text) {
