@@ -354,7 +354,7 @@ inline std::optional<Region> disc_of(const Formula& f, int small, int big, std::
 /// The convex polygon that the conjunction (`junction` And) or, with `complement`, the outside of the
 /// disjunction (`junction` Or, each atom read negated) of the half-planes under `id` is; nullopt when an
 /// atom is not linear in x and y, or the polygon is empty, unbounded, or has more than
-/// kMaxPolygonVertices vertices. Half-planes are clipped off a large square (`clip`'s box where it is
+/// kMaxPolygonVertices vertices. Half-planes are clipped off a large square (`within`'s box where it is
 /// finite), counter-clockwise.
 inline std::optional<Region> polygon_of(const Formula& f, int id, std::size_t xi, std::size_t yi,
                                         bool complement, const Clip& within = {}) {
