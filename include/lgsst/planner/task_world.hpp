@@ -453,24 +453,26 @@ inline std::vector<BranchText> task_branches(const stl::Formula& f, std::size_t 
   return out;
 }
 
+/// false_at_start below `id`, which has no F, G or U (nor has any part of it, then).
+inline bool false_at_start_atemporal(const stl::Formula& f, int id, std::size_t xi, std::size_t yi,
+                                     const stl::Clip& within, const Vec2& p0) {
+  using stl::Kind;
+  const stl::Node& n = f.node(id);
+  if (n.kind == Kind::False) return true;
+  if (const auto r = stl::detail::region_of(f, id, xi, yi, false, within)) return r->distance(p0) > 1e-9;
+  const auto kids = f.children(id);
+  auto dead = [&](int c) { return false_at_start_atemporal(f, c, xi, yi, within, p0); };
+  if (n.kind == Kind::And) return std::any_of(kids.begin(), kids.end(), dead);
+  if (n.kind == Kind::Or) return std::all_of(kids.begin(), kids.end(), dead);
+  return false;
+}
+
 /// Whether `id`, a part of a conjunction read at t = 0 only (no F, G or U below it), is false for every
 /// trajectory from `p0`: `false`, a region (cut to `within`) that p0 lies outside, a conjunction with
 /// such a part, or a disjunction of such parts. Anything else (other signals, say) may hold.
 inline bool false_at_start(const stl::Formula& f, int id, std::size_t xi, std::size_t yi,
                            const stl::Clip& within, const Vec2& p0) {
-  using stl::Kind;
-  const stl::Node& n = f.node(id);
-  if (f.has_temporal(id)) return false;
-  if (n.kind == Kind::False) return true;
-  if (const auto r = stl::detail::region_of(f, id, xi, yi, false, within)) return r->distance(p0) > 1e-9;
-  const auto kids = f.children(id);
-  if (n.kind == Kind::And)
-    return std::any_of(kids.begin(), kids.end(),
-                       [&](int c) { return false_at_start(f, c, xi, yi, within, p0); });
-  if (n.kind == Kind::Or)
-    return std::all_of(kids.begin(), kids.end(),
-                       [&](int c) { return false_at_start(f, c, xi, yi, within, p0); });
-  return false;
+  return !f.has_temporal(id) && false_at_start_atemporal(f, id, xi, yi, within, p0);
 }
 
 }  // namespace detail
@@ -496,34 +498,46 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
   if (texts.empty()) return compile_conjunction(dynamics, workspace, spec, p0);
   std::vector<std::string> names;
   for (const auto& n : dynamics.state_names()) names.emplace_back(n);
-  // A branch with a part read at t = 0 only that the start already breaks (`x <= 1 & F R` from
-  // x = 8) can never be met: it is not planned, unless every branch is such (then the search and
-  // the result's robustness say so). It would cost the portfolio slices for nothing.
-  std::vector<detail::BranchText> live;
+  // Each branch parsed once. A branch with a part read at t = 0 only that the start already breaks
+  // (`x <= 1 & F R` from x = 8) can never be met: it is not planned, unless every branch is such
+  // (then the search and the result's robustness say so). It would cost the portfolio slices for
+  // nothing.
+  struct Parsed {
+    const detail::BranchText* text = nullptr;
+    std::optional<stl::Formula> formula;
+    std::exception_ptr error;  // the parse's (reported below, as the first error of all branches)
+    bool dead = false;
+  };
+  const stl::Clip within{workspace.lo(), workspace.hi()};
+  std::vector<Parsed> parsed;
   for (const auto& b : texts) {
+    Parsed p;
+    p.text = &b;
     try {
-      const stl::Formula bf = stl::parse(b.text, names);
-      bool dead = false;
-      for (int c : stl::and_operands(bf, bf.root()))
-        dead =
-            dead || detail::false_at_start(bf, c, static_cast<std::size_t>(xi), static_cast<std::size_t>(yi),
-                                           stl::Clip{workspace.lo(), workspace.hi()}, p0);
-      if (!dead) live.push_back(b);
+      p.formula = stl::parse(b.text, names);
     } catch (const InvalidArgument&) {
-      live.push_back(b);  // the loop below reports it
+      p.error = std::current_exception();
     }
+    if (p.formula)
+      for (int c : stl::and_operands(*p.formula, p.formula->root()))
+        p.dead = p.dead || detail::false_at_start(*p.formula, c, static_cast<std::size_t>(xi),
+                                                  static_cast<std::size_t>(yi), within, p0);
+    parsed.push_back(std::move(p));
   }
-  if (!live.empty()) texts = std::move(live);
+  const bool any_live = std::any_of(parsed.begin(), parsed.end(), [](const Parsed& p) { return !p.dead; });
   TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}, {}, {}, {}, 0, {}, {}};
   std::exception_ptr first_error;
   auto note_unguided = [&](const std::string& text) {
     if (std::find(task.unguided.begin(), task.unguided.end(), text) == task.unguided.end())
       task.unguided.push_back(text);
   };
-  for (const auto& b : texts) {
+  for (const auto& p : parsed) {
+    if (p.dead && any_live) continue;
+    const detail::BranchText& b = *p.text;
     std::optional<TaskWorld> w;
     try {
-      w = compile_task(dynamics, workspace, stl::parse(b.text, names), p0);
+      if (p.error) std::rethrow_exception(p.error);
+      w = compile_task(dynamics, workspace, *p.formula, p0);
     } catch (const InvalidArgument&) {
       if (!first_error) first_error = std::current_exception();
       continue;
