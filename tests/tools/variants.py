@@ -35,6 +35,13 @@ exactly between two builds (docs/benchmarks.md, "Nested templates").
                                               stay-within G[b+1,b+6](dist((x,y),c) <= r+1) is added
                                               (a timed stay-within of a disc)
 
+    variants.py g-chain OUT FIRST COUNT       every G[a,b] becomes G[a1,b1] G[a2,b2], [a,b] split as in
+                                              nested-reach, and every G( becomes G G( (a chain of G, the same
+                                              formula in continuous time: stay-withins, keep-outs, patrols,
+                                              reach-and-stays)
+    variants.py end OUT FIRST COUNT           one reach F[a,b](R) becomes G F(R): end in R, after every
+                                              other goal (a patrol to the end)
+
 Problem I is written to OUT/vI.json, with its maps.
 """
 
@@ -223,11 +230,34 @@ def disc_stay(p, i):
     return None
 
 
+def g_chain(p, i):
+    if "G" not in p["spec"]:
+        return None
+    R = random.Random(i)
+
+    def split(m):
+        w = split_window(float(m.group(1)), float(m.group(2)), R)
+        return m.group(0) if w is None else f"G[{w[0]},{w[1]}] G[{w[2]},{w[3]}]"
+
+    spec = re.sub(r"G\[" + NUM + "," + NUM + r"\]", split, p["spec"])
+    return re.sub(r"\bG\(", "G G(", spec)
+
+
+def end(p, i):
+    chunks = re.split(r" & (?=F\[)", p["spec"])
+    rs = reaches(chunks)
+    if not rs:
+        return None
+    k, m = random.Random(i).choice(rs)
+    chunks[k] = f"G F({m.group(3)})"
+    return " & ".join(chunks)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("kind", choices=["delayed", "stay-end", "nested-reach", "until-seq", "until-seq3", "sequence",
                                          "until-f", "nested-or", "response", "response-easy", "half-plane",
-                                         "disc-stay"])
+                                         "disc-stay", "g-chain", "end"])
     ap.add_argument("out")
     ap.add_argument("first", type=int)
     ap.add_argument("count", type=int)
@@ -237,7 +267,7 @@ def main():
                "until-seq3": until_seq3, "sequence": sequence,
                "until-f": until_f, "nested-or": nested_or,
                "response": response, "response-easy": lambda p, i: response(p, i, True),
-               "half-plane": half_plane, "disc-stay": disc_stay}[a.kind]
+               "half-plane": half_plane, "disc-stay": disc_stay, "g-chain": g_chain, "end": end}[a.kind]
     n, i = 0, a.first
     while n < a.count and i < a.first + 100 * max(a.count, 1):
         p = sweep.make(i, a.out, False)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "catch.hpp"
+#include "stl_test_support.hpp"
 
 using lgsst::Region;
 using lgsst::Vec2;
@@ -214,6 +215,68 @@ TEST_CASE("responses: G(T -> phi) keeps the lead path out of T, nothing else doe
   const auto box = lgsst::stl::normalize(parse("G(x <= 1 | x >= 2 | y <= 1 | y >= 2)", kXYT));
   CHECK(lgsst::stl::keep_outs(box, 0, 1).size() == 1);
   CHECK(lgsst::stl::response_keep_outs(box, 0, 1).empty());
+}
+
+TEST_CASE("chains of G are read folded: keep-outs, responses and stay-withins of G[a,b] G[c,d]",
+          "[stl][fragment]") {
+  const auto f = parse(
+      "G[0,5] G[0,10] !(x >= 4 & x <= 5 & y >= 4 & y <= 6) & G G (dist((x,y),(8,8)) >= 1) & "
+      "G[1,2] G[3,4] (x <= 9 & y <= 9) & G[0,5] G[2,5](dist((x,y),(2,8)) <= 1 -> F[0,3](theta <= 1)) & "
+      "F[0,30](dist((x,y),(8,2)) <= 0.5)",
+      kXYT);
+  const auto g = lgsst::stl::guidance(f, 0, 1);
+  CHECK(g.unguided.empty());
+  REQUIRE(g.lead_obstacles.size() == 1);  // G G: G[0, inf], the whole lead path
+  CHECK(g.lead_obstacles[0].center == Vec2(8, 8));
+  REQUIRE(g.timed_obstacles.size() == 2);
+  CHECK(g.timed_obstacles[0].region.kind == Region::Kind::Box);
+  CHECK(g.timed_obstacles[0].interval == lgsst::stl::Interval{0, 15});
+  CHECK(g.timed_obstacles[1].region.center == Vec2(2, 8));  // the response's trigger
+  CHECK(g.timed_obstacles[1].interval == lgsst::stl::Interval{2, 10});
+  REQUIRE(g.stay_within.size() == 1);
+  CHECK(g.stay_within[0].interval == lgsst::stl::Interval{4, 6});
+  CHECK(g.stay_within[0].hi == Vec2(9, 9));
+  // A chain is read to its first node of another kind; the fold's parts.
+  const auto c = parse("G[1,2] G[0,inf] F[1,1] (x >= 1)", kXYT);
+  const auto chain = lgsst::stl::fold_chain(c, c.root(), Kind::Always);
+  CHECK(chain.depth == 2);
+  CHECK(chain.interval.a == 1.0);
+  CHECK(std::isinf(chain.interval.b));
+  CHECK(c.node(chain.body).kind == Kind::Eventually);
+  CHECK(lgsst::stl::fold_chain(c, c.root(), Kind::Eventually).depth == 0);
+}
+
+TEST_CASE("a folded G asks no less than its chain, a folded F lets no visit out (random signals)",
+          "[stl][fragment]") {
+  // On samples (FORMATS.md 2) G[a,b] G[c,d] phi looks at instants in [a+c, b+d] only, so
+  // rho(G[a+c,b+d] phi) <= rho(G[a,b] G[c,d] phi), and F the other way round: what makes the guidance
+  // read from a folded chain sound (a keep-out kept, a visit in the folded window).
+  lgsst::Rng rng(2027);
+  const char* const bounds[] = {"0", "0.25", "0.5", "1", "1.5", "2", "3"};
+  for (int trial = 0; trial < 400; ++trial) {
+    std::string w[2];
+    double lo = 0, hi = 0;
+    for (auto& iv : w) {
+      std::string a = stltest::one_of(rng, bounds), b = stltest::one_of(rng, bounds);
+      if (std::stod(a) > std::stod(b)) std::swap(a, b);
+      if (rng.bernoulli(0.2)) b = "inf";
+      lo += std::stod(a);
+      hi += b == "inf" ? stltest::kInf : std::stod(b);
+      iv = "[" + a + "," + b + "]";
+    }
+    const std::string phi = "(" + stltest::gen_pred(rng) + ")";
+    const std::string folded =
+        "[" + std::to_string(lo) + "," + (std::isinf(hi) ? "inf" : std::to_string(hi)) + "]";
+    const auto sig = stltest::gen_signal(rng, static_cast<std::size_t>(rng.uniform_int(1, 14)));
+    const std::vector<std::string> xy{"x", "y"};
+    auto rho = [&](const std::string& text) {
+      const auto f = parse(text, xy);
+      return stltest::brute(f, f.root(), sig.t, sig.v, 2)[0];
+    };
+    INFO(w[0] << " " << w[1] << " " << phi);
+    CHECK(rho("G" + folded + phi) <= rho("G" + w[0] + " G" + w[1] + phi));
+    CHECK(rho("F" + w[0] + " F" + w[1] + phi) <= rho("F" + folded + phi));
+  }
 }
 
 TEST_CASE("the regions of random disc and square spellings agree with their formula's robustness",

@@ -251,6 +251,29 @@ TEST_CASE("delayed and unbounded recurrence: G[a,b] F[c,d] is G[a+c,b+c] F[0,d-c
   }
 }
 
+TEST_CASE("chains of G: G[a,b] G[c,d] F[e,f] R is a recurrence, F G G R a reach-and-stay",
+          "[task][templates]") {
+  // G[0,10] G[0,5] F[1,7] F[0,2] R is read G[0,15] F[1,9] R: the visits of G[1,16] F[0,8].
+  const auto rec = compile("G[0,10] G[0,5] F[1,7] F[0,2] (x >= 1 & x <= 2 & y >= 1 & y <= 2)");
+  const auto w = lgsst::task::recurrence_windows(1, 16, 8);
+  REQUIRE(rec.extra.size() == w.size());
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    CHECK(rec.extra[k].kind == lgsst::task::Template::Recurrence);
+    CHECK(rec.extra[k].goal.a == w[k].first);
+    CHECK(rec.extra[k].goal.b == w[k].second);
+  }
+  CHECK(rec.guidance.unguided.empty());
+  const auto stay = compile("F[0,30] G[1,2] G[0,3] (dist((x,y),(1,2)) <= 0.5)");
+  REQUIRE(stay.extra.size() == 1);
+  CHECK(stay.extra[0].kind == lgsst::task::Template::ReachAndStay);
+  CHECK(stay.extra[0].goal.a == 1.0);
+  CHECK(stay.extra[0].goal.b == 31.0);
+  CHECK(stay.extra[0].dwell == 4.0);
+  CHECK(stay.guidance.unguided.empty());
+  // Not a region below the chain: unguided as before.
+  CHECK(compile("G[0,10] G[0,5] F[0,2] (theta <= 1)").guidance.unguided.size() == 1);
+}
+
 TEST_CASE("sequence: one goal per step, windows shifted by the delays, any depth", "[task][templates]") {
   // Box first, disc last; and box last (a box is itself a conjunction).
   for (const char* text :

@@ -32,6 +32,27 @@ struct Clip {
   Vec2 hi = Vec2::Constant(kInf);
 };
 
+/// A chain of temporal nodes of one kind folded: `F[a1,b1] F[a2,b2] phi` read as `F[a1+a2, b1+b2] phi`,
+/// `G[a1,b1] G[a2,b2] phi` as `G[a1+a2, b1+b2] phi`. Equal in continuous time; on samples the folded
+/// window holds every instant the chain looks at, so a folded G asks no less (a keep-out, stay-within
+/// or recurrence read from it is a sufficient condition), and a folded F's goal window lets no visit
+/// out. Only the guidance reads chains folded: the planned and checked formula stays as written.
+struct Chain {
+  Interval interval{0.0, 0.0};  ///< the bounds summed ([0, 0] when `id` is not of the kind)
+  int body = -1;                ///< the first node below the chain (`id` itself when it is not of the kind)
+  int depth = 0;                ///< how many nodes were folded
+};
+
+inline Chain fold_chain(const Formula& f, int id, Kind kind) {
+  Chain out;
+  for (out.body = id; f.node(out.body).kind == kind; out.body = f.child(out.body, 0)) {
+    out.interval.a += f.node(out.body).interval.a;
+    out.interval.b += f.node(out.body).interval.b;
+    ++out.depth;
+  }
+  return out;
+}
+
 namespace detail {
 
 /// Value of an expression subtree without signals (numbers, + - * / abs sqrt min max dist); nullopt
@@ -523,10 +544,10 @@ inline std::vector<KeepOut> keep_outs(const Normalized& nf, std::size_t x_index,
   std::vector<KeepOut> out;
   const Formula& f = nf.formula;
   for (std::size_t i = 0; i < nf.conjuncts.size(); ++i) {
-    const int id = nf.conjuncts[i];
-    if (f.node(id).kind != Kind::Always) continue;
-    if (auto r = detail::region_of(f, f.child(id, 0), x_index, y_index, /*complement=*/true))
-      out.push_back(KeepOut{*r, f.node(id).interval, nf.origin[i]});
+    const Chain g = fold_chain(f, nf.conjuncts[i], Kind::Always);  // G[a,b] G[c,d] !R: G[a+c, b+d] !R
+    if (g.depth == 0) continue;
+    if (auto r = detail::region_of(f, g.body, x_index, y_index, /*complement=*/true))
+      out.push_back(KeepOut{*r, g.interval, nf.origin[i]});
   }
   return out;
 }
@@ -541,17 +562,17 @@ inline std::vector<KeepOut> response_keep_outs(const Normalized& nf, std::size_t
   std::vector<KeepOut> out;
   const Formula& f = nf.formula;
   for (std::size_t i = 0; i < nf.conjuncts.size(); ++i) {
-    const int id = nf.conjuncts[i];
-    if (f.node(id).kind != Kind::Always || f.node(f.child(id, 0)).kind != Kind::Or) continue;
-    if (detail::region_of(f, f.child(id, 0), x_index, y_index, /*complement=*/true)) continue;
+    const Chain g = fold_chain(f, nf.conjuncts[i], Kind::Always);
+    if (g.depth == 0 || f.node(g.body).kind != Kind::Or) continue;
+    if (detail::region_of(f, g.body, x_index, y_index, /*complement=*/true)) continue;
     std::optional<Region> r;
     for_each_postorder(
-        f, f.child(id, 0),
+        f, g.body,
         [&](int v) {  // postorder: the disjuncts, then the disjunctions of them (`!(box)` is one)
           if (!r) r = detail::region_of(f, v, x_index, y_index, /*complement=*/true);
         },
         [&](int v) { return !r && f.node(v).kind == Kind::Or; });
-    if (r) out.push_back(KeepOut{*r, f.node(id).interval, nf.origin[i]});
+    if (r) out.push_back(KeepOut{*r, g.interval, nf.origin[i]});
   }
   return out;
 }
@@ -636,14 +657,14 @@ struct StayWithin {
   int origin = -1;  ///< node id of the top-level conjunct
 };
 
-/// The stay-within region of conjunct `id` (`G_I` of a conjunction of bounds on x and y with at least
-/// one finite, non-empty), nullopt for anything else. Discs are not stay-withins the lead path can
-/// be kept in with boxes (their outside is no union of boxes): they stay unguided.
+/// The stay-within region of conjunct `id` (`G_I`, or a chain of G folded, of a conjunction of bounds on x
+/// and y with at least one finite, non-empty), nullopt for anything else. Discs are not stay-withins the lead
+/// path can be kept in with boxes (their outside is no union of boxes): they stay unguided.
 inline std::optional<StayWithin> stay_within_of(const Formula& f, int id, std::size_t x_index,
                                                 std::size_t y_index) {
-  const Node& n = f.node(id);
-  if (n.kind != Kind::Always) return std::nullopt;
-  const int body = f.child(id, 0);
+  const Chain chain = fold_chain(f, id, Kind::Always);  // G[a,b] G[c,d] R: G[a+c, b+d] R
+  if (chain.depth == 0) return std::nullopt;
+  const int body = chain.body;
   if (!is_comparison(f.node(body).kind) && f.node(body).kind != Kind::And) return std::nullopt;
   detail::BoxBounds box;
   bool ok = true;
@@ -660,7 +681,7 @@ inline std::optional<StayWithin> stay_within_of(const Formula& f, int id, std::s
     finite = finite || std::isfinite(box.lo[ax]) || std::isfinite(box.hi[ax]);
   }
   if (!finite) return std::nullopt;
-  return StayWithin{Vec2(box.lo[0], box.lo[1]), Vec2(box.hi[0], box.hi[1]), n.interval, id};
+  return StayWithin{Vec2(box.lo[0], box.lo[1]), Vec2(box.hi[0], box.hi[1]), chain.interval, id};
 }
 
 /// What the task layer takes from a specification for the lead path.

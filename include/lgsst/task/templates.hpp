@@ -15,6 +15,8 @@
 ///   such that every t in [a,b] has a visit in [t, t+c] (a sufficient condition, so fully guided);
 ///   `G[a,b] F[c,d] R` is `G[a+c,b+c] F[0,d-c] R` shifted (every t in [a,b] needs a visit in
 ///   [t+c, t+d]), and `G[a,b] F[c,inf] R` needs one visit from b + c on;
+/// - chains of G are read folded (`G[a,b] G[c,d]` is `G[a+c, b+d]`, stl::fold_chain) in recurrences
+///   and reach-and-stays;
 /// - nested reach `F[a,b] F[c,d] R` (any depth): R with window [a+c, b+d]; an `F` chain before a
 ///   sequence, a reach-and-stay or an either-or is folded the same way;
 /// - sequence `F[a,b](R1 & F[c,d] R2)`, nested to any depth (`F[a,b](R1 & F[c,d](R2 & F[e,f] R3))`):
@@ -119,25 +121,18 @@ inline std::vector<TimedGoal> either_or(const stl::Formula& f, int id, std::size
   std::vector<TimedGoal> out;
   bool all = true;
   // The regions of the disjunction under F node `ev` (one region, or a disjunction of regions), an F
-  // chain below it folded (F[a,b] F[c,d] is F[a+c, b+d]).
+  // chain below it folded.
   auto regions_under = [&](int ev) {
-    double a = 0.0, b = 0.0;
-    for (; f.node(ev).kind == Kind::Eventually && f.node(f.child(ev, 0)).kind == Kind::Eventually;
-         ev = f.child(ev, 0)) {
-      a += f.node(ev).interval.a;
-      b += f.node(ev).interval.b;
-    }
-    a += f.node(ev).interval.a;
-    b += f.node(ev).interval.b;
+    const auto chain = stl::fold_chain(f, ev, Kind::Eventually);
     stl::for_each_postorder(
-        f, f.child(ev, 0),
+        f, chain.body,
         [&](int v) {
           if (!all || f.node(v).kind == Kind::Or) return;
           if (const auto r = stl::detail::region_of(f, v, xi, yi, false, within)) {
             TimedGoal g;
             g.region = *r;
-            g.a = a;
-            g.b = b;
+            g.a = chain.interval.a;
+            g.b = chain.interval.b;
             out.push_back(g);
           } else {
             all = false;
@@ -146,9 +141,7 @@ inline std::vector<TimedGoal> either_or(const stl::Formula& f, int id, std::size
         [&](int v) { return all && f.node(v).kind == Kind::Or; });
   };
   const stl::Node& n = f.node(id);
-  int body = id;
-  while (f.node(body).kind == Kind::Eventually) body = f.child(body, 0);
-  if (n.kind == Kind::Eventually && f.node(body).kind == Kind::Or) {
+  if (n.kind == Kind::Eventually && f.node(stl::fold_chain(f, id, Kind::Eventually).body).kind == Kind::Or) {
     regions_under(id);
   } else if (n.kind == Kind::Or) {
     stl::for_each_postorder(
@@ -196,10 +189,10 @@ inline std::vector<SequenceStep> sequence_steps(const stl::Formula& f, int body,
     const auto r = stl::detail::region_of(f, first_is_next ? kids[1] : kids[0], xi, yi, false, within);
     if (f.node(next).kind != Kind::Eventually || !r) return {};
     out.push_back({*r, a, b});
-    for (body = next; f.node(body).kind == Kind::Eventually; body = f.child(body, 0)) {
-      a += f.node(body).interval.a;
-      b += f.node(body).interval.b;
-    }
+    const auto chain = stl::fold_chain(f, next, Kind::Eventually);
+    a += chain.interval.a;
+    b += chain.interval.b;
+    body = chain.body;
   }
 }
 
@@ -221,24 +214,21 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
     g.door = door;
     out.push_back(g);
   };
-  // F[a,b] F[c,d] phi is F[a+c, b+d] phi (in continuous time; goals only guide): the chain folded.
-  double fa = n.interval.a, fb = n.interval.b;
-  int fbody = n.kind == Kind::Eventually ? f.child(id, 0) : -1;
-  bool folded = false;
-  while (fbody >= 0 && f.node(fbody).kind == Kind::Eventually) {
-    fa += f.node(fbody).interval.a;
-    fb += f.node(fbody).interval.b;
-    fbody = f.child(fbody, 0);
-    folded = true;
-  }
+  // F[a,b] F[c,d] phi is F[a+c, b+d] phi: the chain folded (fbody is `id` itself when it is no F).
+  const stl::Chain fchain = stl::fold_chain(f, id, Kind::Eventually);
+  const double fa = fchain.interval.a, fb = fchain.interval.b;
+  const int fbody = fchain.body;
+  const bool folded = fchain.depth >= 2;
   if (n.kind == Kind::Eventually && f.node(fbody).kind == Kind::Always) {
-    const stl::Node& m = f.node(fbody);
+    // F[a,b] G[c,d] G[e,f] R is F[a,b] G[c+e, d+f] R (a G chain folded: stl::Chain).
+    const stl::Chain stay = stl::fold_chain(f, fbody, Kind::Always);
+    const stl::Interval m = stay.interval;
     // G[c,inf] (and G): stay from the visit to the end. The windows are cut at the last sample
     // (FORMATS.md 2), so a trajectory that ends at the visit, or stays on from it, meets it: a
     // goal with no dwell, the trajectory's last (an order that leaves R afterwards fails the check).
-    const double dwell = std::isfinite(m.interval.b) ? m.interval.b - m.interval.a : 0.0;
-    if (const auto r = stl::detail::region_of(f, f.child(fbody, 0), xi, yi, false, within))
-      add(*r, fa + m.interval.a, fb + m.interval.a, Template::ReachAndStay, dwell);
+    const double dwell = std::isfinite(m.b) ? m.b - m.a : 0.0;
+    if (const auto r = stl::detail::region_of(f, stay.body, xi, yi, false, within))
+      add(*r, fa + m.a, fb + m.a, Template::ReachAndStay, dwell);
     return out;
   }
   if (n.kind == Kind::Eventually && (folded || f.node(fbody).kind == Kind::And) &&
@@ -262,12 +252,9 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
                           : stl::detail::region_of(f, phi, xi, yi, /*complement=*/true);
     // phi U[a,b] F[c,d] K: K from some t' in [a,b] on, within [t'+c, t'+d], so in [a+c, b+d]; phi
     // kept until K's visit is a stronger condition (t' <= the visit), and the precedence's own.
-    double ua = n.interval.a, ub = n.interval.b;
-    int goal = psi;
-    for (; f.node(goal).kind == Kind::Eventually; goal = f.child(goal, 0)) {
-      ua += f.node(goal).interval.a;
-      ub += f.node(goal).interval.b;
-    }
+    const auto chain = stl::fold_chain(f, psi, Kind::Eventually);
+    const double ua = n.interval.a + chain.interval.a, ub = n.interval.b + chain.interval.b;
+    const int goal = chain.body;
     if (const auto key = stl::detail::region_of(f, goal, xi, yi, false, within)) {
       add(*key, ua, ub, Template::Precedence, 0.0, door);
     } else if (const auto steps = sequence_steps(f, goal, ua, ub, xi, yi, within); steps.size() >= 2) {
@@ -276,15 +263,16 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
       for (std::size_t k = 1; k < steps.size(); ++k)
         add(steps[k].region, steps[k].a, steps[k].b, Template::Sequence, 0.0);
     }
-  } else if (n.kind == Kind::Always && std::isfinite(n.interval.b)) {
-    const int inner = f.child(id, 0);
-    const stl::Node& m = f.node(inner);
-    if (m.kind != Kind::Eventually) return out;
+  } else if (const stl::Chain every = stl::fold_chain(f, id, Kind::Always);
+             every.depth > 0 && std::isfinite(every.interval.b)) {
+    // G and F chains folded (stl::Chain): G[a,b] G[c,d] F[e,f] F[g,h] R is read G[a+c, b+d] F[e+g, f+h] R.
+    const stl::Chain visit = stl::fold_chain(f, every.body, Kind::Eventually);
+    if (visit.depth == 0) return out;
+    const stl::Interval g = every.interval, m = visit.interval;
     // G[a,b] F[c,d]: every t in [a,b] needs a visit in [t+c, t+d], i.e. every s = t + c in
     // [a+c, b+c] one in [s, s + (d-c)]: the recurrence with F[0, d-c], shifted by c.
-    const double c = m.interval.a;
-    if (const auto r = stl::detail::region_of(f, f.child(inner, 0), xi, yi, false, within))
-      for (const auto& [lo, hi] : recurrence_windows(n.interval.a + c, n.interval.b + c, m.interval.b - c))
+    if (const auto r = stl::detail::region_of(f, visit.body, xi, yi, false, within))
+      for (const auto& [lo, hi] : recurrence_windows(g.a + m.a, g.b + m.a, m.b - m.a))
         add(*r, lo, hi, Template::Recurrence, 0.0);
   }
   return out;
