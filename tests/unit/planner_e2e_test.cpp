@@ -253,6 +253,17 @@ TEST_CASE("a guided tree turns onto its lead path when the car starts facing awa
                            "F[2.75,35.8](dist((x,y),(1.49,7.36)) <= 0.358)", 20000, {0});
 }
 
+TEST_CASE("a patrol to the end G F R: the guided tree ends in R after the other goal", "[e2e][planner]") {
+  // R lies beside the start: without its goal (TimedGoal::last) the guided tree went to A and ended
+  // there, outside R (G F R is R's value at the last sample); it solved seed 1 only, in 59,136
+  // iterations. Now 41,728, 14,336 and 256 on seeds 1-3.
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(10, 10));
+  const lgsst::dynamics::Ackermann car(0.4, {0.0, 1.5}, {-0.5, 0.5});
+  require_guided_car_plans(car, ws, Eigen::Vector3d(2, 2, 0),
+                           "G F(dist((x,y),(3,3)) <= 0.6) & F[0,25](dist((x,y),(8,8)) <= 0.5)", 60000,
+                           {0, 1});
+}
+
 TEST_CASE("a guided tree turns round at its start when its car backs slowly", "[e2e][planner]") {
   // sweep-7071 without its obstacles: a car that backs at a quarter of its forward speed ([-0.5, 2]
   // m/s), facing away from a goal 14.5 m behind it. Counting backing in turn_room gave no room: the

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <deque>
 #include <lgsst/dynamics/dynamics.hpp>
 #include <lgsst/planner.hpp>
@@ -547,6 +548,31 @@ TEST_CASE("sequence steps: each visited after the step before it", "[planner]") 
     const auto at = [&](int g) { return std::find(o.order.begin(), o.order.end(), g) - o.order.begin(); };
     CHECK(at(static_cast<int>(two.step_order[0].first)) < at(static_cast<int>(two.step_order[0].second)));
   }
+}
+
+TEST_CASE("a patrol to the end G F R: its goal after every other one", "[planner]") {
+  // R is next to the start, so the shortest order would visit it first and end elsewhere.
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(10, 10));
+  const Vec2 p0(2, 2);
+  const auto task =
+      lgsst::compile_task(kCar, ws,
+                          parse("G F(dist((x,y),(3,3)) <= 0.6) & F[0,25](dist((x,y),(8,8)) <= 0.5) & "
+                                "F[0,40](dist((x,y),(2,8)) <= 0.5)"),
+                          p0);
+  REQUIRE(task.goals.size() == 3);
+  CHECK(task.unguided.empty());
+  CHECK(task.goals[2].last);  // the template goal, after the two reaches
+  CHECK(!task.goals[0].last);
+  CHECK(!task.goals[1].last);
+  CHECK(task.goals[2].a == 0.0);
+  CHECK(std::isinf(task.goals[2].b));
+  CHECK(task.goal_labels[2].find("at the end") != std::string::npos);
+  const auto c = lgsst::candidate_orders(task, p0, 1.5, far_deadline());
+  REQUIRE(c.orders.size() == 2);
+  for (const auto& o : c.orders) CHECK(o.order.back() == 2);
+  CHECK(c.plans.explanation.find("the trajectory ends in the region of the goal after") != std::string::npos);
+  // A bounded F inside (G F[0,5] R: visits every 5 s to the end) is not this template.
+  CHECK(lgsst::compile_task(kCar, ws, parse("G F[0,5](dist((x,y),(3,3)) <= 0.6)"), p0).unguided.size() == 1);
 }
 
 TEST_CASE("a half-plane goal: cut to the workspace, targeted on the way in", "[planner]") {

@@ -175,6 +175,9 @@ struct TimedGoal {
   double b = kInf;
   int formula_node = -1;  ///< id of the `F` node in the parsed formula, -1 if not from a formula (or from a
                           ///< branch of a task-level disjunction: TaskWorld::branches)
+  /// The trajectory ends in it (a patrol to the end, `G F R`, task/templates.hpp): a tree counts it met
+  /// only once every other goal is (kinodynamic::LayeredSst), and CandidatePlans visits it last.
+  bool last = false;
   bool bounded() const noexcept { return std::isfinite(b); }
 };
 

@@ -163,8 +163,9 @@ class LayeredSst {
       }
       if (offline_ != nullptr && pending_ != kNoNode &&
           (stats_.iterations / kCheck) % kChecksPerCandidate == 0) {
+        if (pending_fresh_ != pending_ && pending_fresh_ != kNoNode) check_candidate(pending_fresh_);
         check_candidate(pending_);
-        pending_ = kNoNode;
+        pending_ = pending_fresh_ = kNoNode;
         if (stats_.solved && opt_.stop_at_first) return finish(progress, started);
       }
       if (now >= deadline) return finish(progress, started);
@@ -493,6 +494,9 @@ class LayeredSst {
   void add_root(const State& s) {
     const std::size_t n = guide_.goals().size();
     all_goals_ = n == 32 ? 0xFFFFFFFFu : ((1u << n) - 1u);
+    last_goals_ = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (guide_.goals()[i].last) last_goals_ |= 1u << i;
     record_.assign(nodes_.record_size(), 0.0);
     mon_.reset(record_.data());
     mon_.step(record_.data(), 0.0, s.data());  // the start state is the sample at t = 0
@@ -529,13 +533,16 @@ class LayeredSst {
 
   std::uint32_t goals_met(double t, const Vec2& p, std::uint32_t have) const noexcept {
     const auto& goals = guide_.goals();
-    std::uint32_t met = 0;
+    std::uint32_t met = 0, last = 0;
     for (std::size_t i = 0; i < goals.size(); ++i) {
       const std::uint32_t bit = 1u << i;
       if ((have & bit) != 0) continue;
       const TimedGoal& g = goals[i];
-      if (t >= g.a && t <= g.b && g.region.contains(p)) met |= bit;
+      if (t >= g.a && t <= g.b && g.region.contains(p)) (g.last ? last : met) |= bit;
     }
+    // A goal the trajectory ends in counts only once every other goal is met: a visit on the way
+    // (passing R early) would leave its nodes' candidates, which end elsewhere, to the offline check.
+    if (last != 0 && ((have | met) | last_goals_) == all_goals_) met |= last;
     return met;
   }
 
@@ -604,10 +611,16 @@ class LayeredSst {
     }
     // A formula the monitor cannot decide (nested temporal operators): nodes that have met every
     // goal of the task (or any node, without goals) are candidates for the offline check; the latest
-    // one is checked at the next check point, see run().
+    // one is checked at the next check point, see run(), and so is the latest that met the last goal
+    // with its own edge (its parent had not). That one is in the last goal's region, which a goal the
+    // trajectory must end in needs (`G F R`); the latest node is often a descendant that has left it.
+    // Only candidates are added: the tree grows as before, and a solution is found no later.
     if (offline_ != nullptr && nodes_.progress(id) == all_goals_ &&
-        (!stats_.solved || cost < stats_.best_cost))
+        (!stats_.solved || cost < stats_.best_cost)) {
       pending_ = id;
+      const NodeId parent = nodes_.parent(id);
+      if (parent != kNoNode && nodes_.progress(parent) != all_goals_) pending_fresh_ = id;
+    }
     if (stats_.solved) return;
     // Partial: more goals met first, then higher robustness, then higher star robustness.
     const int met = std::popcount(nodes_.progress(id));
@@ -713,6 +726,7 @@ class LayeredSst {
   Metric metric_;
   Rng rng_;
   std::uint32_t all_goals_ = 0;
+  std::uint32_t last_goals_ = 0;           ///< bits of the goals the trajectory ends in (TimedGoal::last)
   std::vector<std::uint32_t> order_bits_;  ///< progress bit of the lead's i-th goal (empty: unknown)
   NodeStore<D> nodes_;
   SelectionIndex selection_;       // active nodes, tagged kViable or kDoomed
@@ -726,8 +740,9 @@ class LayeredSst {
   Radii radii_;
   Clock::time_point run_started_{};
   Incumbents best_;
-  NodeId pending_ = kNoNode;  // the latest candidate for check_candidate()
-  struct CandidateCheck {     // buffers of check_candidate(), reused
+  NodeId pending_ = kNoNode;        // the latest candidate for check_candidate()
+  NodeId pending_fresh_ = kNoNode;  // the latest candidate whose own edge met the last goal
+  struct CandidateCheck {           // buffers of check_candidate(), reused
     std::vector<Control> controls;
     std::vector<int> durations;
     Resimulation<D> signal;

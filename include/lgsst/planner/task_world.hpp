@@ -313,6 +313,7 @@ inline std::vector<std::string> goal_labels(std::span<const TimedGoal> goals,
       if (t.kind == task::Template::Recurrence) label += " visit";
       if (t.kind == task::Template::Sequence) label += " then";
       if (t.kind == task::Template::Choice) label += " either";
+      if (t.kind == task::Template::End) label += " at the end";
     }
     out.push_back(std::move(label));
   }
@@ -774,12 +775,26 @@ inline std::vector<task::KnownPrecedence> step_precedences(const TaskWorld& task
   return out;
 }
 
+/// The precedences of the goals the trajectory ends in (TimedGoal::last, a patrol to the end `G F R`;
+/// beyond the paper): every other goal of `goals` before each of them. This drops orders, never a
+/// trajectory: one that satisfies the task is in R at its last sample, after every other goal's visit.
+inline std::vector<task::KnownPrecedence> last_precedences(std::span<const TimedGoal> goals) {
+  std::vector<task::KnownPrecedence> out;
+  for (std::size_t e = 0; e < goals.size(); ++e)
+    for (std::size_t g = 0; g < goals.size() && goals[e].last; ++g)
+      if (!goals[g].last)
+        out.push_back({static_cast<int>(g), static_cast<int>(e),
+                       "the trajectory ends in the region of the goal after"});
+  return out;
+}
+
 /// Every precedence the task layer knows for `goals` (one of the task's alternatives): the sequence
-/// steps' and the stay-withins'.
+/// steps', the stay-withins' and the last goals'.
 inline std::vector<task::KnownPrecedence> known_precedences(const TaskWorld& task,
                                                             std::span<const TimedGoal> goals) {
   std::vector<task::KnownPrecedence> out = step_precedences(task);
   for (auto& p : stay_precedences(task, goals)) out.push_back(std::move(p));
+  for (auto& p : last_precedences(goals)) out.push_back(std::move(p));
   return out;
 }
 

@@ -15,8 +15,11 @@
 ///   such that every t in [a,b] has a visit in [t, t+c] (a sufficient condition, so fully guided);
 ///   `G[a,b] F[c,d] R` is `G[a+c,b+c] F[0,d-c] R` shifted (every t in [a,b] needs a visit in
 ///   [t+c, t+d]), and `G[a,b] F[c,inf] R` needs one visit from b + c on;
-/// - chains of G are read folded (`G[a,b] G[c,d]` is `G[a+c, b+d]`, stl::fold_chain) in recurrences
-///   and reach-and-stays;
+/// - patrol to the end `G F R` (`G[a,inf] F[0,inf] R`): on samples (FORMATS.md 2) every F window reaches
+///   the last sample, so its value is R's at the last sample (or +inf before a): a goal R with window
+///   [0, inf] that the trajectory ends in, visited after every other goal (TimedGoal::last);
+/// - chains of G are read folded (`G[a,b] G[c,d]` is `G[a+c, b+d]`, stl::fold_chain) in recurrences,
+///   reach-and-stays and the patrol to the end;
 /// - nested reach `F[a,b] F[c,d] R` (any depth): R with window [a+c, b+d]; an `F` chain before a
 ///   sequence, a reach-and-stay or an either-or is folded the same way;
 /// - sequence `F[a,b](R1 & F[c,d] R2)`, nested to any depth (`F[a,b](R1 & F[c,d](R2 & F[e,f] R3))`):
@@ -49,7 +52,7 @@
 namespace lgsst::task {
 
 /// Which template a goal comes from.
-enum class Template { Reach, ReachAndStay, Precedence, Recurrence, Sequence, Choice };
+enum class Template { Reach, ReachAndStay, Precedence, Recurrence, Sequence, Choice, End };
 
 inline const char* to_string(Template t) {
   switch (t) {
@@ -63,6 +66,8 @@ inline const char* to_string(Template t) {
       return "sequence";
     case Template::Choice:
       return "either-or";
+    case Template::End:
+      return "end";
     default:
       return "recurrence";
   }
@@ -209,6 +214,7 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
     g.goal.a = a;
     g.goal.b = b;
     g.goal.formula_node = id;
+    g.goal.last = kind == Template::End;
     g.kind = kind;
     g.dwell = dwell;
     g.door = door;
@@ -264,7 +270,13 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
         add(steps[k].region, steps[k].a, steps[k].b, Template::Sequence, 0.0);
     }
   } else if (const stl::Chain every = stl::fold_chain(f, id, Kind::Always);
-             every.depth > 0 && std::isfinite(every.interval.b)) {
+             every.depth > 0 && std::isinf(every.interval.b)) {
+    // G[a,inf] F[0,inf] R: R at the last sample (the file comment); a visit as the trajectory's end.
+    const stl::Chain visit = stl::fold_chain(f, every.body, Kind::Eventually);
+    if (visit.depth > 0 && visit.interval.a == 0.0 && std::isinf(visit.interval.b))
+      if (const auto r = stl::detail::region_of(f, visit.body, xi, yi, false, within))
+        add(*r, 0.0, kInf, Template::End, 0.0);
+  } else if (every.depth > 0) {
     // G and F chains folded (stl::Chain): G[a,b] G[c,d] F[e,f] F[g,h] R is read G[a+c, b+d] F[e+g, f+h] R.
     const stl::Chain visit = stl::fold_chain(f, every.body, Kind::Eventually);
     if (visit.depth == 0) return out;
