@@ -200,6 +200,35 @@ TEST_CASE("an impossible deadline ends at the time limit with the best trajector
   REQUIRE(r.notes.find("deadline") != std::string::npos);
 }
 
+TEST_CASE("windows near the doubles' range: the tree still grows, nothing is refused", "[e2e][planner]") {
+  // A goal's window ending at 1e308 s gave the trees a horizon whose step count overflowed the cast to
+  // an integer: no edge was ever accepted (2 states after 20,000 iterations), so nothing was satisfied.
+  // A caller's horizon of 1e308 did the same; windows summed past the range (an infinite extent, an
+  // F chain opening at inf) were refused as bad input ("horizon must be > 0, got inf").
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(10, 10));
+  const lgsst::dynamics::Ackermann car(0.4, {0.0, 1.5}, {-0.5, 0.5});
+  const Eigen::Vector3d start(2, 5, 0);
+  lgsst::PlannerOptions o;
+  o.max_iterations = 20000;
+  o.time_limit = 60 * kSlowdown;
+  auto planned = [&](const std::string& spec, const lgsst::PlannerOptions& opt) {
+    INFO(spec);
+    const auto formula = lgsst::stl::parse(spec, {"x", "y", "theta"});
+    const auto r = lgsst::plan(car, ws, start, formula, opt);
+    CHECK(r.statistics.tree_states > 100);
+    if (r.satisfied) require_satisfying_car_plan(r, start, ws, formula, opt.step, car.wheelbase());
+    return r.satisfied;
+  };
+  CHECK(planned("F[0,1e308](x >= 8 & y >= 8)", o));
+  CHECK(planned("G[1e308,1e308] G[1e308,1e308] F(x >= 8 & y >= 8)", o));  // no sample that late: +inf
+  CHECK(planned("G[0,1e308] G[0,1e308] !(x >= 4 & x <= 5 & y >= 4 & y <= 6) & F[0,20](x >= 8 & y >= 8)", o));
+  CHECK_FALSE(planned("F[1e308,1e308] F[1e308,1e308](x >= 8 & y >= 8)", o));  // a visit at t = inf
+  lgsst::PlannerOptions far = o;
+  far.horizon = 1e308;
+  CHECK(planned("F[0,20](x >= 8 & y >= 8)", far));
+  CHECK(lgsst::planning_horizon({}, {}, 1.0, lgsst::kInf) == lgsst::kMaxHorizon);
+}
+
 TEST_CASE("a result that satisfies only offline still has its first-solution time", "[e2e][planner]") {
   // The start lies in A: with the windows cut at the last sample (FORMATS.md 2) the start alone
   // satisfies G[0,30] F[0,30] A, while the trees plan on to the horizon that decides every window and,

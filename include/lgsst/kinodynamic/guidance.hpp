@@ -139,7 +139,11 @@ class Guidance {
   /// tested again: the same answers as testing every step, for less work.
   Propagation propagate(const State& from, std::int64_t k0, const Control& u, int steps,
                         std::span<State> out) const {
-    const auto max_k = static_cast<std::int64_t>(std::floor(opt_.horizon / opt_.step + 1e-9));
+    // A horizon beyond 2^62 steps (a caller's 1e308 s) is no limit; the cast of a larger double would
+    // be undefined (it gave a tree that never grew past its root).
+    const double last_step = std::floor(opt_.horizon / opt_.step + 1e-9);
+    const std::int64_t max_k =
+        last_step < 0x1p62 ? static_cast<std::int64_t>(last_step) : std::int64_t{1} << 62;
     if (k0 + steps > max_k) {
       steps = static_cast<int>(max_k - k0);
       if (steps < 1) return {0, Rejection::Horizon};

@@ -29,15 +29,20 @@ namespace lgsst {
 /// The default horizon (latest time of any tree node) when PlannerOptions::horizon is 0: the latest
 /// finite window end, or three times the straight-line travel time of the best order plus 10 s if
 /// that is later (unbounded goals), 30 s without goals; never shorter than `spec_extent` (the
-/// specification's own time extent, stl::time_extent), which a trajectory needs to decide it.
+/// specification's own time extent, stl::time_extent), which a trajectory needs to decide it, and never
+/// longer than kMaxHorizon (windows summed past the doubles' range, `G[1e308,1e308] G[1e308,1e308] R`,
+/// give an infinite extent, which no trajectory decides).
+inline constexpr double kMaxHorizon = 1e9;
+
 inline double planning_horizon(std::span<const TimedGoal> goals, std::span<const task::CandidateOrder> orders,
                                double max_speed, double spec_extent = 0.0) {
+  spec_extent = std::min(spec_extent, kMaxHorizon);
   if (goals.empty()) return std::max(30.0, spec_extent);
   double latest = 0;
   for (const auto& g : goals)
     if (g.bounded()) latest = std::max(latest, g.b);
   const double travel = orders.empty() ? 0.0 : orders.front().lower_bound / std::max(max_speed, 1e-9);
-  return std::max({latest, 3.0 * travel + 10.0, spec_extent});
+  return std::min(std::max({latest, 3.0 * travel + 10.0, spec_extent}), kMaxHorizon);
 }
 
 namespace detail {

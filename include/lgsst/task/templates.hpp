@@ -308,6 +308,10 @@ inline Tasks compile(const stl::Formula& f, std::size_t xi, std::size_t yi, cons
   for (int id : t.guidance.fragment.other_conjuncts) {
     auto goals = template_goals(f, id, xi, yi, within);
     if (goals.empty() || t.guidance.fragment.goals.size() + goals.size() > kMaxTemplateGoals) continue;
+    // Windows summed past the doubles' range (F[1e308,1e308] F[1e308,1e308] R opens at inf): no goal.
+    if (std::any_of(goals.begin(), goals.end(),
+                    [](const TemplateGoal& g) { return !std::isfinite(g.goal.a); }))
+      continue;
     if (goals.front().kind == Template::Choice) {
       if (combinations * goals.front().alternatives.size() > kMaxAlternatives) continue;
       combinations *= goals.front().alternatives.size();
