@@ -18,6 +18,17 @@ lgsst::task::Tasks compile(const std::string& text) {
   return lgsst::task::compile(lgsst::stl::parse(text, kNames), 0, 1);
 }
 
+// The goals of `t` are one recurrence's visits, with the windows `w`, and nothing is left unguided.
+void require_recurrence(const lgsst::task::Tasks& t, const std::vector<std::pair<double, double>>& w) {
+  REQUIRE(t.extra.size() == w.size());
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    CHECK(t.extra[k].kind == lgsst::task::Template::Recurrence);
+    CHECK(t.extra[k].goal.a == w[k].first);
+    CHECK(t.extra[k].goal.b == w[k].second);
+  }
+  CHECK(t.guidance.unguided.empty());
+}
+
 }  // namespace
 
 TEST_CASE("recurrence windows: fewest visits, every t in [a,b] sees one within c", "[task][templates]") {
@@ -210,15 +221,8 @@ TEST_CASE("bounded recurrence: unrolled visits, and non-templates stay unguided"
 
 TEST_CASE("delayed and unbounded recurrence: G[a,b] F[c,d] is G[a+c,b+c] F[0,d-c]", "[task][templates]") {
   // F[c,d] with c > 0: the visits of the recurrence shifted by c.
-  const auto delayed = compile("G[0,30](F[1,20](x >= 1 & x <= 2 & y >= 1 & y <= 2))");
-  const auto w = lgsst::task::recurrence_windows(1, 31, 19);
-  REQUIRE(delayed.extra.size() == w.size());
-  for (std::size_t k = 0; k < w.size(); ++k) {
-    CHECK(delayed.extra[k].kind == lgsst::task::Template::Recurrence);
-    CHECK(delayed.extra[k].goal.a == w[k].first);
-    CHECK(delayed.extra[k].goal.b == w[k].second);
-  }
-  CHECK(delayed.guidance.unguided.empty());
+  require_recurrence(compile("G[0,30](F[1,20](x >= 1 & x <= 2 & y >= 1 & y <= 2))"),
+                     lgsst::task::recurrence_windows(1, 31, 19));
   // F without a bound (and F[c,inf]): one visit from b + c on. Before, the infinite bound gave the
   // windows inf - inf = NaN, and the planner refused the problem as a bad window.
   CHECK(lgsst::task::recurrence_windows(0, 10, lgsst::kInf) ==
@@ -254,15 +258,8 @@ TEST_CASE("delayed and unbounded recurrence: G[a,b] F[c,d] is G[a+c,b+c] F[0,d-c
 TEST_CASE("chains of G: G[a,b] G[c,d] F[e,f] R is a recurrence, F G G R a reach-and-stay",
           "[task][templates]") {
   // G[0,10] G[0,5] F[1,7] F[0,2] R is read G[0,15] F[1,9] R: the visits of G[1,16] F[0,8].
-  const auto rec = compile("G[0,10] G[0,5] F[1,7] F[0,2] (x >= 1 & x <= 2 & y >= 1 & y <= 2)");
-  const auto w = lgsst::task::recurrence_windows(1, 16, 8);
-  REQUIRE(rec.extra.size() == w.size());
-  for (std::size_t k = 0; k < w.size(); ++k) {
-    CHECK(rec.extra[k].kind == lgsst::task::Template::Recurrence);
-    CHECK(rec.extra[k].goal.a == w[k].first);
-    CHECK(rec.extra[k].goal.b == w[k].second);
-  }
-  CHECK(rec.guidance.unguided.empty());
+  require_recurrence(compile("G[0,10] G[0,5] F[1,7] F[0,2] (x >= 1 & x <= 2 & y >= 1 & y <= 2)"),
+                     lgsst::task::recurrence_windows(1, 16, 8));
   const auto stay = compile("F[0,30] G[1,2] G[0,3] (dist((x,y),(1,2)) <= 0.5)");
   REQUIRE(stay.extra.size() == 1);
   CHECK(stay.extra[0].kind == lgsst::task::Template::ReachAndStay);
