@@ -282,7 +282,8 @@ TEST_CASE("a guided tree turns onto its lead path when the car starts facing awa
                            "F[2.75,35.8](dist((x,y),(1.49,7.36)) <= 0.358)", 20000, {0});
 }
 
-TEST_CASE("a patrol to the end G F R: the guided tree ends in R after the other goal", "[e2e][planner]") {
+TEST_CASE("a patrol to the end G F R (or G F[0,c] R): the guided tree ends in R after the other goal",
+          "[e2e][planner]") {
   // R lies beside the start: without its goal (TimedGoal::last) the guided tree went to A and ended
   // there, outside R (G F R is R's value at the last sample); it solved seed 1 only, in 59,136
   // iterations. Now 41,728, 14,336 and 256 on seeds 1-3.
@@ -290,6 +291,11 @@ TEST_CASE("a patrol to the end G F R: the guided tree ends in R after the other 
   const lgsst::dynamics::Ackermann car(0.4, {0.0, 1.5}, {-0.5, 0.5});
   require_guided_car_plans(car, ws, Eigen::Vector3d(2, 2, 0),
                            "G F(dist((x,y),(3,3)) <= 0.6) & F[0,25](dist((x,y),(8,8)) <= 0.5)", 60000,
+                           {0, 1});
+  // With a bound, G F[0,20] R: A's window opens at 0, so one visit of R, within 20 s and last. Before it
+  // was unguided: 59,136 and 69,120 iterations on seeds 1 and 2, seed 3 unsolved in 100,000.
+  require_guided_car_plans(car, ws, Eigen::Vector3d(2, 2, 0),
+                           "G F[0,20](dist((x,y),(3,3)) <= 0.6) & F[0,30](dist((x,y),(8,8)) <= 0.5)", 60000,
                            {0, 1});
 }
 

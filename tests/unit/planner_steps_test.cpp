@@ -571,8 +571,17 @@ TEST_CASE("a patrol to the end G F R: its goal after every other one", "[planner
   REQUIRE(c.orders.size() == 2);
   for (const auto& o : c.orders) CHECK(o.order.back() == 2);
   CHECK(c.plans.explanation.find("the trajectory ends in the region of the goal after") != std::string::npos);
-  // A bounded F inside (G F[0,5] R: visits every 5 s to the end) is not this template.
-  CHECK(lgsst::compile_task(kCar, ws, parse("G F[0,5](dist((x,y),(3,3)) <= 0.6)"), p0).unguided.size() == 1);
+  // A bounded F inside, G F[0,5] R beside the same goals (their windows open at 0): one visit of R,
+  // within 5 s and the trajectory's last, again after both.
+  const auto bounded =
+      lgsst::compile_task(kCar, ws,
+                          parse("G F[0,5](dist((x,y),(3,3)) <= 0.6) & F[0,25](dist((x,y),(8,8)) <= "
+                                "0.5) & F[0,40](dist((x,y),(2,8)) <= 0.5)"),
+                          p0);
+  REQUIRE(bounded.goals.size() == 3);
+  CHECK(bounded.unguided.empty());
+  CHECK(bounded.goals[2].last);
+  CHECK(bounded.goals[2].b == 5.0);
 }
 
 TEST_CASE("a half-plane goal: cut to the workspace, targeted on the way in", "[planner]") {

@@ -271,6 +271,37 @@ TEST_CASE("chains of G: G[a,b] G[c,d] F[e,f] R is a recurrence, F G G R a reach-
   CHECK(compile("G[0,10] G[0,5] F[0,2] (theta <= 1)").guidance.unguided.size() == 1);
 }
 
+TEST_CASE("patrols to the end: G F R ends in R, G F[0,c] R visits R every c s and ends there",
+          "[task][templates]") {
+  const auto end = compile("G F(dist((x,y),(1,2)) <= 0.5) & F[0,20](x >= 1 & x <= 2 & y >= 1 & y <= 2)");
+  REQUIRE(end.extra.size() == 1);
+  CHECK(end.extra[0].kind == lgsst::task::Template::End);
+  CHECK(end.extra[0].goal.last);
+  CHECK(end.extra[0].goal.a == 0.0);
+  CHECK(std::isinf(end.extra[0].goal.b));
+  CHECK(!end.guidance.fragment.goals[0].last);
+  CHECK(end.guidance.unguided.empty());
+  // G F[0,10] R beside a goal that opens at 25: the recurrence's visits over [0, 25], the last one
+  // the trajectory's end (the G chain and the F chain folded).
+  const auto patrol =
+      compile("G G F[0,4] F[0,6](dist((x,y),(1,2)) <= 0.5) & F[25,40](x >= 1 & x <= 2 & y >= 1 & y <= 2)");
+  const auto w = lgsst::task::recurrence_windows(0, 25, 10);
+  REQUIRE(w.size() > 1);
+  REQUIRE(patrol.extra.size() == w.size());
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const bool last = k + 1 == w.size();
+    CHECK(patrol.extra[k].kind == (last ? lgsst::task::Template::End : lgsst::task::Template::Recurrence));
+    CHECK(patrol.extra[k].goal.last == last);
+    CHECK(patrol.extra[k].goal.a == w[k].first);
+    CHECK(patrol.extra[k].goal.b == w[k].second);
+  }
+  CHECK(patrol.guidance.unguided.empty());
+  // Not patrols to the end: a delayed F (unsatisfiable at the last sample), a bounded G, no region.
+  CHECK(compile("G F[2,10](dist((x,y),(1,2)) <= 0.5)").guidance.unguided.size() == 1);
+  CHECK(compile("G F(theta <= 1)").guidance.unguided.size() == 1);
+  CHECK(compile("G F G(dist((x,y),(1,2)) <= 0.5)").guidance.unguided.size() == 1);
+}
+
 TEST_CASE("sequence: one goal per step, windows shifted by the delays, any depth", "[task][templates]") {
   // Box first, disc last; and box last (a box is itself a conjunction).
   for (const char* text :

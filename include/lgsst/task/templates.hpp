@@ -18,6 +18,9 @@
 /// - patrol to the end `G F R` (`G[a,inf] F[0,inf] R`): on samples (FORMATS.md 2) every F window reaches
 ///   the last sample, so its value is R's at the last sample (or +inf before a): a goal R with window
 ///   [0, inf] that the trajectory ends in, visited after every other goal (TimedGoal::last);
+/// - bounded patrol to the end `G[a,inf] F[0,c] R`: the bounded recurrence's visits over [a, T], T the
+///   latest window opening of the other goals, the last visit a goal the trajectory ends in
+///   (task::compile, which knows every other goal);
 /// - chains of G are read folded (`G[a,b] G[c,d]` is `G[a+c, b+d]`, stl::fold_chain) in recurrences,
 ///   reach-and-stays and the patrol to the end;
 /// - nested reach `F[a,b] F[c,d] R` (any depth): R with window [a+c, b+d]; an `F` chain before a
@@ -290,6 +293,28 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
   return out;
 }
 
+/// A bounded patrol to the end `G[a,inf] F[0,c] R` (chains folded, c finite): on samples every t >= a
+/// up to the end needs a visit within [t, t + c], the windows cut at the last sample, so also a visit
+/// at the end. Its region, a and c; nullopt for anything else.
+struct PatrolToEnd {
+  Region region;
+  double a = 0.0, c = 0.0;
+};
+
+inline std::optional<PatrolToEnd> patrol_to_end(const stl::Formula& f, int id, std::size_t xi, std::size_t yi,
+                                                const stl::Clip& within = {}) {
+  const stl::Chain every = stl::fold_chain(f, id, stl::Kind::Always);
+  if (every.depth == 0 || std::isfinite(every.interval.b) || !std::isfinite(every.interval.a))
+    return std::nullopt;
+  const stl::Chain visit = stl::fold_chain(f, every.body, stl::Kind::Eventually);
+  if (visit.depth == 0 || visit.interval.a != 0.0 || !std::isfinite(visit.interval.b) ||
+      !(visit.interval.b > 0))
+    return std::nullopt;
+  const auto r = stl::detail::region_of(f, visit.body, xi, yi, false, within);
+  if (!r) return std::nullopt;
+  return PatrolToEnd{*r, every.interval.a, visit.interval.b};
+}
+
 /// What the task layer compiles a specification into: the guidance of stl::guidance plus the goals of
 /// the templates, appended to the fragment's goals (in conjunct order).
 struct Tasks {
@@ -305,8 +330,10 @@ inline Tasks compile(const stl::Formula& f, std::size_t xi, std::size_t yi, cons
   std::vector<std::string> still;
   std::vector<std::string> guided_text;
   std::size_t combinations = 1;  // of the either-or alternatives so far
+  std::vector<int> patrols;      // bounded patrols to the end: unrolled once every other goal is known
   for (int id : t.guidance.fragment.other_conjuncts) {
     auto goals = template_goals(f, id, xi, yi, within);
+    if (goals.empty() && patrol_to_end(f, id, xi, yi, within)) patrols.push_back(id);
     if (goals.empty() || t.guidance.fragment.goals.size() + goals.size() > kMaxTemplateGoals) continue;
     // Windows summed past the doubles' range (F[1e308,1e308] F[1e308,1e308] R opens at inf): no goal.
     if (std::any_of(goals.begin(), goals.end(),
@@ -318,6 +345,31 @@ inline Tasks compile(const stl::Formula& f, std::size_t xi, std::size_t yi, cons
     }
     guided_text.push_back(f.to_string(id));
     for (auto& g : goals) {
+      t.guidance.fragment.goals.push_back(g.goal);
+      t.extra.push_back(std::move(g));
+    }
+  }
+  // G[a,inf] F[0,c] R: when the trajectory ends is the planner's choice, and it may end as soon as the
+  // other goals are met. The visits are those of the bounded recurrence over [a, T], T the latest
+  // window opening of the other goals (the earliest the last of them can be met), and the last visit
+  // is a goal the trajectory ends in (TimedGoal::last, after every other goal): visits at most c apart
+  // from a on and the end in R, a sufficient condition. (T the latest window end instead, every goal
+  // bounded: 117 against 118 of 180 runs, 2 lost; docs/benchmarks.md.)
+  double latest = 0.0;
+  for (const auto& g : t.guidance.fragment.goals) latest = std::max(latest, g.a);
+  for (int id : patrols) {
+    const auto p = patrol_to_end(f, id, xi, yi, within);
+    const auto windows = recurrence_windows(p->a, std::max(latest, p->a), p->c);
+    if (windows.empty() || t.guidance.fragment.goals.size() + windows.size() > kMaxTemplateGoals) continue;
+    guided_text.push_back(f.to_string(id));
+    for (std::size_t k = 0; k < windows.size(); ++k) {
+      TemplateGoal g;
+      g.goal.region = p->region;
+      g.goal.a = windows[k].first;
+      g.goal.b = windows[k].second;
+      g.goal.formula_node = id;
+      g.goal.last = k + 1 == windows.size();
+      g.kind = g.goal.last ? Template::End : Template::Recurrence;
       t.guidance.fragment.goals.push_back(g.goal);
       t.extra.push_back(std::move(g));
     }
