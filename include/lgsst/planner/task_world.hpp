@@ -199,8 +199,8 @@ inline constexpr double kKeepOutMargin = 0.3;
 struct TaskWorld {
   std::vector<TimedGoal> goals;
   /// One per goal, what it is for pictures: "G<i> [a,b]", with " stay <tau> s" (reach-and-stay),
-  /// " key" (the goal of an until: precedence), " visit" (one visit of a bounded recurrence) or " then"
-  /// (a step of a sequence).
+  /// " key" (the goal of an until: precedence), " visit" (one visit of a bounded recurrence), " then"
+  /// (a step of a sequence) or " at the end" (the goal a patrol to the end ends the trajectory in).
   std::vector<std::string> goal_labels;
   std::vector<Region> keep_out;
   std::vector<std::string> unguided;  ///< top-level conjuncts no template covers (as the parser prints them)
@@ -299,8 +299,8 @@ inline std::string window_label(std::size_t i, const TimedGoal& g) {
 }
 
 /// What each goal is, for pictures and programs (TaskWorld::goal_labels): "G<i> [a,b]", plus " stay
-/// <tau> s" (" stay to the end" without a dwell), " key", " visit" or " then" (a step of a sequence) for
-/// template goals. `extra` are the template
+/// <tau> s" (" stay to the end" without a dwell), " key", " visit", " then" (a step of a sequence),
+/// " either" or " at the end" for template goals. `extra` are the template
 /// goals, which come last in `goals` (task::compile).
 inline std::vector<std::string> goal_labels(std::span<const TimedGoal> goals,
                                             std::span<const task::TemplateGoal> extra) {

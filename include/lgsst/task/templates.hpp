@@ -70,7 +70,7 @@ inline const char* to_string(Template t) {
     case Template::Choice:
       return "either-or";
     case Template::End:
-      return "end";
+      return "patrol to the end";
     default:
       return "recurrence";
   }
