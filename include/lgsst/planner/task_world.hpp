@@ -459,6 +459,12 @@ inline std::vector<BranchText> task_branches(const stl::Formula& f, std::size_t 
   return out;
 }
 
+/// Lists a conjunct as unguided (`TaskWorld::unguided`) unless it is listed already.
+inline void note_unguided(std::vector<std::string>& unguided, std::string text) {
+  if (std::find(unguided.begin(), unguided.end(), text) == unguided.end())
+    unguided.push_back(std::move(text));
+}
+
 /// false_at_start below `id`, which has no F, G or U (nor has any part of it, then).
 inline bool false_at_start_atemporal(const stl::Formula& f, int id, std::size_t xi, std::size_t yi,
                                      const stl::Clip& within, const Vec2& p0) {
@@ -533,10 +539,6 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
   const bool any_live = std::any_of(parsed.begin(), parsed.end(), [](const Parsed& p) { return !p.dead; });
   TaskWorld task{{}, {}, {}, {}, workspace, {}, {}, {}, {}, {}, {}, 0, {}, {}};
   std::exception_ptr first_error;
-  auto note_unguided = [&](const std::string& text) {
-    if (std::find(task.unguided.begin(), task.unguided.end(), text) == task.unguided.end())
-      task.unguided.push_back(text);
-  };
   for (const auto& p : parsed) {
     if (p.dead && any_live) continue;
     const detail::BranchText& b = *p.text;
@@ -562,9 +564,9 @@ TaskWorld compile_task(const D& dynamics, const world::Workspace& workspace, con
     };
     forget(*w);
     for (auto& sub : w->branches) forget(sub);
-    for (const auto& u : w->unguided) note_unguided(original(u));
+    for (const auto& u : w->unguided) detail::note_unguided(task.unguided, original(u));
     if (w->goals.empty())
-      for (const auto& [sub, from] : b.origin) note_unguided(from);
+      for (const auto& [sub, from] : b.origin) detail::note_unguided(task.unguided, from);
     if (w->branches.empty()) {
       task.branches.push_back(std::move(*w));
     } else {
@@ -632,9 +634,7 @@ TaskWorld compile_conjunction(const D& dynamics, const world::Workspace& workspa
       if (const auto r = avoided(k.region)) {
         task.timed_keep_out.push_back(TimedRegion{*r, k.interval.a, k.interval.b});
       } else {
-        const std::string text = spec.to_string(k.origin);
-        if (std::find(task.unguided.begin(), task.unguided.end(), text) == task.unguided.end())
-          task.unguided.push_back(text);
+        detail::note_unguided(task.unguided, spec.to_string(k.origin));
       }
     }
     task.dwell.assign(task.goals.size(), 0.0);
@@ -700,9 +700,7 @@ TaskWorld compile_conjunction(const D& dynamics, const world::Workspace& workspa
       if (const auto avoid = avoided(task.keep_out[k])) {
         add_obstacle(task.lead_world, *avoid);
       } else {  // it touches the start or a goal: left to the cost, as a time-varying one is above
-        const std::string text = spec.to_string(tasks.guidance.lead_obstacle_origins[k]);
-        if (std::find(task.unguided.begin(), task.unguided.end(), text) == task.unguided.end())
-          task.unguided.push_back(text);
+        detail::note_unguided(task.unguided, spec.to_string(tasks.guidance.lead_obstacle_origins[k]));
       }
     }
     // An either-or goal needs one alternative in the workspace: the others can never be met and are

@@ -330,10 +330,12 @@ inline Tasks compile(const stl::Formula& f, std::size_t xi, std::size_t yi, cons
   std::vector<std::string> still;
   std::vector<std::string> guided_text;
   std::size_t combinations = 1;  // of the either-or alternatives so far
-  std::vector<int> patrols;      // bounded patrols to the end: unrolled once every other goal is known
+  // Bounded patrols to the end (conjunct, patrol): unrolled once every other goal is known.
+  std::vector<std::pair<int, PatrolToEnd>> patrols;
   for (int id : t.guidance.fragment.other_conjuncts) {
     auto goals = template_goals(f, id, xi, yi, within);
-    if (goals.empty() && patrol_to_end(f, id, xi, yi, within)) patrols.push_back(id);
+    if (goals.empty())
+      if (auto p = patrol_to_end(f, id, xi, yi, within)) patrols.emplace_back(id, *p);
     if (goals.empty() || t.guidance.fragment.goals.size() + goals.size() > kMaxTemplateGoals) continue;
     // Windows summed past the doubles' range (F[1e308,1e308] F[1e308,1e308] R opens at inf): no goal.
     if (std::any_of(goals.begin(), goals.end(),
@@ -357,14 +359,13 @@ inline Tasks compile(const stl::Formula& f, std::size_t xi, std::size_t yi, cons
   // bounded: 117 against 118 of 180 runs, 2 lost; docs/benchmarks.md.)
   double latest = 0.0;
   for (const auto& g : t.guidance.fragment.goals) latest = std::max(latest, g.a);
-  for (int id : patrols) {
-    const auto p = patrol_to_end(f, id, xi, yi, within);
-    const auto windows = recurrence_windows(p->a, std::max(latest, p->a), p->c);
+  for (const auto& [id, p] : patrols) {
+    const auto windows = recurrence_windows(p.a, std::max(latest, p.a), p.c);
     if (windows.empty() || t.guidance.fragment.goals.size() + windows.size() > kMaxTemplateGoals) continue;
     guided_text.push_back(f.to_string(id));
     for (std::size_t k = 0; k < windows.size(); ++k) {
       TemplateGoal g;
-      g.goal.region = p->region;
+      g.goal.region = p.region;
       g.goal.a = windows[k].first;
       g.goal.b = windows[k].second;
       g.goal.formula_node = id;
