@@ -33,9 +33,34 @@ double offline_prefix(const Formula& f, const stltest::Signal& s, std::size_t m)
       f, SignalView{std::span<const double>(s.t.data(), m), std::span<const double>(s.v.data(), 2 * m), 2});
 }
 
+// F[a,b] G phi or G[a,b] F phi with the inner window [0, inf] and phi free of temporal operators,
+// read from the formula's text form (independent of monitor.hpp): the nested shapes the monitor
+// evaluates exactly ("to the end" leaves).
+bool to_end_shape(const Formula& f, int id) {
+  const auto& n = f.node(id);
+  if (n.kind != Kind::Eventually && n.kind != Kind::Always) return false;
+  const auto& m = f.node(f.child(id, 0));
+  const bool opposite = (n.kind == Kind::Eventually && m.kind == Kind::Always) ||
+                        (n.kind == Kind::Always && m.kind == Kind::Eventually);
+  return opposite && m.interval.a == 0.0 && m.interval.b == kInf &&
+         !f.has_temporal(f.child(f.child(id, 0), 0));
+}
+
+// Whether some temporal operator of `f` has a temporal operand, other than the to-the-end shapes.
+bool nested_beyond_to_end(const Formula& f) {
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    const int id = static_cast<int>(k);
+    if (!lgsst::stl::is_temporal(f.node(id).kind) || to_end_shape(f, id)) continue;
+    for (int c : f.children(id))
+      if (f.has_temporal(c)) return true;
+  }
+  return false;
+}
+
 // The paper's rho-bar written from its definition (independent of monitor.hpp): skeleton predicates
 // at sample 0, temporal operators star until t_last >= a (NaN also for nested ones, which the
-// monitor cannot evaluate), star operands skipped by & | ->.
+// monitor cannot evaluate; the to-the-end shapes star until t_last >= b, while a later sample can
+// still set their value), star operands skipped by & | ->.
 double star_oracle(const Formula& f, int id, const stltest::Signal& s, std::size_t m) {
   const auto& n = f.node(id);
   const std::vector<double> t(s.t.begin(), s.t.begin() + static_cast<std::ptrdiff_t>(m));
@@ -61,6 +86,9 @@ double star_oracle(const Formula& f, int id, const stltest::Signal& s, std::size
     case Kind::Eventually:
     case Kind::Always:
     case Kind::Until: {
+      if (to_end_shape(f, id))
+        return t.back() < n.interval.b ? std::numeric_limits<double>::quiet_NaN()
+                                       : stltest::brute(f, id, t, v, 2)[0];
       for (int c : f.children(id))
         if (f.has_temporal(c)) return std::numeric_limits<double>::quiet_NaN();
       if (t.back() < n.interval.a) return std::numeric_limits<double>::quiet_NaN();
@@ -145,17 +173,80 @@ TEST_CASE("monitor bounds are sound for nested formulas", "[stl]") {
     INFO(text);
     const Formula f = parse(text, kXY);
     const Monitor mon(f);
-    bool nested = false;
-    for (std::size_t k = 0; k < f.size(); ++k) {
-      const int id = static_cast<int>(k);
-      if (lgsst::stl::is_temporal(f.node(id).kind))
-        for (int c : f.children(id)) nested = nested || f.has_temporal(c);
-    }
+    const bool nested = nested_beyond_to_end(f);
     REQUIRE(mon.exact() == !nested);
     inexact += nested ? 1 : 0;
     check_trace(f, mon, stltest::gen_signal(rng, static_cast<std::size_t>(rng.uniform_int(1, 14))), counts);
   }
   REQUIRE(inexact > 300);
+}
+
+TEST_CASE("monitor equals offline robustness with F[a,b] G phi and G[a,b] F phi leaves", "[stl]") {
+  // Settle in R (F G R) and patrol to the end (G F R): exact with one double per leaf. Each formula
+  // puts one or two such leaves into a random skeleton with random fragment formulas.
+  lgsst::Rng rng(4242);
+  Counts counts;
+  int finite_values = 0;
+  for (int i = 0; i < 1500; ++i) {
+    auto leaf = [&] {
+      const bool fg = rng.bernoulli(0.5);
+      const std::string inner = rng.bernoulli(0.3) ? "" : "[0,inf]";
+      return std::string(fg ? "F" : "G") + stltest::gen_interval(rng) + "(" + (fg ? "G" : "F") + inner + "(" +
+             stltest::gen_formula(rng, static_cast<int>(rng.uniform_int(0, 2)), true, false) + "))";
+    };
+    std::string text = leaf();
+    const int k = static_cast<int>(rng.uniform_int(0, 3));
+    if (k == 1) text = "(" + text + " & " + stltest::gen_formula(rng, 2, true) + ")";
+    if (k == 2) text = "(" + text + " | !" + leaf() + ")";
+    if (k == 3) text = "(" + stltest::gen_formula(rng, 2, true) + " -> " + text + ")";
+    INFO(text);
+    const Formula f = parse(text, kXY);
+    const Monitor mon(f);
+    REQUIRE(mon.exact());
+    REQUIRE(mon.record_size() <= 2 + 2 * f.size());
+    for (int r = 0; r < 2; ++r) {
+      const auto sig = stltest::gen_signal(rng, static_cast<std::size_t>(rng.uniform_int(1, 16)));
+      check_trace(f, mon, sig, counts);
+      finite_values += std::isfinite(offline_prefix(f, sig, sig.t.size())) ? 1 : 0;
+    }
+  }
+  REQUIRE(counts.decided > 0);
+  REQUIRE(counts.stars > counts.exact_values / 50);
+  REQUIRE(finite_values > 1000);
+}
+
+TEST_CASE("monitor: G F R and F G R are R at the last sample, F[a,b] G R is bounded once b is past",
+          "[stl]") {
+  const Formula gf = parse("G F (x >= 1)", kXY), fg = parse("F G (x >= 1)", kXY);
+  const Formula fgb = parse("F[0,1] G (x >= 1)", kXY);
+  for (const Formula* f : {&gf, &fg, &fgb}) {
+    const Monitor mon(*f);
+    REQUIRE(mon.exact());
+    REQUIRE(mon.record_size() == 3);
+  }
+  const Monitor mgf(gf), mfg(fg), mfgb(fgb);
+  std::vector<double> a(3), b(3), c(3);
+  mgf.reset(a.data());
+  mfg.reset(b.data());
+  mfgb.reset(c.data());
+  const double xs[] = {0.0, 3.0, 2.0, 0.5, 4.0};
+  for (int k = 0; k < 5; ++k) {
+    const double st[2] = {xs[k], 0.0};
+    mgf.step(a.data(), 0.5 * k, st);
+    mfg.step(b.data(), 0.5 * k, st);
+    mfgb.step(c.data(), 0.5 * k, st);
+    REQUIRE(mgf.verdict(a.data()).value == xs[k] - 1.0);
+    REQUIRE(mfg.verdict(b.data()).value == xs[k] - 1.0);
+    REQUIRE(std::isnan(mgf.verdict(a.data()).star));  // b = inf: star to the end
+  }
+  // F[0,1] G: the last candidate is t = 1 (x = 2), then min with 0.5 - 1 and 4 - 1.
+  const Verdict v = mfgb.verdict(c.data());
+  REQUIRE(v.value == -0.5);
+  REQUIRE(v.hi == -0.5);
+  REQUIRE(v.lo == -kInf);
+  REQUIRE(v.hopeless());
+  REQUIRE(v.star == -0.5);  // t_last = 2 >= b
+  REQUIRE(!mgf.verdict(a.data()).decided());
 }
 
 TEST_CASE("sibling records extend a shared parent independently", "[stl]") {

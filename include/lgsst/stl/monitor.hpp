@@ -15,6 +15,15 @@
 ///       sample 0 matters, i.e. the running max (min) of phi over the samples with t in [a,b] (1 slot);
 ///     - phi U[a,b] psi with phi, psi free of temporal operators (exact leaf): running
 ///       V = max over j with t_j in [a,b] of min(psi_j, P_j), P_j = min_{i<j} phi_i (2 slots: V, P);
+///     - F[a,b] G phi and G[a,b] F phi, the inner window [0, inf] and phi free of temporal operators
+///       ("to the end" leaf: settle in R, patrol to the end): G phi at t_i is phi's min over the
+///       samples from t_i to the last, so a new sample at t lowers every candidate's G to at most
+///       phi(t), and is itself the candidate with exactly phi(t). Hence V = phi at the last sample
+///       while t is in [a,b], then V = min(V, phi) per later sample (max for G F); -inf (+inf) until
+///       the first sample in [a,b] (1 slot). Its star is star until t_last >= b: before, a later
+///       sample may still set V to any value, and taking V (phi now) would charge the cost for every
+///       node away from R long before the trajectory has to settle there (measured: plain SST-STL
+///       solved 95 instead of 127 of 180 patrols to the end, docs/benchmarks.md);
 ///     - anything else (a temporal operator with temporal operands): "inexact leaf", no slot; its
 ///       value is only known to lie in [-inf, +inf] and its star is NaN. Making it exact needs the
 ///       samples of a whole window per record (records would grow with the horizon), which we do not
@@ -31,10 +40,12 @@
 ///             last sample): bit-for-bit the same operations as robustness();
 ///     [lo, hi] = sound bounds on the offline value of every extension (new samples at later times),
 ///             including no extension: F leaf [M, +inf] (M if decided), G leaf [-inf, m], U leaf
-///             [V, max(V, P)]; ! & | -> by interval arithmetic. lo == hi means decided.
+///             [V, max(V, P)], F G leaf [-inf, +inf] until t_last >= b, then [-inf, V] (G F the
+///             mirror); ! & | -> by interval arithmetic. lo == hi means decided.
 ///     star  = the paper's rho-bar: a temporal leaf whose window has not been reached (t_last < a) is
-///             star (NaN) instead of its -inf/+inf value; & | -> skip star operands (all star = star),
-///             ! of star is star; predicates of the skeleton are evaluated at sample 0.
+///             star (NaN) instead of its -inf/+inf value, a to-the-end leaf until t_last >= b; & | -> skip
+///             star operands (all star = star), ! of star is star; predicates of the skeleton are evaluated
+///             at sample 0.
 ///   For a formula outside the exact fragment value is NaN unless lo == hi (then value = lo).
 ///   An empty record (no sample yet) has value NaN, [-inf, +inf], star NaN.
 
@@ -182,7 +193,21 @@ struct Leaf {
   std::uint32_t slot = 0;        ///< F/G: running max/min; U: V at slot, P at slot + 1
   std::uint32_t p0 = 0, p1 = 0;  ///< program of phi (F, G: the operand; U: the left operand)
   std::uint32_t q0 = 0, q1 = 0;  ///< U: program of psi
+  /// F[a,b] G phi / G[a,b] F phi (inner window [0, inf]): p0, p1 are phi's program (file comment).
+  bool to_end = false;
 };
+
+/// Whether the temporal node `id` is F[a,b] G phi or G[a,b] F phi with the inner window [0, inf] and
+/// phi free of temporal operators: a "to the end" leaf (file comment); then its phi, else -1.
+inline int to_end_operand(const Formula& f, int id) {
+  const Node& n = f.node(id);
+  if (n.kind != Kind::Eventually && n.kind != Kind::Always) return -1;
+  const int inner = f.child(id, 0);
+  const Node& m = f.node(inner);
+  const Kind other = n.kind == Kind::Eventually ? Kind::Always : Kind::Eventually;
+  if (m.kind != other || m.interval.a != 0.0 || m.interval.b != kPosInf) return -1;
+  return f.has_temporal(f.child(inner, 0)) ? -1 : f.child(inner, 0);
+}
 
 /// A skeleton predicate (value at sample 0).
 struct Pred {
@@ -353,7 +378,8 @@ class Monitor {
               ++vdepth;
               bool nested = false;
               for (int c : f.children(id)) nested = nested || f.has_temporal(c);
-              if (nested) {
+              const int to_end = nested ? detail::to_end_operand(f, id) : -1;
+              if (nested && to_end < 0) {
                 exact_ = false;
                 op.type = detail::VOp::LeafInexact;
                 break;
@@ -364,8 +390,9 @@ class Monitor {
               leaf.b = n.interval.b;
               leaf.slot = next_slot;
               next_slot += n.kind == Kind::Until ? 2 : 1;
+              leaf.to_end = to_end >= 0;
               leaf.p0 = static_cast<std::uint32_t>(code_.size());
-              compile(f, f.child(id, 0));
+              compile(f, leaf.to_end ? to_end : f.child(id, 0));
               leaf.p1 = static_cast<std::uint32_t>(code_.size());
               if (n.kind == Kind::Until) {
                 leaf.q0 = leaf.p1;
@@ -401,7 +428,8 @@ class Monitor {
   std::size_t record_size() const noexcept { return record_size_; }
   /// Number of state values step() reads (the formula's signal count).
   std::size_t dim() const noexcept { return dim_; }
-  /// Formula in the exact fragment (temporal operators with non-temporal operands only).
+  /// Formula in the exact fragment (temporal operators with non-temporal operands, and the "to the
+  /// end" leaves F[a,b] G phi, G[a,b] F phi: file comment).
   bool exact() const noexcept { return exact_; }
   /// Samples stepped into `rec`.
   static std::size_t samples(const double* rec) noexcept { return static_cast<std::size_t>(rec[0]); }
@@ -438,6 +466,15 @@ class Monitor {
     // Offsets are t_j - t_0 = t_j (t_0 = 0), the very comparisons robustness() makes.
     for (const auto& l : leaves_) {
       double* s = rec + l.slot;
+      if (l.to_end) {  // F[a,b] G phi (G[a,b] F phi): phi itself in [a,b], then min (max) with it
+        const double undecided = l.kind == Kind::Eventually ? -detail::kPosInf : detail::kPosInf;
+        if (t < l.a || (t > l.b && s[0] == undecided)) continue;
+        const double phi = detail::run_program(code + l.p0, code + l.p1, state, st);
+        s[0] = t <= l.b                     ? phi
+               : l.kind == Kind::Eventually ? detail::dmin(s[0], phi)
+                                            : detail::dmax(s[0], phi);
+        continue;
+      }
       switch (l.kind) {
         case Kind::Eventually:
           if (t < l.a || t > l.b || s[0] == detail::kPosInf) break;
@@ -486,7 +523,14 @@ class Monitor {
           const double* s = rec + l.slot;
           const double v = s[0];
           const double star = tl < l.a ? nan : v;
-          if (l.kind == Kind::Eventually) {
+          if (l.to_end) {  // later samples in [a,b] may give any value; after b they only lower (raise)
+            const bool done = tl >= l.b;
+            const double end_star = done ? v : nan;  // star until b (file comment)
+            if (l.kind == Kind::Eventually)
+              *sp++ = {v, -inf, done ? v : inf, end_star};
+            else
+              *sp++ = {v, done ? v : -inf, inf, end_star};
+          } else if (l.kind == Kind::Eventually) {
             const bool done = tl >= l.b || v == inf;
             *sp++ = {v, v, done ? v : inf, star};
           } else if (l.kind == Kind::Always) {
