@@ -41,6 +41,8 @@ exactly between two builds (docs/benchmarks.md, "Nested templates").
                                               reach-and-stays)
     variants.py end OUT FIRST COUNT           one reach F[a,b](R) becomes G F(R): end in R, after every
                                               other goal (a patrol to the end)
+    variants.py settle OUT FIRST COUNT        one reach F[a,b](R) becomes F G(R): settle in R (end in R,
+                                              after every other goal)
     variants.py patrol-end OUT FIRST COUNT    a patrol G[0,X] F[0,Y] R becomes G F[0,Y] R: visits at most Y
                                               apart until the end, and the end in R
 
@@ -255,6 +257,16 @@ def end(p, i):
     return " & ".join(chunks)
 
 
+def settle(p, i):
+    chunks = re.split(r" & (?=F\[)", p["spec"])
+    rs = reaches(chunks)
+    if not rs:
+        return None
+    k, m = random.Random(i).choice(rs)
+    chunks[k] = f"F G({m.group(3)})"
+    return " & ".join(chunks)
+
+
 def patrol_end(p, i):
     m = re.search(r"G\[0," + NUM + r"\] F\[0," + NUM + r"\]", p["spec"])
     if not m:
@@ -266,7 +278,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("kind", choices=["delayed", "stay-end", "nested-reach", "until-seq", "until-seq3", "sequence",
                                          "until-f", "nested-or", "response", "response-easy", "half-plane",
-                                         "disc-stay", "g-chain", "end", "patrol-end"])
+                                         "disc-stay", "g-chain", "end", "settle", "patrol-end"])
     ap.add_argument("out")
     ap.add_argument("first", type=int)
     ap.add_argument("count", type=int)
@@ -277,7 +289,7 @@ def main():
                "until-f": until_f, "nested-or": nested_or,
                "response": response, "response-easy": lambda p, i: response(p, i, True),
                "half-plane": half_plane, "disc-stay": disc_stay, "g-chain": g_chain, "end": end,
-               "patrol-end": patrol_end}[a.kind]
+               "settle": settle, "patrol-end": patrol_end}[a.kind]
     n, i = 0, a.first
     while n < a.count and i < a.first + 100 * max(a.count, 1):
         p = sweep.make(i, a.out, False)

@@ -299,6 +299,40 @@ TEST_CASE("a patrol to the end G F R (or G F[0,c] R): the guided tree ends in R 
                            {0, 1});
 }
 
+TEST_CASE("settle and patrol to the end, F G R and G F R: one task, decided by the monitor",
+          "[e2e][planner]") {
+  // On samples both are R's value at the last sample: the same goal (the trajectory ends in R, after
+  // A) and the same exact monitor leaf, so the same trees. Exact: the tree's own verdict is the
+  // offline robustness, bit for bit, with no offline check of candidates. G F G R is R's value there
+  // too: the same goal, but the monitor is not exact for it (the offline check decides).
+  const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(10, 10));
+  const lgsst::dynamics::Ackermann car(0.4, {0.0, 1.5}, {-0.5, 0.5});
+  const Eigen::Vector3d start(2, 2, 0);
+  const std::string r = "(dist((x,y),(3,3)) <= 0.6)", a = " & F[0,25](dist((x,y),(8,8)) <= 0.5)";
+  lgsst::PlannerOptions o;
+  o.max_iterations = 60000;
+  o.time_limit = 60 * kSlowdown;
+  o.stop_at_first = true;
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+    o.seed = seed;
+    std::vector<lgsst::PlanResult<lgsst::dynamics::Ackermann>> runs;
+    for (const std::string& spec : {"G F" + r + a, "F G" + r + a, "G F G" + r + a}) {
+      const auto formula = lgsst::stl::parse(spec, {"x", "y", "theta"});
+      const bool exact = runs.size() < 2;
+      REQUIRE(lgsst::stl::Monitor(formula).exact() == exact);
+      runs.push_back(lgsst::plan(car, ws, start, formula, o));
+      const auto& res = runs.back();
+      INFO(spec << " seed " << seed << ": " << res.statistics.iterations << " iterations, " << res.notes);
+      REQUIRE(res.satisfied);
+      REQUIRE(res.monitor_robustness == res.robustness);
+      require_satisfying_car_plan(res, start, ws, formula, o.step, car.wheelbase());
+      if (!exact) continue;
+      REQUIRE(res.statistics.iterations == runs.front().statistics.iterations);
+      REQUIRE(res.trajectory.times == runs.front().trajectory.times);
+    }
+  }
+}
+
 TEST_CASE("a guided tree turns round at its start when its car backs slowly", "[e2e][planner]") {
   // sweep-7071 without its obstacles: a car that backs at a quarter of its forward speed ([-0.5, 2]
   // m/s), facing away from a goal 14.5 m behind it. Counting backing in turn_room gave no room: the

@@ -296,10 +296,51 @@ TEST_CASE("patrols to the end: G F R ends in R, G F[0,c] R visits R every c s an
     CHECK(patrol.extra[k].goal.b == w[k].second);
   }
   CHECK(patrol.guidance.unguided.empty());
-  // Not patrols to the end: a delayed F (unsatisfiable at the last sample), a bounded G, no region.
+  // Not patrols to the end: a delayed F (unsatisfiable at the last sample), a bounded G, no region,
+  // a window below the F that opens later (empty at the last sample).
   CHECK(compile("G F[2,10](dist((x,y),(1,2)) <= 0.5)").guidance.unguided.size() == 1);
   CHECK(compile("G F(theta <= 1)").guidance.unguided.size() == 1);
-  CHECK(compile("G F G(dist((x,y),(1,2)) <= 0.5)").guidance.unguided.size() == 1);
+  CHECK(compile("G F G[1,2](dist((x,y),(1,2)) <= 0.5)").guidance.unguided.size() == 1);
+  // G F phi is phi at the last sample: G F G R and G F F[0,3] G[0,2] R are R there.
+  for (const char* text :
+       {"G F G(dist((x,y),(1,2)) <= 0.5)", "G[3,inf] F F[0,3] G[0,2](dist((x,y),(1,2)) <= 0.5)"}) {
+    INFO(text);
+    const auto gfg = compile(text);
+    REQUIRE(gfg.extra.size() == 1);
+    CHECK(gfg.extra[0].kind == lgsst::task::Template::End);
+    CHECK(gfg.extra[0].goal.last);
+    CHECK(gfg.extra[0].goal.region.contains(lgsst::Vec2(1.2, 2.2)));
+    CHECK(!gfg.extra[0].goal.region.contains(lgsst::Vec2(1.6, 2.0)));
+    CHECK(gfg.guidance.unguided.empty());
+  }
+}
+
+TEST_CASE("settle: F[a,inf] G R ends in R from a on, after every other goal", "[task][templates]") {
+  // F[a,inf] G phi is phi at the last sample (the trajectory lasting until a): a goal from a on that
+  // the trajectory ends in, like the patrol to the end's.
+  const auto settle =
+      compile("F[4,inf] G(dist((x,y),(1,2)) <= 0.5) & F[0,20](x >= 1 & x <= 2 & y >= 1 & y <= 2)");
+  REQUIRE(settle.extra.size() == 1);
+  CHECK(settle.extra[0].kind == lgsst::task::Template::ReachAndStay);
+  CHECK(settle.extra[0].goal.last);
+  CHECK(settle.extra[0].goal.a == 4.0);
+  CHECK(std::isinf(settle.extra[0].goal.b));
+  CHECK(settle.extra[0].dwell == 0.0);
+  CHECK(settle.guidance.unguided.empty());
+  // F G F R: R at the last sample as well (a patrol to the end below the F).
+  const auto fgf = compile("F G F(dist((x,y),(1,2)) <= 0.5)");
+  REQUIRE(fgf.extra.size() == 1);
+  CHECK(fgf.extra[0].kind == lgsst::task::Template::End);
+  CHECK(fgf.extra[0].goal.last);
+  // A bounded arrival F[a,b] G R stays a reach-and-stay in [a,b], not the trajectory's last goal: an
+  // order may visit another goal inside R after b.
+  const auto bounded = compile("F[0,5] G(dist((x,y),(1,2)) <= 0.5)");
+  REQUIRE(bounded.extra.size() == 1);
+  CHECK(bounded.extra[0].kind == lgsst::task::Template::ReachAndStay);
+  CHECK(!bounded.extra[0].goal.last);
+  CHECK(bounded.extra[0].goal.b == 5.0);
+  // F G F[1,2] R is F[1,2] R at the last sample, an empty window (-inf): no goal.
+  CHECK(compile("F[0,inf] G F[1,2](dist((x,y),(1,2)) <= 0.5)").extra.empty());
 }
 
 TEST_CASE("sequence: one goal per step, windows shifted by the delays, any depth", "[task][templates]") {

@@ -4,7 +4,8 @@
 ///
 /// - reach-and-stay `F[a,b] G[c,d] R`: a goal R with window [a+c, b+c] (the stay must start then) and
 ///   a dwell of d - c (the schedule holds the robot there that long: geometric/timed_lead.hpp);
-///   `F[a,b] G[c,inf] R` (stay to the end) the same goal without a dwell;
+///   `F[a,b] G[c,inf] R` (stay to the end) the same goal without a dwell; `F[a,inf] G R` (settle in R
+///   at any time after a) is R's value at the last sample: a goal like the patrol to the end's below;
 /// - precedence `phi U[a,b] K`: K is a goal with window [a,b] (until needs K then); when phi keeps out
 ///   of a region D (`!D`, or D's outside written out), D is K's *door*: an obstacle for the lead
 ///   path's sub-paths before K (planner/geo_planner.hpp), free after; any other phi is left to the cost;
@@ -17,7 +18,9 @@
 ///   [t+c, t+d]), and `G[a,b] F[c,inf] R` needs one visit from b + c on;
 /// - patrol to the end `G F R` (`G[a,inf] F[0,inf] R`): on samples (FORMATS.md 2) every F window reaches
 ///   the last sample, so its value is R's at the last sample (or +inf before a): a goal R with window
-///   [0, inf] that the trajectory ends in, visited after every other goal (TimedGoal::last);
+///   [0, inf] that the trajectory ends in, visited after every other goal (TimedGoal::last); so are
+///   `G F phi` and `F[a,inf] G phi` (window [a, inf]) with phi a chain of F and G over R whose windows
+///   open at 0 (`G F G R`, `F G F R`: last_sample_body);
 /// - bounded patrol to the end `G[a,inf] F[0,c] R`: the bounded recurrence's visits over [a, T], T the
 ///   latest window opening of the other goals, the last visit a goal the trajectory ends in
 ///   (task::compile, which knows every other goal);
@@ -204,6 +207,17 @@ inline std::vector<SequenceStep> sequence_steps(const stl::Formula& f, int body,
   }
 }
 
+/// The node whose value a chain of F and G, every window opening at 0, takes at the last sample: on
+/// samples (FORMATS.md 2) each window is cut to the last sample alone there. -1 when a window opens
+/// later (then it is empty at the last sample).
+inline int last_sample_body(const stl::Formula& f, int id) {
+  for (;; id = f.child(id, 0)) {
+    const stl::Node& n = f.node(id);
+    if (n.kind != stl::Kind::Eventually && n.kind != stl::Kind::Always) return id;
+    if (n.interval.a != 0.0) return -1;
+  }
+}
+
 /// The goals of top-level conjunct `id` of `f` (one of the templates above), empty if it is none.
 inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, std::size_t xi, std::size_t yi,
                                                 const stl::Clip& within = {}) {
@@ -232,6 +246,19 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
     // F[a,b] G[c,d] G[e,f] R is F[a,b] G[c+e, d+f] R (a G chain folded: stl::Chain).
     const stl::Chain stay = stl::fold_chain(f, fbody, Kind::Always);
     const stl::Interval m = stay.interval;
+    if (std::isinf(fb) && m.a == 0.0 && std::isinf(m.b)) {
+      // F[a,inf] G[0,inf] phi: G phi at t is phi's least value from t to the last sample, so the
+      // latest t, the last sample, gives the largest, phi's value there (the trajectory lasting
+      // until a). With phi = R, or a chain of F and G over R (last_sample_body), a goal from a on
+      // that the trajectory ends in, after every other goal: the patrol to the end's (below).
+      const int body = last_sample_body(f, stay.body);
+      if (body < 0) return out;
+      if (const auto r = stl::detail::region_of(f, body, xi, yi, false, within)) {
+        add(*r, fa, kInf, body == stay.body ? Template::ReachAndStay : Template::End, 0.0);
+        out.back().goal.last = true;
+      }
+      return out;
+    }
     // G[c,inf] (and G): stay from the visit to the end. The windows are cut at the last sample
     // (FORMATS.md 2), so a trajectory that ends at the visit, or stays on from it, meets it: a
     // goal with no dwell, the trajectory's last (an order that leaves R afterwards fails the check).
@@ -274,10 +301,14 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
     }
   } else if (const stl::Chain every = stl::fold_chain(f, id, Kind::Always);
              every.depth > 0 && std::isinf(every.interval.b)) {
-    // G[a,inf] F[0,inf] R: R at the last sample (the file comment); a visit as the trajectory's end.
+    // G[a,inf] F[0,inf] phi: phi at the last sample (the file comment), which for R, or a chain of F
+    // and G over R (G F G R), is R's value there: a visit as the trajectory's end.
     const stl::Chain visit = stl::fold_chain(f, every.body, Kind::Eventually);
-    if (visit.depth > 0 && visit.interval.a == 0.0 && std::isinf(visit.interval.b))
-      if (const auto r = stl::detail::region_of(f, visit.body, xi, yi, false, within))
+    const int body = visit.depth > 0 && visit.interval.a == 0.0 && std::isinf(visit.interval.b)
+                         ? last_sample_body(f, visit.body)
+                         : -1;
+    if (body >= 0)
+      if (const auto r = stl::detail::region_of(f, body, xi, yi, false, within))
         add(*r, 0.0, kInf, Template::End, 0.0);
   } else if (every.depth > 0) {
     // G and F chains folded (stl::Chain): G[a,b] G[c,d] F[e,f] F[g,h] R is read G[a+c, b+d] F[e+g, f+h] R.
