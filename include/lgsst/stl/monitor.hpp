@@ -467,8 +467,9 @@ class Monitor {
     for (const auto& l : leaves_) {
       double* s = rec + l.slot;
       if (l.to_end) {  // F[a,b] G phi (G[a,b] F phi): phi itself in [a,b], then min (max) with it
-        const double undecided = l.kind == Kind::Eventually ? -detail::kPosInf : detail::kPosInf;
-        if (t < l.a || (t > l.b && s[0] == undecided)) continue;
+        // After b a min (max) only lowers (raises) V: at -inf (+inf) no later sample changes it.
+        const double fixed = l.kind == Kind::Eventually ? -detail::kPosInf : detail::kPosInf;
+        if (t < l.a || (t > l.b && s[0] == fixed)) continue;
         const double phi = detail::run_program(code + l.p0, code + l.p1, state, st);
         s[0] = t <= l.b                     ? phi
                : l.kind == Kind::Eventually ? detail::dmin(s[0], phi)
