@@ -634,7 +634,8 @@ PYBIND11_MODULE(lgsst, m) {
       .def_property_readonly(
           "exact", &Monitor::exact,
           "The formula is in the monitor's exact fragment (temporal operators over non-temporal operands,\n"
-          "and F[a,b] G phi, G[a,b] F phi with the inner window [0, inf]).")
+          "and F[a,b] G phi, G[a,b] F phi with the inner window [0, inf], also as F[a,b](A & G phi),\n"
+          "G[a,b](A | F phi), G[a,b](A -> F phi)).")
       .def_property_readonly("samples", &Monitor::samples, "Number of samples pushed.")
       .def_property_readonly("last_time", &Monitor::last_time, "Time of the last sample (-inf when none).")
       .def_property_readonly("names", &Monitor::names, "The signal names, in state order.")

@@ -28,6 +28,7 @@ exactly between two builds (docs/benchmarks.md, "Nested templates").
                                               second reach's region (a trigger to keep out of)
     variants.py response-easy OUT FIRST COUNT the same T, but G[0,H](T -> F[0,30] R1): R1 the region the
                                               robot is heading for anyway (a trigger that costs nothing)
+    variants.py response-end OUT FIRST COUNT  the same T, but G[0,H](T -> F R2): R2 some time before the end
     variants.py half-plane OUT FIRST COUNT    one reach F[a,b](R) becomes F[a,b](x >= cx - r) (or x <=, y >=,
                                               y <=: towards the workspace edge nearest R's centre):
                                               a goal written as a half-plane (not for map workspaces)
@@ -187,7 +188,7 @@ def centre(region):
     return (v[0], v[1]) if len(v) >= 2 else None
 
 
-def response(p, i, easy=False):
+def response(p, i, easy=False, to_end=False):
     rs = reaches(re.split(r" & (?=F\[)", p["spec"]))
     if len(rs) < 2:
         return None
@@ -200,6 +201,8 @@ def response(p, i, easy=False):
         return None
     h = max(float(m.group(2)) for _, m in rs)
     then = f"F[0,30]({rs[0][1].group(3)})" if easy else f"F[0,4]({rs[1][1].group(3)})"
+    if to_end:
+        then = f"F({rs[1][1].group(3)})"
     return p["spec"] + f" & G[0,{h:.3g}](dist((x,y),({t[0]:.3g},{t[1]:.3g})) <= 0.8 -> {then})"
 
 
@@ -277,7 +280,7 @@ def patrol_end(p, i):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("kind", choices=["delayed", "stay-end", "nested-reach", "until-seq", "until-seq3", "sequence",
-                                         "until-f", "nested-or", "response", "response-easy", "half-plane",
+                                         "until-f", "nested-or", "response", "response-easy", "response-end", "half-plane",
                                          "disc-stay", "g-chain", "end", "settle", "patrol-end"])
     ap.add_argument("out")
     ap.add_argument("first", type=int)
@@ -288,6 +291,7 @@ def main():
                "until-seq3": until_seq3, "sequence": sequence,
                "until-f": until_f, "nested-or": nested_or,
                "response": response, "response-easy": lambda p, i: response(p, i, True),
+               "response-end": lambda p, i: response(p, i, to_end=True),
                "half-plane": half_plane, "disc-stay": disc_stay, "g-chain": g_chain, "end": end,
                "settle": settle, "patrol-end": patrol_end}[a.kind]
     n, i = 0, a.first

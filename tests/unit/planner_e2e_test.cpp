@@ -304,7 +304,8 @@ TEST_CASE("settle and patrol to the end, F G R and G F R: one task, decided by t
   // On samples both are R's value at the last sample: the same goal (the trajectory ends in R, after
   // A) and the same exact monitor leaf, so the same trees. Exact: the tree's own verdict is the
   // offline robustness, bit for bit, with no offline check of candidates. G F G R is R's value there
-  // too: the same goal, but the monitor is not exact for it (the offline check decides).
+  // too: the same goal, but the monitor is not exact for it (the offline check decides). A response
+  // before the end, G(T -> F R) with T on the way to A, is exact as well (a guarded leaf).
   const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(10, 10));
   const lgsst::dynamics::Ackermann car(0.4, {0.0, 1.5}, {-0.5, 0.5});
   const Eigen::Vector3d start(2, 2, 0);
@@ -316,9 +317,10 @@ TEST_CASE("settle and patrol to the end, F G R and G F R: one task, decided by t
   for (std::uint64_t seed = 1; seed <= 2; ++seed) {
     o.seed = seed;
     std::vector<lgsst::PlanResult<lgsst::dynamics::Ackermann>> runs;
-    for (const std::string& spec : {"G F" + r + a, "F G" + r + a, "G F G" + r + a}) {
+    for (const std::string& spec :
+         {"G F" + r + a, "F G" + r + a, "G F G" + r + a, "G(dist((x,y),(5,5)) <= 0.8 -> F" + r + ")" + a}) {
       const auto formula = lgsst::stl::parse(spec, {"x", "y", "theta"});
-      const bool exact = runs.size() < 2;
+      const bool exact = runs.size() != 2;
       REQUIRE(lgsst::stl::Monitor(formula).exact() == exact);
       runs.push_back(lgsst::plan(car, ws, start, formula, o));
       const auto& res = runs.back();
@@ -326,7 +328,7 @@ TEST_CASE("settle and patrol to the end, F G R and G F R: one task, decided by t
       REQUIRE(res.satisfied);
       REQUIRE(res.monitor_robustness == res.robustness);
       require_satisfying_car_plan(res, start, ws, formula, o.step, car.wheelbase());
-      if (!exact) continue;
+      if (runs.size() > 2) continue;
       REQUIRE(res.statistics.iterations == runs.front().statistics.iterations);
       REQUIRE(res.trajectory.times == runs.front().trajectory.times);
     }

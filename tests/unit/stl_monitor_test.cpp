@@ -34,16 +34,25 @@ double offline_prefix(const Formula& f, const stltest::Signal& s, std::size_t m)
 }
 
 // F[a,b] G phi or G[a,b] F phi with the inner window [0, inf] and phi free of temporal operators,
-// read from the formula's text form (independent of monitor.hpp): the nested shapes the monitor
-// evaluates exactly ("to the end" leaves).
+// also guarded, F[a,b](A & G phi), F[a,b](G phi & A), G[a,b](A | F phi), G[a,b](F phi | A) and
+// G[a,b](A -> F phi), A free of temporal operators: the nested shapes the monitor evaluates exactly
+// ("to the end" leaves), read from the formula (independent of monitor.hpp).
 bool to_end_shape(const Formula& f, int id) {
   const auto& n = f.node(id);
   if (n.kind != Kind::Eventually && n.kind != Kind::Always) return false;
-  const auto& m = f.node(f.child(id, 0));
-  const bool opposite = (n.kind == Kind::Eventually && m.kind == Kind::Always) ||
-                        (n.kind == Kind::Always && m.kind == Kind::Eventually);
-  return opposite && m.interval.a == 0.0 && m.interval.b == kInf &&
-         !f.has_temporal(f.child(f.child(id, 0), 0));
+  auto unbounded_other = [&](int v) {
+    const auto& m = f.node(v);
+    const bool opposite = (n.kind == Kind::Eventually && m.kind == Kind::Always) ||
+                          (n.kind == Kind::Always && m.kind == Kind::Eventually);
+    return opposite && m.interval.a == 0.0 && m.interval.b == kInf && !f.has_temporal(f.child(v, 0));
+  };
+  const int body = f.child(id, 0);
+  if (unbounded_other(body)) return true;
+  const Kind c = f.node(body).kind;
+  if (n.kind == Kind::Eventually ? c != Kind::And : c != Kind::Or && c != Kind::Implies) return false;
+  const int l = f.child(body, 0), r = f.child(body, 1);
+  if (unbounded_other(r) && !f.has_temporal(l)) return true;
+  return c != Kind::Implies && unbounded_other(l) && !f.has_temporal(r);
 }
 
 // Whether some temporal operator of `f` has a temporal operand, other than the to-the-end shapes.
@@ -182,8 +191,9 @@ TEST_CASE("monitor bounds are sound for nested formulas", "[stl]") {
 }
 
 TEST_CASE("monitor equals offline robustness with F[a,b] G phi and G[a,b] F phi leaves", "[stl]") {
-  // Settle in R (F G R) and patrol to the end (G F R): exact with one double per leaf. Each formula
-  // puts one or two such leaves into a random skeleton with random fragment formulas.
+  // Settle in R (F G R), patrol to the end (G F R) and, guarded, reach A then stay (F(A & G R)) and
+  // respond before the end (G(T -> F R)): exact with one double per leaf. Each formula puts one or
+  // two such leaves into a random skeleton with random fragment formulas.
   lgsst::Rng rng(4242);
   Counts counts;
   int finite_values = 0;
@@ -191,8 +201,18 @@ TEST_CASE("monitor equals offline robustness with F[a,b] G phi and G[a,b] F phi 
     auto leaf = [&] {
       const bool fg = rng.bernoulli(0.5);
       const std::string inner = rng.bernoulli(0.3) ? "" : "[0,inf]";
-      return std::string(fg ? "F" : "G") + stltest::gen_interval(rng) + "(" + (fg ? "G" : "F") + inner + "(" +
-             stltest::gen_formula(rng, static_cast<int>(rng.uniform_int(0, 2)), true, false) + "))";
+      std::string body = std::string(fg ? "G" : "F") + inner + "(" +
+                         stltest::gen_formula(rng, static_cast<int>(rng.uniform_int(0, 2)), true, false) +
+                         ")";
+      if (rng.bernoulli(0.5)) {  // guarded: A & G phi under F, A | F phi or A -> F phi under G
+        const std::string a = "(" + stltest::gen_formula(rng, 1, true, false) + ")";
+        const int form = static_cast<int>(rng.uniform_int(0, 2));
+        body = fg ? (form == 0 ? body + " & " + a : a + " & " + body)
+                  : (form == 0   ? a + " -> " + body
+                     : form == 1 ? a + " | " + body
+                                 : body + " | " + a);
+      }
+      return std::string(fg ? "F" : "G") + stltest::gen_interval(rng) + "(" + body + ")";
     };
     std::string text = leaf();
     const int k = static_cast<int>(rng.uniform_int(0, 3));

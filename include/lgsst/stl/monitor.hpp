@@ -20,10 +20,14 @@
 ///       samples from t_i to the last, so a new sample at t lowers every candidate's G to at most
 ///       phi(t), and is itself the candidate with exactly phi(t). Hence V = phi at the last sample
 ///       while t is in [a,b], then V = min(V, phi) per later sample (max for G F); -inf (+inf) until
-///       the first sample in [a,b] (1 slot). Its star is star until t_last >= b: before, a later
-///       sample may still set V to any value, and taking V (phi now) would charge the cost for every
-///       node away from R long before the trajectory has to settle there (measured: plain SST-STL
-///       solved 95 instead of 127 of 180 patrols to the end, docs/benchmarks.md);
+///       the first sample in [a,b] (1 slot). Guarded, F[a,b](A & G phi), G[a,b](A | F phi) and
+///       G[a,b](A -> F phi) with A free of temporal operators: a new sample maps every earlier
+///       candidate by min(., phi) (max under G), which commutes with the guard's min (max), so in
+///       [a,b] V = max(min(V, phi), min(A, phi)) (G: min(max(V, phi), max(+-A, phi))), after b
+///       only the first term. Its star is star until t_last >= b: before, a later sample may still
+///       set V to any value, and taking V (phi now) would charge the cost for every node away from
+///       R long before the trajectory has to settle there (measured: plain SST-STL solved 95
+///       instead of 127 of 180 patrols to the end, docs/benchmarks.md);
 ///     - anything else (a temporal operator with temporal operands): "inexact leaf", no slot; its
 ///       value is only known to lie in [-inf, +inf] and its star is NaN. Making it exact needs the
 ///       samples of a whole window per record (records would grow with the horizon), which we do not
@@ -192,21 +196,44 @@ struct Leaf {
   double a = 0.0, b = 0.0;
   std::uint32_t slot = 0;        ///< F/G: running max/min; U: V at slot, P at slot + 1
   std::uint32_t p0 = 0, p1 = 0;  ///< program of phi (F, G: the operand; U: the left operand)
-  std::uint32_t q0 = 0, q1 = 0;  ///< U: program of psi
+  std::uint32_t q0 = 0, q1 = 0;  ///< U: program of psi; a guarded to-the-end leaf: program of A
   /// F[a,b] G phi / G[a,b] F phi (inner window [0, inf]): p0, p1 are phi's program (file comment).
   bool to_end = false;
+  /// How a to-the-end leaf's guard A combines with its inner operator: And (F[a,b](A & G phi)), Or
+  /// (G[a,b](A | F phi)), Implies (G[a,b](A -> F phi)); True for no guard.
+  Kind guard = Kind::True;
 };
 
-/// Whether the temporal node `id` is F[a,b] G phi or G[a,b] F phi with the inner window [0, inf] and
-/// phi free of temporal operators: a "to the end" leaf (file comment); then its phi, else -1.
-inline int to_end_operand(const Formula& f, int id) {
+/// A to-the-end leaf found by to_end_leaf: phi, and the guard A and how it combines (Kind::True: none).
+struct ToEnd {
+  int phi = -1, guard = -1;
+  Kind combine = Kind::True;
+};
+
+/// Whether the temporal node `id` is a "to the end" leaf (file comment): F[a,b] G phi or G[a,b] F phi,
+/// the inner window [0, inf] and phi free of temporal operators, or guarded, F[a,b](A & G phi) and
+/// G[a,b](A | F phi), G[a,b](A -> F phi) with A free of temporal operators too. phi = -1 for none.
+inline ToEnd to_end_leaf(const Formula& f, int id) {
   const Node& n = f.node(id);
-  if (n.kind != Kind::Eventually && n.kind != Kind::Always) return -1;
-  const int inner = f.child(id, 0);
-  const Node& m = f.node(inner);
+  if (n.kind != Kind::Eventually && n.kind != Kind::Always) return {};
   const Kind other = n.kind == Kind::Eventually ? Kind::Always : Kind::Eventually;
-  if (m.kind != other || m.interval.a != 0.0 || m.interval.b != kPosInf) return -1;
-  return f.has_temporal(f.child(inner, 0)) ? -1 : f.child(inner, 0);
+  auto inner = [&](int v) {  // v's phi when v is the other operator over [0, inf] of phi
+    const Node& m = f.node(v);
+    if (m.kind != other || m.interval.a != 0.0 || m.interval.b != kPosInf) return -1;
+    return f.has_temporal(f.child(v, 0)) ? -1 : f.child(v, 0);
+  };
+  const int body = f.child(id, 0);
+  if (const int phi = inner(body); phi >= 0) return {phi, -1, Kind::True};
+  // A new sample updates every earlier candidate by the same monotone map (min with phi for G, max
+  // for F), which commutes with the guard's min (And, under F) or max (Or, Implies, under G).
+  const Kind c = f.node(body).kind;
+  const bool fits = n.kind == Kind::Eventually ? c == Kind::And : (c == Kind::Or || c == Kind::Implies);
+  if (!fits) return {};
+  const int l = f.child(body, 0), r = f.child(body, 1);
+  if (const int phi = inner(r); phi >= 0 && !f.has_temporal(l)) return {phi, l, c};
+  if (c == Kind::Implies) return {};  // (F phi) -> A is a min of -phi: no such map
+  if (const int phi = inner(l); phi >= 0 && !f.has_temporal(r)) return {phi, r, c};
+  return {};
 }
 
 /// A skeleton predicate (value at sample 0).
@@ -378,8 +405,8 @@ class Monitor {
               ++vdepth;
               bool nested = false;
               for (int c : f.children(id)) nested = nested || f.has_temporal(c);
-              const int to_end = nested ? detail::to_end_operand(f, id) : -1;
-              if (nested && to_end < 0) {
+              const detail::ToEnd to_end = nested ? detail::to_end_leaf(f, id) : detail::ToEnd{};
+              if (nested && to_end.phi < 0) {
                 exact_ = false;
                 op.type = detail::VOp::LeafInexact;
                 break;
@@ -390,10 +417,16 @@ class Monitor {
               leaf.b = n.interval.b;
               leaf.slot = next_slot;
               next_slot += n.kind == Kind::Until ? 2 : 1;
-              leaf.to_end = to_end >= 0;
+              leaf.to_end = to_end.phi >= 0;
               leaf.p0 = static_cast<std::uint32_t>(code_.size());
-              compile(f, leaf.to_end ? to_end : f.child(id, 0));
+              compile(f, leaf.to_end ? to_end.phi : f.child(id, 0));
               leaf.p1 = static_cast<std::uint32_t>(code_.size());
+              if (to_end.guard >= 0) {
+                leaf.guard = to_end.combine;
+                leaf.q0 = leaf.p1;
+                compile(f, to_end.guard);
+                leaf.q1 = static_cast<std::uint32_t>(code_.size());
+              }
               if (n.kind == Kind::Until) {
                 leaf.q0 = leaf.p1;
                 compile(f, f.child(id, 1));
@@ -429,7 +462,7 @@ class Monitor {
   /// Number of state values step() reads (the formula's signal count).
   std::size_t dim() const noexcept { return dim_; }
   /// Formula in the exact fragment (temporal operators with non-temporal operands, and the "to the
-  /// end" leaves F[a,b] G phi, G[a,b] F phi: file comment).
+  /// end" leaves F[a,b] G phi, G[a,b] F phi, also guarded: file comment).
   bool exact() const noexcept { return exact_; }
   /// Samples stepped into `rec`.
   static std::size_t samples(const double* rec) noexcept { return static_cast<std::size_t>(rec[0]); }
@@ -471,9 +504,19 @@ class Monitor {
         const double fixed = l.kind == Kind::Eventually ? -detail::kPosInf : detail::kPosInf;
         if (t < l.a || (t > l.b && s[0] == fixed)) continue;
         const double phi = detail::run_program(code + l.p0, code + l.p1, state, st);
-        s[0] = t <= l.b                     ? phi
-               : l.kind == Kind::Eventually ? detail::dmin(s[0], phi)
-                                            : detail::dmax(s[0], phi);
+        const bool ev = l.kind == Kind::Eventually;
+        const double kept = ev ? detail::dmin(s[0], phi) : detail::dmax(s[0], phi);  // earlier candidates
+        if (t > l.b) {
+          s[0] = kept;
+        } else if (l.guard == Kind::True) {
+          s[0] = phi;  // max(min(V, phi), phi): the new candidate is the largest (the smallest for G F)
+        } else {       // the new candidate, A combined with phi itself, joins them
+          const double g = detail::run_program(code + l.q0, code + l.q1, state, st);
+          const double own = l.guard == Kind::And  ? detail::dmin(g, phi)
+                             : l.guard == Kind::Or ? detail::dmax(g, phi)
+                                                   : detail::dmax(-g, phi);
+          s[0] = ev ? detail::dmax(kept, own) : detail::dmin(kept, own);
+        }
         continue;
       }
       switch (l.kind) {
