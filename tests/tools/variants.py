@@ -250,23 +250,14 @@ def g_chain(p, i):
     return re.sub(r"\bG\(", "G G(", spec)
 
 
-def end(p, i):
+def to_the_end(p, i, ops):
+    """One reach F[a,b](R), the same for every `ops`, becomes `ops`(R): G F (end) or F G (settle)."""
     chunks = re.split(r" & (?=F\[)", p["spec"])
     rs = reaches(chunks)
     if not rs:
         return None
     k, m = random.Random(i).choice(rs)
-    chunks[k] = f"G F({m.group(3)})"
-    return " & ".join(chunks)
-
-
-def settle(p, i):
-    chunks = re.split(r" & (?=F\[)", p["spec"])
-    rs = reaches(chunks)
-    if not rs:
-        return None
-    k, m = random.Random(i).choice(rs)
-    chunks[k] = f"F G({m.group(3)})"
+    chunks[k] = f"{ops}({m.group(3)})"
     return " & ".join(chunks)
 
 
@@ -292,8 +283,9 @@ def main():
                "until-f": until_f, "nested-or": nested_or,
                "response": response, "response-easy": lambda p, i: response(p, i, True),
                "response-end": lambda p, i: response(p, i, to_end=True),
-               "half-plane": half_plane, "disc-stay": disc_stay, "g-chain": g_chain, "end": end,
-               "settle": settle, "patrol-end": patrol_end}[a.kind]
+               "half-plane": half_plane, "disc-stay": disc_stay, "g-chain": g_chain,
+               "end": lambda p, i: to_the_end(p, i, "G F"), "settle": lambda p, i: to_the_end(p, i, "F G"),
+               "patrol-end": patrol_end}[a.kind]
     n, i = 0, a.first
     while n < a.count and i < a.first + 100 * max(a.count, 1):
         p = sweep.make(i, a.out, False)
