@@ -554,11 +554,13 @@ TEST_CASE("a patrol to the end G F R: its goal after every other one", "[planner
   // R is next to the start, so the shortest order would visit it first and end elsewhere.
   const lgsst::world::Workspace ws(Vec2(0, 0), Vec2(10, 10));
   const Vec2 p0(2, 2);
-  const auto task =
-      lgsst::compile_task(kCar, ws,
-                          parse("G F(dist((x,y),(3,3)) <= 0.6) & F[0,25](dist((x,y),(8,8)) <= 0.5) & "
-                                "F[0,40](dist((x,y),(2,8)) <= 0.5)"),
-                          p0);
+  // The patrol beside the same two reaches (their windows open at 0).
+  auto compile = [&](const std::string& patrol) {
+    return lgsst::compile_task(
+        kCar, ws, parse(patrol + " & F[0,25](dist((x,y),(8,8)) <= 0.5) & F[0,40](dist((x,y),(2,8)) <= 0.5)"),
+        p0);
+  };
+  const auto task = compile("G F(dist((x,y),(3,3)) <= 0.6)");
   REQUIRE(task.goals.size() == 3);
   CHECK(task.unguided.empty());
   CHECK(task.goals[2].last);  // the template goal, after the two reaches
@@ -571,13 +573,9 @@ TEST_CASE("a patrol to the end G F R: its goal after every other one", "[planner
   REQUIRE(c.orders.size() == 2);
   for (const auto& o : c.orders) CHECK(o.order.back() == 2);
   CHECK(c.plans.explanation.find("the trajectory ends in the region of the goal after") != std::string::npos);
-  // A bounded F inside, G F[0,5] R beside the same goals (their windows open at 0): one visit of R,
-  // within 5 s and the trajectory's last, again after both.
-  const auto bounded =
-      lgsst::compile_task(kCar, ws,
-                          parse("G F[0,5](dist((x,y),(3,3)) <= 0.6) & F[0,25](dist((x,y),(8,8)) <= "
-                                "0.5) & F[0,40](dist((x,y),(2,8)) <= 0.5)"),
-                          p0);
+  // A bounded F inside, G F[0,5] R beside the same goals: one visit of R, within 5 s and the
+  // trajectory's last, again after both.
+  const auto bounded = compile("G F[0,5](dist((x,y),(3,3)) <= 0.6)");
   REQUIRE(bounded.goals.size() == 3);
   CHECK(bounded.unguided.empty());
   CHECK(bounded.goals[2].last);

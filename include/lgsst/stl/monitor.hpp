@@ -219,7 +219,7 @@ inline ToEnd to_end_leaf(const Formula& f, int id) {
   const Kind other = n.kind == Kind::Eventually ? Kind::Always : Kind::Eventually;
   auto inner = [&](int v) {  // v's phi when v is the other operator over [0, inf] of phi
     const Node& m = f.node(v);
-    if (m.kind != other || m.interval.a != 0.0 || m.interval.b != kPosInf) return -1;
+    if (m.kind != other || !m.interval.is_default()) return -1;
     return f.has_temporal(f.child(v, 0)) ? -1 : f.child(v, 0);
   };
   const int body = f.child(id, 0);
@@ -504,19 +504,22 @@ class Monitor {
         const double fixed = l.kind == Kind::Eventually ? -detail::kPosInf : detail::kPosInf;
         if (t < l.a || (t > l.b && s[0] == fixed)) continue;
         const double phi = detail::run_program(code + l.p0, code + l.p1, state, st);
+        if (t <= l.b && l.guard == Kind::True) {
+          s[0] = phi;  // max(min(V, phi), phi): the new candidate is the largest (the smallest for G F)
+          continue;
+        }
         const bool ev = l.kind == Kind::Eventually;
         const double kept = ev ? detail::dmin(s[0], phi) : detail::dmax(s[0], phi);  // earlier candidates
         if (t > l.b) {
           s[0] = kept;
-        } else if (l.guard == Kind::True) {
-          s[0] = phi;  // max(min(V, phi), phi): the new candidate is the largest (the smallest for G F)
-        } else {       // the new candidate, A combined with phi itself, joins them
-          const double g = detail::run_program(code + l.q0, code + l.q1, state, st);
-          const double own = l.guard == Kind::And  ? detail::dmin(g, phi)
-                             : l.guard == Kind::Or ? detail::dmax(g, phi)
-                                                   : detail::dmax(-g, phi);
-          s[0] = ev ? detail::dmax(kept, own) : detail::dmin(kept, own);
+          continue;
         }
+        // The new candidate, A combined with phi itself, joins them.
+        const double g = detail::run_program(code + l.q0, code + l.q1, state, st);
+        const double own = l.guard == Kind::And  ? detail::dmin(g, phi)
+                           : l.guard == Kind::Or ? detail::dmax(g, phi)
+                                                 : detail::dmax(-g, phi);
+        s[0] = ev ? detail::dmax(kept, own) : detail::dmin(kept, own);
         continue;
       }
       switch (l.kind) {

@@ -246,7 +246,7 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
     // F[a,b] G[c,d] G[e,f] R is F[a,b] G[c+e, d+f] R (a G chain folded: stl::Chain).
     const stl::Chain stay = stl::fold_chain(f, fbody, Kind::Always);
     const stl::Interval m = stay.interval;
-    if (std::isinf(fb) && m.a == 0.0 && std::isinf(m.b)) {
+    if (std::isinf(fb) && m.is_default()) {
       // F[a,inf] G[0,inf] phi: G phi at t is phi's least value from t to the last sample, so the
       // latest t, the last sample, gives the largest, phi's value there (the trajectory lasting
       // until a). With phi = R, or a chain of F and G over R (last_sample_body), a goal from a on
@@ -304,9 +304,7 @@ inline std::vector<TemplateGoal> template_goals(const stl::Formula& f, int id, s
     // G[a,inf] F[0,inf] phi: phi at the last sample (the file comment), which for R, or a chain of F
     // and G over R (G F G R), is R's value there: a visit as the trajectory's end.
     const stl::Chain visit = stl::fold_chain(f, every.body, Kind::Eventually);
-    const int body = visit.depth > 0 && visit.interval.a == 0.0 && std::isinf(visit.interval.b)
-                         ? last_sample_body(f, visit.body)
-                         : -1;
+    const int body = visit.depth > 0 && visit.interval.is_default() ? last_sample_body(f, visit.body) : -1;
     if (body >= 0)
       if (const auto r = stl::detail::region_of(f, body, xi, yi, false, within))
         add(*r, 0.0, kInf, Template::End, 0.0);
